@@ -1,0 +1,2 @@
+//! The `prospect` command line.
+fn main() {}

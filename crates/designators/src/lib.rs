@@ -1,0 +1,1 @@
+//! prospect-designators: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! prospect-fetch-deliver: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! prospect-ik: see ARCHITECTURE.md.

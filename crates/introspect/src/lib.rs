@@ -1,0 +1,1 @@
+//! prospect-introspect: see ARCHITECTURE.md.

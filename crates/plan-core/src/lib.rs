@@ -1,0 +1,1 @@
+//! prospect-plan-core: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! prospect-world: see ARCHITECTURE.md.
