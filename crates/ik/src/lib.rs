@@ -1,1 +1,24 @@
-//! prospect-ik: see ARCHITECTURE.md.
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod bench;
+mod chain;
+mod error;
+mod frame;
+mod jacobian;
+mod joint;
+mod linalg;
+mod math;
+mod residual;
+pub mod rng;
+mod sincos;
+mod solver;
+mod tree;
+
+pub use chain::Chain;
+pub use error::IkError;
+pub use joint::{JointKind, JointLimits, JointSpec, MimicSpec};
+pub use math::{Jacobian, Pose, Real, Rotation, Translation, UnitVector3, Vector3};
+pub use residual::pose_error;
+pub use solver::{IkConfig, IkSolution, IkWorkspace, solve, solve_with};
+pub use tree::{KinematicTree, LinkSpec, Variable};

@@ -1,0 +1,304 @@
+//! [`Chain`]: the joints from a root frame to a tip frame, the thing IK
+//! solves for, with fixed joints folded into the next movable joint.
+
+use crate::error::IkError;
+use crate::frame::Frame;
+use crate::joint::{JointLimits, JointSpec, Motion};
+use crate::math::{Pose, Real, Rotation, Translation, Vector3};
+use crate::tree::{Drive, Variable};
+use nalgebra::Quaternion;
+
+/// A movable joint of a chain, with every fixed joint before it (back to the
+/// previous movable joint) folded into its origin.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ChainJoint {
+    /// Previous joint frame (after its motion) → this joint's frame.
+    pub(crate) origin: Frame,
+    /// Whether `origin` has an identity rotation (then only its translation
+    /// is applied).
+    pub(crate) origin_translation_only: bool,
+    pub(crate) motion: Motion,
+    /// Index into the chain's variables.
+    pub(crate) var: usize,
+    /// `value = scale · q[var] + offset` (the sign of a negative axis folded in).
+    pub(crate) scale: Real,
+    pub(crate) offset: Real,
+}
+
+impl ChainJoint {
+    /// `f ← f · origin`.
+    #[inline(always)]
+    pub(crate) fn place(&self, f: &mut Frame) {
+        if self.origin_translation_only {
+            f.translate_local(&self.origin.t);
+        } else {
+            *f = f.compose(&self.origin);
+        }
+    }
+}
+
+/// The kinematic chain from a root link to a tip frame: what IK solves for.
+///
+/// Immutable after construction and `Send + Sync`, so one chain serves any
+/// number of threads. Chain configurations `q` are indexed by
+/// [`variables`](Self::variables) (the independent variables met on the
+/// path, in order from root to tip); [`tree_variables`](Self::tree_variables)
+/// maps them to the tree's variables.
+///
+/// ```
+/// use prospect_ik::{JointKind, JointSpec, KinematicTree, LinkSpec, Pose};
+/// use nalgebra::{Unit, Vector3};
+///
+/// let z = Unit::new_normalize(Vector3::z());
+/// let tree = KinematicTree::new(vec![
+///     LinkSpec::root("base"),
+///     LinkSpec::child("upper", "base", JointSpec::movable("j0", JointKind::Continuous, Pose::identity(), z, None)),
+///     LinkSpec::child("lower", "upper", JointSpec::movable("j1", JointKind::Continuous, Pose::translation(1.0, 0.0, 0.0), z, None)),
+///     LinkSpec::child("tool", "lower", JointSpec::fixed("tool_joint", Pose::translation(1.0, 0.0, 0.0))),
+/// ])?;
+/// let chain = tree.chain("base", "tool")?;
+/// assert_eq!(chain.dof(), 2);
+/// let tip = chain.fk(&[std::f64::consts::FRAC_PI_2, 0.0]);
+/// assert!((tip.translation.vector - Vector3::new(0.0, 2.0, 0.0)).norm() < 1e-12);
+/// assert_eq!(chain.max_reach(), 2.0);
+/// # Ok::<(), prospect_ik::IkError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    root: String,
+    tip: String,
+    pub(crate) joints: Vec<ChainJoint>,
+    /// Last movable joint frame → tip frame.
+    pub(crate) tip_offset: Frame,
+    pub(crate) tip_translation_only: bool,
+    variables: Vec<Variable>,
+    tree_variables: Vec<usize>,
+    limits: Vec<Option<JointLimits>>,
+    pub(crate) lower: Vec<Real>,
+    pub(crate) upper: Vec<Real>,
+    reach_center: Vector3,
+    max_reach: Real,
+}
+
+impl Chain {
+    /// Builds the chain from the joints on the path root → tip, each with
+    /// its drive (`None` for fixed joints).
+    pub(crate) fn from_path(
+        root: &str,
+        tip: &str,
+        path: &[(&JointSpec, Option<Drive>)],
+        tree_vars: &[Variable],
+    ) -> Chain {
+        let mut acc = Frame::IDENTITY;
+        let mut joints = Vec::new();
+        let mut tree_variables: Vec<usize> = Vec::new();
+        for (spec, drive) in path {
+            let origin = acc.compose(&Frame::from_pose(&spec.origin));
+            let Some(d) = drive else {
+                acc = origin;
+                continue;
+            };
+            let var = match tree_variables.iter().position(|&v| v == d.var) {
+                Some(v) => v,
+                None => {
+                    tree_variables.push(d.var);
+                    tree_variables.len() - 1
+                }
+            };
+            let (motion, sign) = Motion::compile(spec.kind, &spec.axis);
+            joints.push(ChainJoint {
+                origin_translation_only: origin.has_identity_rotation(),
+                origin,
+                motion,
+                var,
+                scale: sign * d.scale,
+                offset: sign * d.offset,
+            });
+            acc = Frame::IDENTITY;
+        }
+        let variables: Vec<Variable> = tree_variables
+            .iter()
+            .filter_map(|&v| tree_vars.get(v).cloned())
+            .collect();
+        let limits: Vec<Option<JointLimits>> = variables.iter().map(|v| v.limits).collect();
+        let lower = limits
+            .iter()
+            .map(|l| l.map_or(Real::NEG_INFINITY, |l| l.lower))
+            .collect();
+        let upper = limits
+            .iter()
+            .map(|l| l.map_or(Real::INFINITY, |l| l.upper))
+            .collect();
+
+        // Reach: the first joint's origin does not move; every later joint
+        // origin and the tip sit at a fixed distance from the previous joint
+        // origin, plus whatever a prismatic joint adds.
+        let norm = |t: &[Real; 3]| Vector3::new(t[0], t[1], t[2]).norm();
+        let (reach_center, max_reach) = match joints.first() {
+            None => (Vector3::new(acc.t[0], acc.t[1], acc.t[2]), 0.0),
+            Some(first) => {
+                let mut reach = norm(&acc.t);
+                for (i, j) in joints.iter().enumerate() {
+                    if i > 0 {
+                        reach += norm(&j.origin.t);
+                    }
+                    if let Motion::Trans(_) = j.motion {
+                        let l = limits.get(j.var).copied().flatten();
+                        let extent = l.map_or(Real::INFINITY, |l| l.lower.abs().max(l.upper.abs()));
+                        reach += (j.scale * extent).abs() + j.offset.abs();
+                    }
+                }
+                let t = first.origin.t;
+                (Vector3::new(t[0], t[1], t[2]), reach)
+            }
+        };
+        Chain {
+            root: root.to_string(),
+            tip: tip.to_string(),
+            joints,
+            tip_translation_only: acc.has_identity_rotation(),
+            tip_offset: acc,
+            variables,
+            tree_variables,
+            limits,
+            lower,
+            upper,
+            reach_center,
+            max_reach,
+        }
+    }
+
+    /// Number of variables (the length of `q`).
+    pub fn dof(&self) -> usize {
+        self.variables.len()
+    }
+
+    /// Name of the chain's root link.
+    pub fn root_link(&self) -> &str {
+        &self.root
+    }
+
+    /// Name of the chain's tip link or frame.
+    pub fn tip_link(&self) -> &str {
+        &self.tip
+    }
+
+    /// The chain's variables, root to tip.
+    pub fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+
+    /// The names of the joints of the chain's variables, root to tip.
+    pub fn joint_names(&self) -> impl ExactSizeIterator<Item = &str> + '_ {
+        self.variables.iter().map(|v| v.name.as_str())
+    }
+
+    /// The limits of each variable (`None`: continuous or unbounded).
+    pub fn limits(&self) -> &[Option<JointLimits>] {
+        &self.limits
+    }
+
+    /// For each chain variable, the index of the same variable in the tree's
+    /// [`variables`](crate::KinematicTree::variables).
+    pub fn tree_variables(&self) -> &[usize] {
+        &self.tree_variables
+    }
+
+    /// Whether `q` has [`dof`](Self::dof) finite entries within the limits.
+    pub fn within_limits(&self, q: &[Real]) -> bool {
+        q.len() == self.dof()
+            && q.iter()
+                .zip(self.lower.iter().zip(&self.upper))
+                .all(|(x, (lo, hi))| x.is_finite() && *lo <= *x && *x <= *hi)
+    }
+
+    /// An upper bound of the distance from [`reach_center`](Self::reach_center)
+    /// to the tip over all configurations (the sum of the link lengths;
+    /// infinite with an unbounded prismatic joint).
+    pub fn max_reach(&self) -> Real {
+        self.max_reach
+    }
+
+    /// The point, in the root frame, that the chain's first joint rotates
+    /// about; no configuration puts the tip farther than
+    /// [`max_reach`](Self::max_reach) from it.
+    pub fn reach_center(&self) -> Vector3 {
+        self.reach_center
+    }
+
+    /// A cheap necessary condition for reachability: `false` means no
+    /// configuration (even ignoring limits) puts the tip at the target's
+    /// position, so IK need not be tried.
+    pub fn may_reach(&self, target: &Pose) -> bool {
+        (target.translation.vector - self.reach_center).norm()
+            <= self.max_reach * (1.0 + 1e-12) + 1e-12
+    }
+
+    /// Pose of the tip in the root frame, allocation-free.
+    ///
+    /// `q` must have [`dof`](Self::dof) entries; with any other length the
+    /// result is a pose of NaNs (use [`try_fk`](Self::try_fk) for an error
+    /// instead). Non-finite entries give a non-finite pose.
+    #[inline]
+    pub fn fk(&self, q: &[Real]) -> Pose {
+        if q.len() != self.dof() {
+            return nan_pose();
+        }
+        self.tip_frame(q).to_pose()
+    }
+
+    /// [`fk`](Self::fk) with its input checked: an error for a `q` of the
+    /// wrong length or with a non-finite entry.
+    pub fn try_fk(&self, q: &[Real]) -> Result<Pose, IkError> {
+        self.check_q(q)?;
+        Ok(self.tip_frame(q).to_pose())
+    }
+
+    /// Checks that `q` has `dof` finite entries.
+    pub(crate) fn check_q(&self, q: &[Real]) -> Result<(), IkError> {
+        if q.len() != self.dof() {
+            return Err(IkError::DimensionMismatch {
+                what: "q",
+                expected: self.dof(),
+                actual: q.len(),
+            });
+        }
+        if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+            return Err(IkError::NonFinite {
+                what: format!("q[{i}]"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The tip frame; `q.len() == dof` is the caller's duty.
+    #[inline]
+    pub(crate) fn tip_frame(&self, q: &[Real]) -> Frame {
+        let mut f = Frame::IDENTITY;
+        for j in &self.joints {
+            j.place(&mut f);
+            j.motion.apply(&mut f, j.scale * q[j.var] + j.offset);
+        }
+        self.place_tip(&mut f);
+        f
+    }
+
+    /// `f ← f · tip_offset`.
+    #[inline(always)]
+    pub(crate) fn place_tip(&self, f: &mut Frame) {
+        if self.tip_translation_only {
+            f.translate_local(&self.tip_offset.t);
+        } else {
+            *f = f.compose(&self.tip_offset);
+        }
+    }
+}
+
+/// A pose whose every number is NaN.
+fn nan_pose() -> Pose {
+    let n = Real::NAN;
+    Pose::from_parts(
+        Translation::new(n, n, n),
+        Rotation::new_unchecked(Quaternion::new(n, n, n, n)),
+    )
+}

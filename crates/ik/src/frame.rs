@@ -1,0 +1,129 @@
+//! `Frame`: the internal rigid transform of the hot paths, a rotation matrix
+//! and a translation as plain arrays.
+//!
+//! Chaining joint transforms as 3×3 matrices is cheaper than as quaternions
+//! (an axis-aligned joint rotation touches two columns only) and gives the
+//! joint axes of the Jacobian for free (a column of the rotation). Public
+//! results are converted to [`Pose`] once, at the end.
+
+use crate::math::{Pose, Real, Rotation, Translation};
+use nalgebra::{Matrix3, Rotation3};
+
+/// A rigid transform: `x ↦ R·x + t`, with `R` stored column by column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Frame {
+    /// Columns of the rotation matrix.
+    pub(crate) r: [[Real; 3]; 3],
+    /// Translation.
+    pub(crate) t: [Real; 3],
+}
+
+impl Frame {
+    /// The identity transform.
+    pub(crate) const IDENTITY: Frame = Frame {
+        r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        t: [0.0, 0.0, 0.0],
+    };
+
+    /// The frame of a pose.
+    pub(crate) fn from_pose(pose: &Pose) -> Frame {
+        let m = pose.rotation.to_rotation_matrix();
+        let m = m.matrix();
+        let v = &pose.translation.vector;
+        Frame {
+            r: [
+                [m[(0, 0)], m[(1, 0)], m[(2, 0)]],
+                [m[(0, 1)], m[(1, 1)], m[(2, 1)]],
+                [m[(0, 2)], m[(1, 2)], m[(2, 2)]],
+            ],
+            t: [v.x, v.y, v.z],
+        }
+    }
+
+    /// The pose of this frame (the rotation is converted to a quaternion).
+    #[inline]
+    pub(crate) fn to_pose(self) -> Pose {
+        let r = &self.r;
+        let m = Matrix3::new(
+            r[0][0], r[1][0], r[2][0], r[0][1], r[1][1], r[2][1], r[0][2], r[1][2], r[2][2],
+        );
+        let rot = Rotation::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+        Pose::from_parts(Translation::new(self.t[0], self.t[1], self.t[2]), rot)
+    }
+
+    /// Whether the rotation is exactly the identity.
+    pub(crate) fn has_identity_rotation(&self) -> bool {
+        self.r == Frame::IDENTITY.r
+    }
+
+    /// `R·v`.
+    #[inline(always)]
+    pub(crate) fn rotate(&self, v: &[Real; 3]) -> [Real; 3] {
+        let r = &self.r;
+        [
+            r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
+        ]
+    }
+
+    /// `self ∘ other`: first `other`, then `self`.
+    #[inline(always)]
+    pub(crate) fn compose(&self, other: &Frame) -> Frame {
+        let rt = self.rotate(&other.t);
+        Frame {
+            r: [
+                self.rotate(&other.r[0]),
+                self.rotate(&other.r[1]),
+                self.rotate(&other.r[2]),
+            ],
+            t: [self.t[0] + rt[0], self.t[1] + rt[1], self.t[2] + rt[2]],
+        }
+    }
+
+    /// Moves the origin by `R·v` (a translation in the local frame).
+    #[inline(always)]
+    pub(crate) fn translate_local(&mut self, v: &[Real; 3]) {
+        let rv = self.rotate(v);
+        self.t[0] += rv[0];
+        self.t[1] += rv[1];
+        self.t[2] += rv[2];
+    }
+}
+
+/// `a·x + b·y` for 3-vectors.
+#[inline(always)]
+pub(crate) fn lin2(a: Real, x: &[Real; 3], b: Real, y: &[Real; 3]) -> [Real; 3] {
+    [
+        a * x[0] + b * y[0],
+        a * x[1] + b * y[1],
+        a * x[2] + b * y[2],
+    ]
+}
+
+/// `a × b`.
+#[inline(always)]
+pub(crate) fn cross(a: &[Real; 3], b: &[Real; 3]) -> [Real; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vector3;
+
+    #[test]
+    fn pose_round_trip_and_composition() {
+        let a = Pose::new(Vector3::new(0.1, -0.2, 0.3), Vector3::new(0.4, -1.1, 2.0));
+        let b = Pose::new(Vector3::new(-0.5, 0.7, 0.05), Vector3::new(-2.5, 0.3, 0.9));
+        let fa = Frame::from_pose(&a);
+        let back = fa.to_pose();
+        assert!((back.to_homogeneous() - a.to_homogeneous()).abs().max() < 1e-15);
+        let ab = fa.compose(&Frame::from_pose(&b)).to_pose();
+        assert!((ab.to_homogeneous() - (a * b).to_homogeneous()).abs().max() < 1e-15);
+    }
+}

@@ -1,0 +1,94 @@
+//! The 6×N geometric Jacobian of a [`Chain`], computed together with the
+//! tip pose in one pass over the joints.
+
+use crate::chain::Chain;
+use crate::error::IkError;
+use crate::frame::{Frame, cross};
+use crate::math::{Jacobian, Pose, Real};
+
+impl Chain {
+    /// A zeroed Jacobian buffer of the right size for this chain, to be
+    /// reused across calls of [`jacobian`](Self::jacobian).
+    pub fn jacobian_buffer(&self) -> Jacobian {
+        Jacobian::zeros(self.dof())
+    }
+
+    /// The geometric Jacobian at `q`, written into `out` (6 × [`dof`](Self::dof)):
+    /// column `i` maps the rate of variable `i` to the tip's linear velocity
+    /// (rows 0..3) and angular velocity (rows 3..6), both in the root frame,
+    /// with the tip as reference point. Returns the tip pose, which the same
+    /// pass computes. Allocation-free.
+    ///
+    /// ```
+    /// # use prospect_ik::{JointKind, JointSpec, KinematicTree, LinkSpec, Pose};
+    /// # use nalgebra::{Unit, Vector3};
+    /// # let z = Unit::new_normalize(Vector3::z());
+    /// # let tree = KinematicTree::new(vec![
+    /// #     LinkSpec::root("base"),
+    /// #     LinkSpec::child("arm", "base", JointSpec::movable("j0", JointKind::Continuous, Pose::identity(), z, None)),
+    /// #     LinkSpec::child("tool", "arm", JointSpec::fixed("t", Pose::translation(1.0, 0.0, 0.0))),
+    /// # ])?;
+    /// let chain = tree.chain("base", "tool")?;
+    /// let mut jac = chain.jacobian_buffer();
+    /// let tip = chain.jacobian(&[0.0], &mut jac)?;
+    /// // Turning about z at the origin moves a tip at (1, 0, 0) along +y.
+    /// assert_eq!(jac.column(0).as_slice(), &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    /// assert_eq!(tip.translation.x, 1.0);
+    /// # Ok::<(), prospect_ik::IkError>(())
+    /// ```
+    pub fn jacobian(&self, q: &[Real], out: &mut Jacobian) -> Result<Pose, IkError> {
+        self.check_q(q)?;
+        if out.ncols() != self.dof() {
+            return Err(IkError::DimensionMismatch {
+                what: "Jacobian columns",
+                expected: self.dof(),
+                actual: out.ncols(),
+            });
+        }
+        let (cols, _) = out.as_mut_slice().as_chunks_mut::<6>();
+        Ok(self.fk_jacobian(q, cols).to_pose())
+    }
+
+    /// Tip frame and Jacobian columns `[vx, vy, vz, wx, wy, wz]`;
+    /// `q.len() == cols.len() == dof` is the caller's duty.
+    ///
+    /// Column `v` is `Σ s·[z × (p_tip − p); z]` over the joints driven by
+    /// variable `v` (rotations; `[s·z; 0]` for translations), accumulated as
+    /// `angular × p_tip − Σ s·z × p` so that one pass suffices.
+    #[inline]
+    pub(crate) fn fk_jacobian(&self, q: &[Real], cols: &mut [[Real; 6]]) -> Frame {
+        for c in cols.iter_mut() {
+            *c = [0.0; 6];
+        }
+        let mut f = Frame::IDENTITY;
+        for j in &self.joints {
+            j.place(&mut f);
+            let z = j.motion.axis_in(&f);
+            let s = j.scale;
+            let c = &mut cols[j.var];
+            if j.motion.is_rotation() {
+                let m = cross(&z, &f.t);
+                c[0] -= s * m[0];
+                c[1] -= s * m[1];
+                c[2] -= s * m[2];
+                c[3] += s * z[0];
+                c[4] += s * z[1];
+                c[5] += s * z[2];
+            } else {
+                c[0] += s * z[0];
+                c[1] += s * z[1];
+                c[2] += s * z[2];
+            }
+            j.motion.apply(&mut f, s * q[j.var] + j.offset);
+        }
+        self.place_tip(&mut f);
+        let p = f.t;
+        for c in cols.iter_mut() {
+            let m = cross(&[c[3], c[4], c[5]], &p);
+            c[0] += m[0];
+            c[1] += m[1];
+            c[2] += m[2];
+        }
+        f
+    }
+}

@@ -1,0 +1,87 @@
+//! A fast `sin_cos` for joint angles.
+//!
+//! Forward kinematics spends about half of its time in `sin_cos`; the libm
+//! version is accurate for every input but slow, and the baseline x86-64
+//! target has no hardware rounding or FMA. Joint angles are small, so this
+//! version reduces the argument by π/2 with a two-part Cody–Waite constant
+//! and evaluates Taylor polynomials on [-π/4, π/4] (truncation error below
+//! 5e-17). Arguments beyond [`FAST_RANGE`] fall back to the standard library.
+
+/// Largest |x| handled by the polynomial path (k·π/2 with k < 2^20 stays
+/// exact in the two-part reduction).
+const FAST_RANGE: f64 = 1.0e5;
+
+/// 2/π.
+const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+/// The first 33 bits of π/2, so that k·PIO2_HI is exact for k < 2^20.
+const PIO2_HI: f64 = 1.570_796_326_734_125_6;
+/// π/2 − PIO2_HI.
+const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
+/// 1.5·2^52: adding and subtracting it rounds to the nearest integer.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// `(sin x, cos x)`, accurate to about one ulp for |x| ≤ 1e5 and exact to
+/// the standard library beyond.
+#[inline(always)]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() > FAST_RANGE {
+        return x.sin_cos();
+    }
+    let k = (x * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let r2 = r * r;
+    // sin r = r − r³/3! + … − r¹⁵/15!,  cos r = 1 − r²/2! + … + r¹⁶/16!
+    let s = r + r
+        * r2
+        * (-1.0 / 6.0
+            + r2 * (1.0 / 120.0
+                + r2 * (-1.0 / 5040.0
+                    + r2 * (1.0 / 362_880.0
+                        + r2 * (-1.0 / 39_916_800.0
+                            + r2 * (1.0 / 6_227_020_800.0 + r2 * (-1.0 / 1_307_674_368_000.0)))))));
+    let c = 1.0
+        + r2 * (-0.5
+            + r2 * (1.0 / 24.0
+                + r2 * (-1.0 / 720.0
+                    + r2 * (1.0 / 40_320.0
+                        + r2 * (-1.0 / 3_628_800.0
+                            + r2 * (1.0 / 479_001_600.0
+                                + r2 * (-1.0 / 87_178_291_200.0
+                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
+    let quadrant = (k as i64) & 3;
+    match quadrant {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    #[test]
+    fn matches_std_on_a_dense_grid() {
+        let mut worst: f64 = 0.0;
+        let n = 200_000;
+        for i in 0..=n {
+            let x = -50.0 + 100.0 * (i as f64) / (n as f64);
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst < 4e-16, "worst deviation {worst:e}");
+    }
+
+    #[test]
+    fn large_and_special_arguments() {
+        for x in [1e5, -1e5 + 0.3, 12345.678, 1e7, -3e9, 0.0, -0.0] {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!((s - s0).abs() < 1e-10 && (c - c0).abs() < 1e-10, "{x}");
+        }
+        assert!(sin_cos(f64::NAN).0.is_nan());
+        assert!(sin_cos(f64::INFINITY).1.is_nan());
+    }
+}
