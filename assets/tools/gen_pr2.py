@@ -35,23 +35,38 @@ OUT = refpaths.ASSETS / "robots" / "pr2" / "pr2.urdf"
 PAD = 0.003  # metres added on each side of every fitted shape
 SAMPLES = 20000  # surface points per mesh
 SEED = 7
-# Most boxes a link may get, and the least relative volume gain that justifies one more.
-MAX_BOXES = {
-    "base_link": 4,
-    "torso_lift_link": 4,
-    "shoulder_pan_link": 4,
-    "upper_arm_link": 4,
-    "forearm_link": 3,
-    "head_tilt_link": 3,
-    "head_pan_link": 3,
+# Most boxes a link may get, and the least gain (fraction of the link's current box
+# volume) that justifies one more split.
+FIT = {
+    "torso_lift_link": (4, 0.05),
+    "upper_arm_link": (4, 0.05),
+    "forearm_link": (3, 0.05),
+    "head_tilt_link": (3, 0.05),
+    "head_pan_link": (3, 0.05),
 }
-DEFAULT_MAX_BOXES = 2
-MIN_GAIN = 0.12
-# Links to cover by one cylinder about a link axis (0 = x, 1 = y, 2 = z) instead of
-# boxes. Tried for the shoulder lift drum (about y): its housing has corners, and the
-# cylinder came out 1.76x its hull against 1.39x for the box, so none is used now.
-CYLINDERS: dict[str, int] = {}
-# rpy that turns a URDF cylinder (along its z) onto the link axis
+DEFAULT_FIT = (2, 0.05)
+# Links whose shapes follow a partition of the mesh instead of the greedy boxes:
+# each part (a predicate on link-frame points) gets its own shape, "box" (the part's
+# AABB) or "zcyl" (a cylinder about the link's z axis through the link origin, which
+# a pan joint turns without changing it). The partitions come from the meshes'
+# vertex levels (print them with --levels LINK):
+#   base_link: the chamfered body up to z 0.23, the rear step to 0.263, the column at
+#     the back up to 0.656 and the base-laser bump in front to 0.295; a single box
+#     over all of it is 7 cm too high over the front corners, where the arms reach.
+#   shoulder_pan_link: the counterweight drum below z -0.18 is round (r 0.129 about
+#     the pan axis); a box's corners would hit the other shoulder when panning.
+PARTS = {
+    "base_link": [
+        (lambda p: p[:, 2] <= 0.2305, "box"),
+        (lambda p: (p[:, 2] > 0.2305) & (p[:, 0] > 0.1), "box"),
+        (lambda p: (p[:, 2] > 0.2305) & (p[:, 2] <= 0.2635) & (p[:, 0] <= 0.1), "box"),
+        (lambda p: (p[:, 2] > 0.2635) & (p[:, 0] <= 0.1), "box"),
+    ],
+    "shoulder_pan_link": [
+        (lambda p: p[:, 2] <= -0.18, "zcyl"),
+        (lambda p: p[:, 2] > -0.18, "box"),
+    ],
+}
 CYL_RPY = {0: (0.0, np.pi / 2, 0.0), 1: (np.pi / 2, 0.0, 0.0), 2: (0.0, 0.0, 0.0)}
 
 
@@ -151,7 +166,7 @@ def best_split(p: np.ndarray) -> tuple[float, np.ndarray, np.ndarray] | None:
     return best
 
 
-def fit_boxes(points: np.ndarray, max_boxes: int) -> list[tuple[np.ndarray, np.ndarray]]:
+def fit_boxes(points: np.ndarray, max_boxes: int, min_gain: float) -> list[tuple[np.ndarray, np.ndarray]]:
     parts = [points]
     while len(parts) < max_boxes:
         total = sum(vol(p) for p in parts)
@@ -163,7 +178,7 @@ def fit_boxes(points: np.ndarray, max_boxes: int) -> list[tuple[np.ndarray, np.n
         if not cands:
             break
         gain, i, (_, a, b) = max(cands, key=lambda c: c[0])
-        if gain < MIN_GAIN * total:
+        if gain < min_gain * total:
             break
         parts[i : i + 1] = [a, b]
     boxes = []
@@ -173,13 +188,28 @@ def fit_boxes(points: np.ndarray, max_boxes: int) -> list[tuple[np.ndarray, np.n
     return boxes
 
 
-def fit_cylinder(points: np.ndarray, axis: int) -> tuple[np.ndarray, float, float]:
-    """Centre, radius, length of the cylinder about `axis` through the extents' middle."""
+def fit_zcyl(points: np.ndarray):
+    """The cylinder about the link's z axis (through the origin) around the points."""
     lo, hi = aabb(points)
-    centre = (lo + hi) / 2
-    others = [i for i in range(3) if i != axis]
-    radius = float(np.linalg.norm(points[:, others] - centre[others], axis=1).max()) + PAD
-    return centre, radius, float(hi[axis] - lo[axis]) + 2 * PAD
+    radius = float(np.hypot(points[:, 0], points[:, 1]).max()) + PAD
+    centre = np.array([0.0, 0.0, (lo[2] + hi[2]) / 2])
+    return ("cylinder", centre, radius, float(hi[2] - lo[2]) + 2 * PAD, 2)
+
+
+def fit_parts(points: np.ndarray, parts) -> list:
+    shapes, claimed = [], np.zeros(len(points), dtype=bool)
+    for pred, kind in parts:
+        sel = pred(points)
+        claimed |= sel
+        part = points[sel]
+        if kind == "zcyl":
+            shapes.append(fit_zcyl(part))
+        else:
+            lo, hi = aabb(part)
+            shapes.append(("box", lo - PAD, hi + PAD))
+    if not claimed.all():
+        raise ValueError(f"{(~claimed).sum()} points in no part")
+    return shapes
 
 
 def outside_distance(points: np.ndarray, shape) -> np.ndarray:
@@ -255,11 +285,10 @@ def generate(report: bool) -> str:
             continue
         pts = sample_surface(tris, SAMPLES, rng)
         key = shape_key(name)
-        if key in CYLINDERS:
-            centre, radius, length = fit_cylinder(pts, CYLINDERS[key])
-            shapes = [("cylinder", centre, radius, length, CYLINDERS[key])]
+        if key in PARTS:
+            shapes = fit_parts(pts, PARTS[key])
         else:
-            shapes = [("box", lo, hi) for lo, hi in fit_boxes(pts, MAX_BOXES.get(key, DEFAULT_MAX_BOXES))]
+            shapes = [("box", lo, hi) for lo, hi in fit_boxes(pts, *FIT.get(key, DEFAULT_FIT))]
         out.append(f'  <link name="{name}">')
         for shape in shapes:
             out.append("    <collision>")

@@ -6,12 +6,20 @@
 <robot name="pr2">
   <link name="base_link">
     <collision>
-      <origin xyz="0.0000 0.0000 0.1585" rpy="0 0 0"/>
-      <geometry><box size="0.6742 0.6742 0.3230"/></geometry>
+      <origin xyz="0.0000 0.0000 0.1152" rpy="0 0 0"/>
+      <geometry><box size="0.6742 0.6742 0.2365"/></geometry>
     </collision>
     <collision>
-      <origin xyz="-0.2857 0.0000 0.4866" rpy="0 0 0"/>
-      <geometry><box size="0.1027 0.4689 0.3452"/></geometry>
+      <origin xyz="0.2314 0.0000 0.2630" rpy="0 0 0"/>
+      <geometry><box size="0.1480 0.0986 0.0699"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.2534 0.0002 0.2469" rpy="0 0 0"/>
+      <geometry><box size="0.1307 0.6013 0.0387"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.2771 0.0001 0.4599" rpy="0 0 0"/>
+      <geometry><box size="0.1200 0.4871 0.3986"/></geometry>
     </collision>
   </link>
   <link name="base_footprint"/>
@@ -38,15 +46,23 @@
       <geometry><box size="0.2770 0.4220 0.2175"/></geometry>
     </collision>
     <collision>
-      <origin xyz="-0.0880 0.0000 0.2317" rpy="0 0 0"/>
-      <geometry><box size="0.4052 0.5333 0.1706"/></geometry>
+      <origin xyz="-0.0880 0.0000 0.1555" rpy="0 0 0"/>
+      <geometry><box size="0.4052 0.5333 0.0180"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.0872 0.0000 0.2378" rpy="0 0 0"/>
+      <geometry><box size="0.4035 0.4246 0.1585"/></geometry>
     </collision>
   </link>
   <link name="imu_link"/>
   <link name="head_pan_link">
     <collision>
-      <origin xyz="0.0159 0.0008 0.0068" rpy="0 0 0"/>
-      <geometry><box size="0.2637 0.3273 0.1512"/></geometry>
+      <origin xyz="0.0159 0.0008 -0.0135" rpy="0 0 0"/>
+      <geometry><box size="0.2637 0.3273 0.1108"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0560 0.0006 0.0592" rpy="0 0 0"/>
+      <geometry><box size="0.1566 0.3243 0.0464"/></geometry>
     </collision>
   </link>
   <link name="head_tilt_link">
@@ -83,19 +99,23 @@
   <link name="narrow_stereo_gazebo_r_stereo_camera_optical_frame"/>
   <link name="laser_tilt_mount_link">
     <collision>
-      <origin xyz="-0.0029 0.0000 0.0036" rpy="0 0 0"/>
-      <geometry><box size="0.1271 0.1686 0.1296"/></geometry>
+      <origin xyz="-0.0120 0.0000 0.0036" rpy="0 0 0"/>
+      <geometry><box size="0.1090 0.1686 0.1296"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0486 0.0000 -0.0147" rpy="0 0 0"/>
+      <geometry><box size="0.0241 0.1686 0.0567"/></geometry>
     </collision>
   </link>
   <link name="laser_tilt_link"/>
   <link name="r_shoulder_pan_link">
     <collision>
-      <origin xyz="-0.0293 0.0001 -0.3232" rpy="0 0 0"/>
-      <geometry><box size="0.2014 0.2596 0.3421"/></geometry>
+      <origin xyz="0.0000 0.0000 -0.3356" rpy="0.0 0.0 0.0"/>
+      <geometry><cylinder radius="0.1324" length="0.3173"/></geometry>
     </collision>
     <collision>
-      <origin xyz="0.0509 0.0001 -0.0066" rpy="0 0 0"/>
-      <geometry><box size="0.3616 0.2599 0.3031"/></geometry>
+      <origin xyz="0.0509 0.0001 -0.0190" rpy="0 0 0"/>
+      <geometry><box size="0.3616 0.2599 0.3279"/></geometry>
     </collision>
   </link>
   <link name="r_shoulder_lift_link">
@@ -120,8 +140,16 @@
       <geometry><box size="0.1350 0.0295 0.0323"/></geometry>
     </collision>
     <collision>
-      <origin xyz="0.2806 -0.0007 -0.0017" rpy="0 0 0"/>
-      <geometry><box size="0.4123 0.1586 0.1745"/></geometry>
+      <origin xyz="0.1017 -0.0127 -0.0103" rpy="0 0 0"/>
+      <geometry><box size="0.0545 0.0514 0.0364"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.1530 -0.0007 -0.0018" rpy="0 0 0"/>
+      <geometry><box size="0.0600 0.1586 0.1635"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.3318 0.0004 -0.0017" rpy="0 0 0"/>
+      <geometry><box size="0.3097 0.1461 0.1745"/></geometry>
     </collision>
   </link>
   <link name="r_forearm_roll_link">
@@ -172,14 +200,22 @@
   <link name="r_gripper_tool_frame"/>
   <link name="r_gripper_l_finger_link">
     <collision>
-      <origin xyz="0.0431 0.0184 -0.0000" rpy="0 0 0"/>
-      <geometry><box size="0.1101 0.0604 0.0611"/></geometry>
+      <origin xyz="0.0278 0.0184 -0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0795 0.0604 0.0611"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0799 0.0161 -0.0004" rpy="0 0 0"/>
+      <geometry><box size="0.0365 0.0463 0.0387"/></geometry>
     </collision>
   </link>
   <link name="r_gripper_r_finger_link">
     <collision>
-      <origin xyz="0.0431 -0.0184 0.0000" rpy="0 0 0"/>
-      <geometry><box size="0.1101 0.0604 0.0611"/></geometry>
+      <origin xyz="0.0281 -0.0184 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0801 0.0604 0.0611"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0801 -0.0161 0.0005" rpy="0 0 0"/>
+      <geometry><box size="0.0360 0.0462 0.0381"/></geometry>
     </collision>
   </link>
   <link name="r_gripper_l_parallel_link"/>
@@ -207,12 +243,12 @@
   <link name="r_gripper_l_finger_tip_frame"/>
   <link name="l_shoulder_pan_link">
     <collision>
-      <origin xyz="-0.0203 0.0002 -0.1747" rpy="0 0 0"/>
-      <geometry><box size="0.2193 0.2597 0.6392"/></geometry>
+      <origin xyz="0.0000 0.0000 -0.3357" rpy="0.0 0.0 0.0"/>
+      <geometry><cylinder radius="0.1324" length="0.3171"/></geometry>
     </collision>
     <collision>
-      <origin xyz="0.1576 -0.0001 -0.0010" rpy="0 0 0"/>
-      <geometry><box size="0.1483 0.2595 0.2614"/></geometry>
+      <origin xyz="0.0509 0.0001 -0.0190" rpy="0 0 0"/>
+      <geometry><box size="0.3616 0.2599 0.3279"/></geometry>
     </collision>
   </link>
   <link name="l_shoulder_lift_link">
@@ -237,8 +273,16 @@
       <geometry><box size="0.1372 0.0295 0.0324"/></geometry>
     </collision>
     <collision>
-      <origin xyz="0.2814 -0.0007 -0.0017" rpy="0 0 0"/>
-      <geometry><box size="0.4106 0.1586 0.1745"/></geometry>
+      <origin xyz="0.1026 -0.0265 -0.0135" rpy="0 0 0"/>
+      <geometry><box size="0.0529 0.1068 0.0429"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.1613 -0.0004 -0.0025" rpy="0 0 0"/>
+      <geometry><box size="0.0766 0.1580 0.1648"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.3402 0.0005 -0.0017" rpy="0 0 0"/>
+      <geometry><box size="0.2930 0.1455 0.1745"/></geometry>
     </collision>
   </link>
   <link name="l_forearm_roll_link">
@@ -289,14 +333,22 @@
   <link name="l_gripper_tool_frame"/>
   <link name="l_gripper_l_finger_link">
     <collision>
-      <origin xyz="0.0431 0.0184 -0.0000" rpy="0 0 0"/>
-      <geometry><box size="0.1101 0.0604 0.0611"/></geometry>
+      <origin xyz="0.0280 0.0184 -0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0799 0.0604 0.0611"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0800 0.0161 -0.0004" rpy="0 0 0"/>
+      <geometry><box size="0.0361 0.0462 0.0381"/></geometry>
     </collision>
   </link>
   <link name="l_gripper_r_finger_link">
     <collision>
-      <origin xyz="0.0431 -0.0184 0.0000" rpy="0 0 0"/>
-      <geometry><box size="0.1101 0.0604 0.0611"/></geometry>
+      <origin xyz="0.0277 -0.0184 0.0000" rpy="0 0 0"/>
+      <geometry><box size="0.0793 0.0604 0.0611"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.0798 -0.0161 0.0005" rpy="0 0 0"/>
+      <geometry><box size="0.0367 0.0463 0.0388"/></geometry>
     </collision>
   </link>
   <link name="l_gripper_l_parallel_link"/>
