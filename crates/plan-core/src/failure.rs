@@ -1,0 +1,151 @@
+//! Plan failures: a class, a message and the details a reasoner needs.
+
+use prospect_designators::{Pose, Value};
+use serde::{Deserialize, Serialize};
+
+use crate::{FailureClass, TaskPath};
+
+/// A plan failure: a value, recorded in the task tree of the task that
+/// raised it and of every task it propagated through.
+///
+/// ```
+/// use prospect_plan_core::{Failure, FailureClass};
+/// let f = Failure::new(FailureClass::ManipulationGoalInCollision, "arm hits the shelf")
+///     .with_collision("r_forearm_link", "shelf_2")
+///     .with_ik_residual(0.0);
+/// assert!(f.is_a(FailureClass::Manipulation));
+/// assert_eq!(f.details.colliding_links, [("r_forearm_link".to_owned(), "shelf_2".to_owned())]);
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// What kind of failure.
+    pub class: FailureClass,
+    /// A human-readable sentence.
+    pub message: String,
+    /// Typed details: colliding links, IK residual, pose, ... (boxed to keep
+    /// `Result<_, Failure>` small).
+    #[serde(default)]
+    pub details: Box<FailureDetails>,
+    /// The path of the task that raised the failure, set when it is first
+    /// recorded. Failures seen at other tasks propagated from there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<TaskPath>,
+    /// For a [`Composite`](FailureClass::Composite) failure, the failures of
+    /// the alternatives.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub causes: Vec<Failure>,
+}
+
+/// What a failure knows about its cause. Every field is optional.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct FailureDetails {
+    /// Pairs of colliding bodies (e.g. a robot link and an environment
+    /// link).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub colliding_links: Vec<(String, String)>,
+    /// The best IK residual found, for unreachable poses.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ik_residual: Option<f64>,
+    /// The pose that failed (a goal, a key pose).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pose: Option<Pose>,
+    /// Anything else, by key, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra: Vec<(String, Value)>,
+}
+
+impl Failure {
+    /// A failure of `class` with a message and no details.
+    pub fn new(class: FailureClass, message: impl Into<String>) -> Self {
+        Failure {
+            class,
+            message: message.into(),
+            details: Box::default(),
+            origin: None,
+            causes: Vec::new(),
+        }
+    }
+
+    /// A [`Composite`](FailureClass::Composite) failure of `causes`.
+    pub fn composite(message: impl Into<String>, causes: Vec<Failure>) -> Self {
+        Failure {
+            causes,
+            ..Failure::new(FailureClass::Composite, message)
+        }
+    }
+
+    /// Whether the class of this failure is `class` or descends from it.
+    pub fn is_a(&self, class: FailureClass) -> bool {
+        self.class.is_a(class)
+    }
+
+    /// Whether plans may handle this failure (false only for authoring
+    /// errors on their way out of the run).
+    pub fn is_recoverable(&self) -> bool {
+        self.class.is_recoverable()
+    }
+
+    /// Adds a pair of colliding bodies.
+    #[must_use]
+    pub fn with_collision(mut self, a: impl Into<String>, b: impl Into<String>) -> Self {
+        self.details.colliding_links.push((a.into(), b.into()));
+        self
+    }
+
+    /// Sets the IK residual.
+    #[must_use]
+    pub fn with_ik_residual(mut self, residual: f64) -> Self {
+        self.details.ik_residual = Some(residual);
+        self
+    }
+
+    /// Sets the pose that failed.
+    #[must_use]
+    pub fn with_pose(mut self, pose: Pose) -> Self {
+        self.details.pose = Some(pose);
+        self
+    }
+
+    /// Adds a detail under `key`.
+    #[must_use]
+    pub fn with_detail(mut self, key: impl Into<String>, value: impl Into<Value>) -> Self {
+        self.details.extra.push((key.into(), value.into()));
+        self
+    }
+
+    /// A failure of class `class` caused by `self` (e.g. a fetch plan
+    /// turning its last navigation failure into object-unfetchable); `self`
+    /// becomes the only cause.
+    #[must_use]
+    pub fn escalate(self, class: FailureClass, message: impl Into<String>) -> Self {
+        Failure {
+            causes: vec![self],
+            ..Failure::new(class, message)
+        }
+    }
+
+    /// The detail under `key`, if any.
+    pub fn detail(&self, key: &str) -> Option<&Value> {
+        self.details
+            .extra
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v)
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.class)?;
+        if !self.message.is_empty() {
+            write!(f, ": {}", self.message)?;
+        }
+        for (a, b) in &self.details.colliding_links {
+            write!(f, " [{a} × {b}]")?;
+        }
+        if let Some(r) = self.details.ik_residual {
+            write!(f, " [ik residual {r:.3e}]")?;
+        }
+        Ok(())
+    }
+}
