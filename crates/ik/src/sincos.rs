@@ -48,13 +48,18 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
                             + r2 * (1.0 / 479_001_600.0
                                 + r2 * (-1.0 / 87_178_291_200.0
                                     + r2 * (1.0 / 20_922_789_888_000.0))))))));
-    let quadrant = (k as i64) & 3;
-    match quadrant {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // Quadrant k mod 4 without branches (a random quadrant would defeat
+    // the branch predictor): swap sin and cos for odd k, negate sin for
+    // k ≡ 2, 3 and cos for k ≡ 1, 2 (mod 4).
+    let k = k as i64 as u64;
+    let swap = (k & 1).wrapping_neg();
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let sin = (sb & !swap) | (cb & swap);
+    let cos = (cb & !swap) | (sb & swap);
+    (
+        f64::from_bits(sin ^ ((k & 2) << 62)),
+        f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+    )
 }
 
 #[cfg(test)]

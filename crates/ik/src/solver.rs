@@ -40,6 +40,9 @@ pub struct IkConfig {
     /// See `stall_iterations`: the factor (in `(0, 1]`) by which the squared
     /// residual must shrink to count as progress. Default 0.5.
     pub stall_factor: Real,
+    /// How many times a step is re-solved for the free variables after
+    /// some hit their limits (0: plain clamping). Default 2.
+    pub limit_passes: usize,
     /// Seed of the restart generator. Default 0.
     pub seed: u64,
 }
@@ -55,6 +58,7 @@ impl Default for IkConfig {
             damping: 5e-3,
             stall_iterations: 8,
             stall_factor: 0.5,
+            limit_passes: 2,
             seed: 0,
         }
     }
@@ -109,6 +113,7 @@ pub struct IkSolution {
 #[derive(Debug, Clone, Default)]
 pub struct IkWorkspace {
     cols: Vec<[Real; 6]>,
+    free_cols: Vec<[Real; 6]>,
     q: Vec<Real>,
     dq: Vec<Real>,
     best_q: Vec<Real>,
@@ -119,6 +124,7 @@ impl IkWorkspace {
     pub fn new(dof: usize) -> IkWorkspace {
         IkWorkspace {
             cols: vec![[0.0; 6]; dof],
+            free_cols: vec![[0.0; 6]; dof],
             q: vec![0.0; dof],
             dq: vec![0.0; dof],
             best_q: vec![0.0; dof],
@@ -127,6 +133,7 @@ impl IkWorkspace {
 
     fn resize(&mut self, dof: usize) {
         self.cols.resize(dof, [0.0; 6]);
+        self.free_cols.resize(dof, [0.0; 6]);
         self.q.resize(dof, 0.0);
         self.dq.resize(dof, 0.0);
         self.best_q.resize(dof, 0.0);
@@ -233,11 +240,8 @@ pub fn solve_with(
             } else if it - progress_at >= config.stall_iterations {
                 break;
             }
-            if !dls_step(&ws.cols, &r.e, lambda2, &mut ws.dq) {
+            if !limited_step(ws, &r.e, lambda2, lower, upper, config.limit_passes) {
                 break;
-            }
-            for (i, q) in ws.q.iter_mut().enumerate() {
-                *q = (*q + ws.dq[i]).max(lower[i]).min(upper[i]);
             }
         }
         if restarts >= config.max_restarts || deadline.is_some_and(|d| Instant::now() >= d) {
@@ -255,6 +259,62 @@ pub fn solve_with(
         restarts,
         best_q,
     })
+}
+
+/// One damped-least-squares step from `ws.q`, respecting the limits: a
+/// variable the step would push past a limit is set onto that limit, its
+/// share of the motion is subtracted from the residual, and the remaining
+/// variables are solved again (up to `passes` times), so redundant joints
+/// make up for the clamped ones instead of the step being cut short.
+fn limited_step(
+    ws: &mut IkWorkspace,
+    e: &[Real; 6],
+    lambda2: Real,
+    lower: &[Real],
+    upper: &[Real],
+    passes: usize,
+) -> bool {
+    if !dls_step(&ws.cols, e, lambda2, &mut ws.dq) {
+        return false;
+    }
+    let mut copied = false;
+    let mut e = *e;
+    for _ in 0..passes {
+        let mut violated = false;
+        for i in 0..ws.q.len() {
+            let target = ws.q[i] + ws.dq[i];
+            let bound = if target < lower[i] {
+                lower[i]
+            } else if target > upper[i] {
+                upper[i]
+            } else {
+                continue;
+            };
+            if !copied {
+                ws.free_cols.copy_from_slice(&ws.cols);
+                copied = true;
+            }
+            let fixed = bound - ws.q[i];
+            let c = &mut ws.free_cols[i];
+            for k in 0..6 {
+                e[k] -= fixed * c[k];
+            }
+            *c = [0.0; 6];
+            ws.q[i] = bound;
+            violated = true;
+        }
+        if !violated {
+            break;
+        }
+        if !dls_step(&ws.free_cols, &e, lambda2, &mut ws.dq) {
+            return false;
+        }
+        // Variables set onto a limit have zero columns, hence zero steps.
+    }
+    for (i, q) in ws.q.iter_mut().enumerate() {
+        *q = (*q + ws.dq[i]).max(lower[i]).min(upper[i]);
+    }
+    true
 }
 
 /// Draws a configuration uniformly within the limits; continuous and
