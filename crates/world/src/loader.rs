@@ -1,0 +1,467 @@
+//! The only module of `prospect-world` that reads files: URDF (urdf-rs),
+//! meshes (mesh-loader: STL, COLLADA, OBJ) and robot description TOML.
+//!
+//! # Mesh paths
+//!
+//! A mesh `filename` is resolved as follows:
+//! - `package://NAME/rest`: for each directory `D` of the search path
+//!   ([`LoadConfig::package_paths`], then every ancestor of the URDF's
+//!   folder), `D/NAME/rest`, and `D/rest` when `D` itself is named `NAME`
+//!   (the package folder). The first existing file wins.
+//! - `file:///abs/path`: that path.
+//! - anything else: relative to the URDF's folder (or absolute).
+//!
+//! # Mesh units and axes
+//!
+//! `<mesh scale>` multiplies the vertices. COLLADA files honour
+//! `<unit meter>` (applied by mesh-loader) and `<up_axis>`: `Y_UP` and
+//! `X_UP` files are rotated so that their up axis becomes +z, as ROS tools do.
+//! All sub-meshes of a file form one geometry (one convex hull).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Unit, Vector3};
+
+use crate::convert::iso_from_xyz_rpy;
+use crate::description::RobotDescription;
+use crate::environment::Environment;
+use crate::error::WorldError;
+use crate::robot::Robot;
+use crate::robot_model::{CollisionModel, JointKind, JointModel, LinkModel, RobotModel, UrdfModel};
+use crate::shape::{CollisionMode, Geometry, MeshData};
+
+/// How to load a URDF.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadConfig {
+    /// Directories searched for `package://` URIs, in order.
+    pub package_paths: Vec<PathBuf>,
+    /// Convex hulls (default) or exact triangle meshes.
+    pub collision: CollisionMode,
+    /// Also load every `<visual>` mesh (to check that they exist and parse;
+    /// their geometry is not kept). Off by default.
+    pub check_visual_meshes: bool,
+}
+
+/// What a URDF load read, for reports.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct LoadStats {
+    /// Distinct mesh files read, by lower-case extension.
+    pub meshes_by_format: Vec<(String, usize)>,
+    /// Collision elements in the URDF.
+    pub collision_elements: usize,
+    /// Visual meshes checked (when [`LoadConfig::check_visual_meshes`]).
+    pub visual_meshes_checked: usize,
+}
+
+/// Reads a URDF and every collision mesh it references into a file-free
+/// [`UrdfModel`].
+pub fn read_urdf(path: &Path, config: &LoadConfig) -> Result<(UrdfModel, LoadStats), WorldError> {
+    let text = std::fs::read_to_string(path).map_err(|e| WorldError::io(path, e))?;
+    let robot = urdf_rs::read_from_string(&text).map_err(|e| WorldError::MalformedUrdf {
+        file: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let mut meshes = MeshCache::new(path, config);
+    let mut links = Vec::with_capacity(robot.links.len());
+    let mut stats = LoadStats::default();
+    for link in &robot.links {
+        let mut collisions = Vec::with_capacity(link.collision.len());
+        for (i, c) in link.collision.iter().enumerate() {
+            let element = format!("link \"{}\" collision {i}", link.name);
+            let geometry = meshes.geometry(&c.geometry, &element)?;
+            collisions.push(CollisionModel {
+                origin: iso_from_xyz_rpy(c.origin.xyz.0, c.origin.rpy.0),
+                geometry,
+            });
+            stats.collision_elements += 1;
+        }
+        if config.check_visual_meshes {
+            for (i, v) in link.visual.iter().enumerate() {
+                if let urdf_rs::Geometry::Mesh { .. } = v.geometry {
+                    let element = format!("link \"{}\" visual {i}", link.name);
+                    meshes.geometry(&v.geometry, &element)?;
+                    stats.visual_meshes_checked += 1;
+                }
+            }
+        }
+        links.push(LinkModel {
+            name: link.name.clone(),
+            collisions,
+        });
+    }
+    let mut joints = Vec::with_capacity(robot.joints.len());
+    for j in &robot.joints {
+        let el = || format!("joint \"{}\"", j.name);
+        let kind = match &j.joint_type {
+            urdf_rs::JointType::Revolute => JointKind::Revolute,
+            urdf_rs::JointType::Continuous => JointKind::Continuous,
+            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+            urdf_rs::JointType::Fixed => JointKind::Fixed,
+            other => {
+                return Err(WorldError::invalid_urdf(
+                    path,
+                    el(),
+                    format!("joint type {other:?} is not supported"),
+                ));
+            }
+        };
+        let a = j.axis.xyz.0;
+        let axis = Vector3::new(a[0], a[1], a[2]);
+        let axis = if kind == JointKind::Fixed {
+            Vector3::x_axis()
+        } else if axis.iter().all(|v| v.is_finite()) && axis.norm() > 1e-9 {
+            Unit::new_normalize(axis)
+        } else {
+            return Err(WorldError::invalid_urdf(
+                path,
+                el(),
+                format!("axis {a:?} is not a finite non-zero vector"),
+            ));
+        };
+        let limits = match kind {
+            JointKind::Revolute | JointKind::Prismatic => {
+                let (lo, hi) = (j.limit.lower, j.limit.upper);
+                if lo.is_nan() || hi.is_nan() {
+                    return Err(WorldError::invalid_urdf(
+                        path,
+                        el(),
+                        "limit is not a number",
+                    ));
+                }
+                Some((lo, hi))
+            }
+            _ => None,
+        };
+        let origin = j
+            .origin
+            .xyz
+            .0
+            .iter()
+            .chain(&j.origin.rpy.0)
+            .all(|v| v.is_finite());
+        if !origin {
+            return Err(WorldError::invalid_urdf(path, el(), "origin is not finite"));
+        }
+        let mimic = match &j.mimic {
+            Some(m) => {
+                let mult = m.multiplier.unwrap_or(1.0);
+                let off = m.offset.unwrap_or(0.0);
+                if !mult.is_finite() || !off.is_finite() {
+                    return Err(WorldError::invalid_urdf(
+                        path,
+                        el(),
+                        "mimic multiplier or offset is not finite",
+                    ));
+                }
+                Some((m.joint.clone(), mult, off))
+            }
+            None => None,
+        };
+        joints.push(JointModel {
+            name: j.name.clone(),
+            kind,
+            parent: j.parent.link.clone(),
+            child: j.child.link.clone(),
+            origin: iso_from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0),
+            axis,
+            limits,
+            mimic,
+        });
+    }
+    let mut by_format: HashMap<String, usize> = HashMap::new();
+    for p in meshes.cache.keys() {
+        let ext =
+            p.0.extension()
+                .map(|e| e.to_string_lossy().to_lowercase())
+                .unwrap_or_default();
+        *by_format.entry(ext).or_default() += 1;
+    }
+    stats.meshes_by_format = by_format.into_iter().collect();
+    stats.meshes_by_format.sort();
+    Ok((
+        UrdfModel {
+            name: robot.name,
+            file: path.to_path_buf(),
+            links,
+            joints,
+        },
+        stats,
+    ))
+}
+
+/// Loads a URDF as a [`RobotModel`] (kinematics and collision shapes).
+pub fn load_robot_model(path: &Path, config: &LoadConfig) -> Result<RobotModel, WorldError> {
+    let (urdf, _) = read_urdf(path, config)?;
+    RobotModel::new(urdf, config.collision)
+}
+
+/// Reads a robot description TOML file (without checking it against a URDF).
+pub fn read_description(path: &Path) -> Result<RobotDescription, WorldError> {
+    let text = std::fs::read_to_string(path).map_err(|e| WorldError::io(path, e))?;
+    toml::from_str(&text).map_err(|e| WorldError::MalformedDescription {
+        file: path.to_path_buf(),
+        message: e.to_string().trim_end().replace('\n', " "),
+    })
+}
+
+/// Loads a robot from its description file: the description, the URDF it
+/// names (relative to the description), its meshes, and checks the names.
+///
+/// ```no_run
+/// # fn main() -> Result<(), prospect_world::WorldError> {
+/// let robot = prospect_world::loader::load_robot(std::path::Path::new("assets/robots/pr2/pr2.toml"))?;
+/// println!("{} links", robot.model().links().len());
+/// # Ok(()) }
+/// ```
+pub fn load_robot(description: &Path) -> Result<Robot, WorldError> {
+    let desc = read_description(description)?;
+    let dir = description.parent().unwrap_or_else(|| Path::new("."));
+    let config = LoadConfig {
+        package_paths: desc.package_paths.iter().map(|p| dir.join(p)).collect(),
+        collision: desc.collision,
+        check_visual_meshes: false,
+    };
+    let model = load_robot_model(&dir.join(&desc.urdf), &config)?;
+    Robot::new(model, desc, description)
+}
+
+/// Loads a robot from its description file with extra `package://` roots
+/// and a collision mode that override the description's.
+pub fn load_robot_with(description: &Path, config: &LoadConfig) -> Result<Robot, WorldError> {
+    let desc = read_description(description)?;
+    let dir = description.parent().unwrap_or_else(|| Path::new("."));
+    let mut cfg = config.clone();
+    cfg.package_paths
+        .extend(desc.package_paths.iter().map(|p| dir.join(p)));
+    let model = load_robot_model(&dir.join(&desc.urdf), &cfg)?;
+    Robot::new(model, desc, description)
+}
+
+/// Loads a robot that has no description file: kinematics and collision
+/// shapes only (fixed base, no arms, adjacent links may touch).
+pub fn load_robot_urdf(urdf: &Path, config: &LoadConfig) -> Result<Robot, WorldError> {
+    let model = load_robot_model(urdf, config)?;
+    let desc = RobotDescription::minimal(&model);
+    Robot::new(model, desc, urdf)
+}
+
+/// Loads an environment (a fixed-base URDF such as a kitchen), its joints at
+/// zero (clamped into their limits).
+pub fn load_environment(urdf: &Path, config: &LoadConfig) -> Result<Environment, WorldError> {
+    let model = load_robot_model(urdf, config)?;
+    Environment::new(&model, &[])
+}
+
+type MeshKey = (PathBuf, [u64; 3]);
+
+struct MeshCache<'a> {
+    urdf: &'a Path,
+    config: &'a LoadConfig,
+    cache: HashMap<MeshKey, MeshData>,
+}
+
+impl<'a> MeshCache<'a> {
+    fn new(urdf: &'a Path, config: &'a LoadConfig) -> Self {
+        MeshCache {
+            urdf,
+            config,
+            cache: HashMap::new(),
+        }
+    }
+
+    fn geometry(&mut self, g: &urdf_rs::Geometry, element: &str) -> Result<Geometry, WorldError> {
+        Ok(match g {
+            urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
+            urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
+                radius: *radius,
+                length: *length,
+            },
+            urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+            urdf_rs::Geometry::Capsule { .. } => {
+                return Err(WorldError::invalid_urdf(
+                    self.urdf,
+                    element,
+                    "capsule geometry is not supported",
+                ));
+            }
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let scale = scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]);
+                if scale.iter().any(|s| !s.is_finite() || *s == 0.0) {
+                    return Err(WorldError::invalid_urdf(
+                        self.urdf,
+                        element,
+                        format!("mesh scale {scale:?} must be finite and non-zero"),
+                    ));
+                }
+                let file = self.resolve(filename, element)?;
+                let key = (file.clone(), scale.map(f64::to_bits));
+                if let Some(m) = self.cache.get(&key) {
+                    return Ok(Geometry::Mesh(m.clone()));
+                }
+                let mesh = read_mesh(&file, scale).map_err(|message| WorldError::BadMesh {
+                    file: self.urdf.to_path_buf(),
+                    element: element.to_string(),
+                    mesh: file.clone(),
+                    message,
+                })?;
+                self.cache.insert(key, mesh.clone());
+                Geometry::Mesh(mesh)
+            }
+        })
+    }
+
+    fn resolve(&self, uri: &str, element: &str) -> Result<PathBuf, WorldError> {
+        let candidates = mesh_candidates(uri, self.urdf, &self.config.package_paths);
+        candidates
+            .iter()
+            .find(|p| p.is_file())
+            .cloned()
+            .ok_or_else(|| WorldError::MeshNotFound {
+                file: self.urdf.to_path_buf(),
+                element: element.to_string(),
+                uri: uri.to_string(),
+                looked_in: candidates,
+            })
+    }
+}
+
+/// Every path where the mesh `uri` of the URDF `urdf` may be, in order.
+pub fn mesh_candidates(uri: &str, urdf: &Path, package_paths: &[PathBuf]) -> Vec<PathBuf> {
+    let urdf_dir = urdf.parent().unwrap_or_else(|| Path::new("."));
+    if let Some(rest) = uri.strip_prefix("package://") {
+        let (name, rel) = rest.split_once('/').unwrap_or((rest, ""));
+        let mut out = Vec::new();
+        let ancestors: Vec<PathBuf> = std::path::absolute(urdf_dir)
+            .unwrap_or_else(|_| urdf_dir.to_path_buf())
+            .ancestors()
+            .map(Path::to_path_buf)
+            .collect();
+        for dir in package_paths.iter().chain(ancestors.iter()) {
+            out.push(dir.join(name).join(rel));
+            if dir.file_name().is_some_and(|n| n == name) {
+                out.push(dir.join(rel));
+            }
+        }
+        out
+    } else if let Some(abs) = uri.strip_prefix("file://") {
+        vec![PathBuf::from(abs)]
+    } else {
+        vec![urdf_dir.join(uri)]
+    }
+}
+
+/// Reads a mesh file into z-up metres, scaled by `scale`.
+fn read_mesh(file: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
+    let bytes = std::fs::read(file).map_err(|e| format!("cannot read: {e}"))?;
+    let ext = file
+        .extension()
+        .map(|e| e.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    let loader = mesh_loader::Loader::default();
+    let scene = match ext.as_str() {
+        "stl" => loader.load_stl_from_slice(&bytes, file),
+        "dae" => loader.load_collada_from_slice(&bytes, file),
+        "obj" => loader.load_obj_from_slice(&bytes, file),
+        other => {
+            return Err(format!(
+                "unsupported mesh format \"{other}\" (STL, DAE and OBJ are)"
+            ));
+        }
+    }
+    .map_err(|e| format!("cannot parse: {e}"))?;
+    let up = if ext == "dae" {
+        collada_up_axis(&bytes)
+    } else {
+        UpAxis::Z
+    };
+    let mut mesh = MeshData::default();
+    for m in &scene.meshes {
+        let base = mesh.vertices.len() as u32;
+        mesh.vertices.extend(m.vertices.iter().map(|v| {
+            let [x, y, z] = up.to_z_up(*v);
+            [
+                (x as f64 * scale[0]) as f32,
+                (y as f64 * scale[1]) as f32,
+                (z as f64 * scale[2]) as f32,
+            ]
+        }));
+        mesh.triangles.extend(
+            m.faces
+                .iter()
+                .map(|f| [f[0] + base, f[1] + base, f[2] + base]),
+        );
+    }
+    if mesh.triangles.is_empty() {
+        return Err("no triangles".into());
+    }
+    Ok(mesh)
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum UpAxis {
+    X,
+    Y,
+    Z,
+}
+
+impl UpAxis {
+    /// COLLADA's axis conventions (right, up, towards the viewer) mapped to
+    /// z-up: Y_UP (x, y, z) → (x, −z, y); X_UP (x, y, z) → (−y, −z, x).
+    fn to_z_up(self, [x, y, z]: [f32; 3]) -> [f32; 3] {
+        match self {
+            UpAxis::Z => [x, y, z],
+            UpAxis::Y => [x, -z, y],
+            UpAxis::X => [-y, -z, x],
+        }
+    }
+}
+
+/// The `<asset><up_axis>` of a COLLADA document (Y_UP when absent, as the
+/// COLLADA specification says).
+fn collada_up_axis(bytes: &[u8]) -> UpAxis {
+    let text = String::from_utf8_lossy(bytes);
+    let Some(start) = text.find("<up_axis>") else {
+        return UpAxis::Y;
+    };
+    let rest = &text[start + "<up_axis>".len()..];
+    let value = rest.split('<').next().unwrap_or("").trim();
+    match value {
+        "X_UP" => UpAxis::X,
+        "Z_UP" => UpAxis::Z,
+        _ => UpAxis::Y,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn package_uri_candidates() {
+        let c = mesh_candidates(
+            "package://pkg/meshes/a.stl",
+            Path::new("/x/y/robot.urdf"),
+            &[PathBuf::from("/share"), PathBuf::from("/other/pkg")],
+        );
+        assert_eq!(c[0], PathBuf::from("/share/pkg/meshes/a.stl"));
+        assert_eq!(c[1], PathBuf::from("/other/pkg/pkg/meshes/a.stl"));
+        assert_eq!(c[2], PathBuf::from("/other/pkg/meshes/a.stl"));
+        assert_eq!(
+            mesh_candidates("m/a.stl", Path::new("/x/r.urdf"), &[]),
+            vec![PathBuf::from("/x/m/a.stl")]
+        );
+    }
+
+    #[test]
+    fn up_axis() {
+        assert_eq!(
+            collada_up_axis(b"<asset><up_axis>Z_UP</up_axis></asset>"),
+            UpAxis::Z
+        );
+        assert_eq!(collada_up_axis(b"<asset></asset>"), UpAxis::Y);
+        // Y_UP: the file's +y is up.
+        assert_eq!(UpAxis::Y.to_z_up([0.0, 1.0, 0.0]), [0.0, 0.0, 1.0]);
+        assert_eq!(UpAxis::X.to_z_up([1.0, 0.0, 0.0]), [0.0, 0.0, 1.0]);
+    }
+}
