@@ -86,7 +86,7 @@ fn unreachable_targets_report_the_best_residual() {
             best_q,
             ..
         }) => {
-            assert!(position_error >= 3.0 - 1.001 - 0.188 - 1e-9 && position_error < 3.0);
+            assert!((3.0 - 1.001 - 0.188 - 1e-9..3.0).contains(&position_error));
             assert_eq!(restarts, 3);
             assert!(iterations >= 4);
             assert!(chain.within_limits(&best_q));
