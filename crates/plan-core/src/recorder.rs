@@ -100,12 +100,15 @@ impl TaskTreeBuilder {
         let id = NodeId(u32::try_from(self.nodes.len()).unwrap_or(u32::MAX));
         let (index, path) = match self.nodes.get(parent.index()) {
             Some(p) => {
-                let same = p
+                // The latest sibling of the same name has the highest index;
+                // repeated siblings are usually adjacent, so this is short.
+                let index = p
                     .children
                     .iter()
-                    .filter(|c| self.nodes.get(c.index()).is_some_and(|c| c.name == name))
-                    .count();
-                let index = u32::try_from(same + 1).unwrap_or(u32::MAX);
+                    .rev()
+                    .filter_map(|c| self.nodes.get(c.index()))
+                    .find(|c| c.name == name)
+                    .map_or(1, |c| c.index.saturating_add(1));
                 (index, p.path.child(name, index))
             }
             None => (1, TaskPath::root().child(name, 1)),

@@ -36,11 +36,12 @@ async fn fetch_with(ctx: Ctx<Log>, retries: u32) -> PlanResult {
                 .await
         },
         async |loc: &mut Designator, f: Failure| {
-            if f.is_a(FailureClass::NavigationLowLevel) && counter.take() {
-                if let Ok(Some(next)) = ctx.next_solution(loc) {
-                    *loc = next;
-                    return Recovery::Retry;
-                }
+            if f.is_a(FailureClass::NavigationLowLevel)
+                && counter.take()
+                && let Ok(Some(next)) = ctx.next_solution(loc)
+            {
+                *loc = next;
+                return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(FailureClass::ObjectUnfetchable, "no base location works"))
         },
