@@ -58,10 +58,16 @@ pub struct LoadStats {
 /// [`UrdfModel`].
 pub fn read_urdf(path: &Path, config: &LoadConfig) -> Result<(UrdfModel, LoadStats), WorldError> {
     let text = std::fs::read_to_string(path).map_err(|e| WorldError::io(path, e))?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| WorldError::MalformedUrdf {
-        file: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    // urdf-rs reads elements inside XML comments (e.g. a commented-out
+    // second `<limit>`), so comments are removed first.
+    // urdfdom (ROS) reads the first of repeated joint elements (the IAI
+    // kitchen has joints with two `<limit>`s); urdf-rs rejects them, so the
+    // repeats are dropped first.
+    let robot = urdf_rs::read_from_string(&first_joint_elements(&strip_xml_comments(&text)))
+        .map_err(|e| WorldError::MalformedUrdf {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
     let mut meshes = MeshCache::new(path, config);
     let mut links = Vec::with_capacity(robot.links.len());
     let mut stats = LoadStats::default();
@@ -351,6 +357,74 @@ pub fn mesh_candidates(uri: &str, urdf: &Path, package_paths: &[PathBuf]) -> Vec
     }
 }
 
+/// `text` without its `<!-- ... -->` comments (an unterminated comment is
+/// left in place for the XML parser to report).
+fn strip_xml_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find("<!--") {
+        let Some(len) = rest[start + 4..].find("-->") else {
+            break;
+        };
+        out.push_str(&rest[..start]);
+        rest = &rest[start + 4 + len + 3..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// `text` with only the first of each repeated self-closing child element
+/// (`<limit/>`, `<origin/>`, `<axis/>`, ...) of every `<joint>`.
+fn first_joint_elements(text: &str) -> String {
+    const TAGS: [&str; 7] = [
+        "limit",
+        "origin",
+        "axis",
+        "mimic",
+        "dynamics",
+        "calibration",
+        "safety_controller",
+    ];
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find("<joint") {
+        let Some(len) = rest[start..].find("</joint>") else {
+            break;
+        };
+        let end = start + len;
+        out.push_str(&rest[..start]);
+        let mut block = rest[start..end].to_string();
+        for tag in TAGS {
+            let open = format!("<{tag}");
+            let mut seen = false;
+            let mut from = 0;
+            while let Some(i) = block[from..].find(&open).map(|i| i + from) {
+                let after = block[i + open.len()..].chars().next();
+                let Some(close) = block[i..].find("/>").map(|c| c + i + 2) else {
+                    break;
+                };
+                if !matches!(after, Some(c) if c.is_whitespace() || c == '/')
+                    || block[i..close].contains('>') && !block[i..close].ends_with("/>")
+                {
+                    from = i + open.len();
+                    continue;
+                }
+                if seen {
+                    block.replace_range(i..close, "");
+                    from = i;
+                } else {
+                    seen = true;
+                    from = close;
+                }
+            }
+        }
+        out.push_str(&block);
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
 /// Reads a mesh file into z-up metres, scaled by `scale`.
 fn read_mesh(file: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
     let bytes = std::fs::read(file).map_err(|e| format!("cannot read: {e}"))?;
@@ -450,6 +524,21 @@ mod tests {
         assert_eq!(
             mesh_candidates("m/a.stl", Path::new("/x/r.urdf"), &[]),
             vec![PathBuf::from("/x/m/a.stl")]
+        );
+    }
+
+    #[test]
+    fn comments_are_stripped() {
+        assert_eq!(strip_xml_comments("a<!-- <limit/> -->b<!--c-->d"), "abd");
+        assert_eq!(strip_xml_comments("a<!-- open"), "a<!-- open");
+    }
+
+    #[test]
+    fn repeated_joint_elements_keep_the_first() {
+        let x = r#"<joint name="j"><limit lower="0" upper="1"/><limit lower="0" upper="0"/><axis xyz="1 0 0"/></joint><link name="a"/>"#;
+        assert_eq!(
+            first_joint_elements(x),
+            r#"<joint name="j"><limit lower="0" upper="1"/><axis xyz="1 0 0"/></joint><link name="a"/>"#
         );
     }
 

@@ -4,8 +4,8 @@
 //! collision geometry in world coordinates: the highest points of its shapes
 //! (box corners, cylinder rims, hull or mesh vertices) within
 //! [`TOP_TOLERANCE`] of the top, bounded by a rectangle aligned with the
-//! link's yaw. Links whose top face is smaller than [`MIN_AREA`] (posts,
-//! handles, tilted parts) have no surface. A surface is named after its link.
+//! link's yaw. Links whose top face is smaller than [`MIN_AREA`] or narrower
+//! than [`MIN_WIDTH`] (posts, panels, handles, tilted parts) have no surface. A surface is named after its link.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, TriMesh};
@@ -18,6 +18,10 @@ pub const TOP_TOLERANCE: f64 = 0.01;
 
 /// The smallest top face (m²) that counts as a support surface.
 pub const MIN_AREA: f64 = 0.01;
+
+/// The narrowest top face (metres, either side) that counts as a support
+/// surface (panels and handles are narrower).
+pub const MIN_WIDTH: f64 = 0.08;
 
 /// A horizontal rectangle at height `z` on which objects can stand.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,7 +112,7 @@ pub(crate) fn compute_surfaces(
             vmax = vmax.max(v);
         }
         let (hu, hv) = ((umax - umin) / 2.0, (vmax - vmin) / 2.0);
-        if !(4.0 * hu * hv >= MIN_AREA) {
+        if !(4.0 * hu * hv >= MIN_AREA && 2.0 * hu.min(hv) >= MIN_WIDTH) {
             continue;
         }
         let (cu, cv) = ((umax + umin) / 2.0, (vmax + vmin) / 2.0);
