@@ -1,2 +1,9 @@
 //! Tests of prospect-introspect, one file per scenario.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod transport;
+
+mod failure_stats;
+mod query_language;
+mod query_parse_errors;
+mod transport_questions;
