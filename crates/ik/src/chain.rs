@@ -2,7 +2,7 @@
 //! solves for, with fixed joints folded into the next movable joint.
 
 use crate::error::IkError;
-use crate::frame::Frame;
+use crate::frame::{Frame, Place};
 use crate::joint::{JointLimits, JointSpec, Motion};
 use crate::math::{Pose, Real, Rotation, Translation, Vector3};
 use crate::tree::{Drive, Variable};
@@ -14,9 +14,8 @@ use nalgebra::Quaternion;
 pub(crate) struct ChainJoint {
     /// Previous joint frame (after its motion) → this joint's frame.
     pub(crate) origin: Frame,
-    /// Whether `origin` has an identity rotation (then only its translation
-    /// is applied).
-    pub(crate) origin_translation_only: bool,
+    /// `origin`, specialised.
+    pub(crate) place: Place,
     pub(crate) motion: Motion,
     /// Index into the chain's variables.
     pub(crate) var: usize,
@@ -29,11 +28,7 @@ impl ChainJoint {
     /// `f ← f · origin`.
     #[inline(always)]
     pub(crate) fn place(&self, f: &mut Frame) {
-        if self.origin_translation_only {
-            f.translate_local(&self.origin.t);
-        } else {
-            *f = f.compose(&self.origin);
-        }
+        self.place.apply(f);
     }
 }
 
@@ -70,7 +65,10 @@ pub struct Chain {
     pub(crate) joints: Vec<ChainJoint>,
     /// Last movable joint frame → tip frame.
     pub(crate) tip_offset: Frame,
-    pub(crate) tip_translation_only: bool,
+    tip_place: Place,
+    /// The first joint's origin (the tip offset for a chain without joints),
+    /// where the hot loops start instead of composing it onto the identity.
+    pub(crate) start: Frame,
     variables: Vec<Variable>,
     tree_variables: Vec<usize>,
     limits: Vec<Option<JointLimits>>,
@@ -107,7 +105,7 @@ impl Chain {
             };
             let (motion, sign) = Motion::compile(spec.kind, &spec.axis);
             joints.push(ChainJoint {
-                origin_translation_only: origin.has_identity_rotation(),
+                place: Place::of(&origin),
                 origin,
                 motion,
                 var,
@@ -152,11 +150,13 @@ impl Chain {
                 (Vector3::new(t[0], t[1], t[2]), reach)
             }
         };
+        let start = joints.first().map_or(acc, |j| j.origin);
         Chain {
             root: root.to_string(),
             tip: tip.to_string(),
             joints,
-            tip_translation_only: acc.has_identity_rotation(),
+            tip_place: Place::of(&acc),
+            start,
             tip_offset: acc,
             variables,
             tree_variables,
@@ -274,8 +274,14 @@ impl Chain {
     /// The tip frame; `q.len() == dof` is the caller's duty.
     #[inline]
     pub(crate) fn tip_frame(&self, q: &[Real]) -> Frame {
-        let mut f = Frame::IDENTITY;
-        for j in &self.joints {
+        let Some((first, rest)) = self.joints.split_first() else {
+            return self.start;
+        };
+        let mut f = self.start;
+        first
+            .motion
+            .apply(&mut f, first.scale * q[first.var] + first.offset);
+        for j in rest {
             j.place(&mut f);
             j.motion.apply(&mut f, j.scale * q[j.var] + j.offset);
         }
@@ -286,11 +292,7 @@ impl Chain {
     /// `f ← f · tip_offset`.
     #[inline(always)]
     pub(crate) fn place_tip(&self, f: &mut Frame) {
-        if self.tip_translation_only {
-            f.translate_local(&self.tip_offset.t);
-        } else {
-            *f = f.compose(&self.tip_offset);
-        }
+        self.tip_place.apply(f);
     }
 }
 

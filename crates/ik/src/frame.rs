@@ -91,6 +91,60 @@ impl Frame {
     }
 }
 
+/// A constant transform applied on the hot path, specialised for the
+/// common cases of robot descriptions (no rotation, a translation along one
+/// axis): `f ← f · place`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Place {
+    /// The identity.
+    Identity,
+    /// A translation by `d` along x.
+    AlongX(Real),
+    /// A translation by `d` along y.
+    AlongY(Real),
+    /// A translation by `d` along z.
+    AlongZ(Real),
+    /// A translation.
+    Translate([Real; 3]),
+    /// A general rigid transform.
+    Full(Frame),
+}
+
+impl Place {
+    /// The cheapest representation of `frame`.
+    pub(crate) fn of(frame: &Frame) -> Place {
+        if !frame.has_identity_rotation() {
+            return Place::Full(*frame);
+        }
+        match frame.t {
+            [0.0, 0.0, 0.0] => Place::Identity,
+            [d, 0.0, 0.0] => Place::AlongX(d),
+            [0.0, d, 0.0] => Place::AlongY(d),
+            [0.0, 0.0, d] => Place::AlongZ(d),
+            t => Place::Translate(t),
+        }
+    }
+
+    /// `f ← f · self`.
+    #[inline(always)]
+    pub(crate) fn apply(&self, f: &mut Frame) {
+        match self {
+            Place::Identity => {}
+            Place::AlongX(d) => f.t = add_scaled(&f.t, *d, &f.r[0]),
+            Place::AlongY(d) => f.t = add_scaled(&f.t, *d, &f.r[1]),
+            Place::AlongZ(d) => f.t = add_scaled(&f.t, *d, &f.r[2]),
+            Place::Translate(t) => f.translate_local(t),
+            Place::Full(m) => *f = f.compose(m),
+        }
+    }
+}
+
+/// `t + d·c` for 3-vectors.
+#[inline(always)]
+fn add_scaled(t: &[Real; 3], d: Real, c: &[Real; 3]) -> [Real; 3] {
+    [t[0] + d * c[0], t[1] + d * c[1], t[2] + d * c[2]]
+}
+
 /// `a·x + b·y` for 3-vectors.
 #[inline(always)]
 pub(crate) fn lin2(a: Real, x: &[Real; 3], b: Real, y: &[Real; 3]) -> [Real; 3] {

@@ -60,9 +60,11 @@ impl Chain {
         for c in cols.iter_mut() {
             *c = [0.0; 6];
         }
-        let mut f = Frame::IDENTITY;
-        for j in &self.joints {
-            j.place(&mut f);
+        let mut f = self.start;
+        for (k, j) in self.joints.iter().enumerate() {
+            if k > 0 {
+                j.place(&mut f);
+            }
             let z = j.motion.axis_in(&f);
             let s = j.scale;
             let c = &mut cols[j.var];

@@ -308,7 +308,7 @@ mod tests {
                 let err = (f.to_pose().to_homogeneous() - expected.to_homogeneous())
                     .abs()
                     .max();
-                assert!(err < 1e-15, "{axis:?} {kind:?}: {err}");
+                assert!(err < 1e-14, "{axis:?} {kind:?}: {err}");
                 let z = motion.axis_in(&base);
                 let z_expected = base.to_pose().rotation * axis.into_inner() * sign;
                 assert!((Vector3::from(z) - z_expected).norm() < 1e-15);

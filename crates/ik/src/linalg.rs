@@ -1,67 +1,122 @@
-//! The damped-least-squares step on fixed-size arrays: `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e`
-//! with a hand-written 6×6 Cholesky factorisation.
+//! The damped-least-squares step on fixed-size arrays:
+//! `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e`.
+//!
+//! `J Jᵀ + λ² I` is 6×6, symmetric positive definite. A Cholesky
+//! factorisation of it is a chain of six dependent square roots and
+//! divisions, which dominates the step; instead the system is solved by
+//! 3×3 blocks (linear rows, angular rows) with a Schur complement, so the
+//! critical path holds two 3×3 inversions by adjugate and little else.
 
 use crate::math::Real;
 
+/// A symmetric 3×3 matrix `[xx, yy, zz, xy, xz, yz]`.
+type Sym3 = [Real; 6];
+/// A general 3×3 matrix, row by row.
+type Mat3 = [[Real; 3]; 3];
+
+/// The inverse of a symmetric 3×3 matrix by its adjugate, or `None` if it
+/// is not numerically invertible.
+#[inline(always)]
+fn inverse_sym3(m: &Sym3) -> Option<Sym3> {
+    let [a, d, f, b, c, e] = *m; // [[a b c] [b d e] [c e f]]
+    let (ca, cb, cc) = (d * f - e * e, c * e - b * f, b * e - c * d);
+    let det = a * ca + b * cb + c * cc;
+    if det.is_nan() || det.abs() <= Real::MIN_POSITIVE {
+        return None;
+    }
+    let inv = 1.0 / det;
+    Some([
+        ca * inv,
+        (a * f - c * c) * inv,
+        (a * d - b * b) * inv,
+        cb * inv,
+        cc * inv,
+        (b * c - a * e) * inv,
+    ])
+}
+
+/// `S · v` for a symmetric `S`.
+#[inline(always)]
+fn sym3_mul(s: &Sym3, v: &[Real; 3]) -> [Real; 3] {
+    [
+        s[0] * v[0] + s[3] * v[1] + s[4] * v[2],
+        s[3] * v[0] + s[1] * v[1] + s[5] * v[2],
+        s[4] * v[0] + s[5] * v[1] + s[2] * v[2],
+    ]
+}
+
 /// Writes the damped-least-squares step for residual `e` into `dq` (one
 /// entry per Jacobian column) and returns `false` if `J Jᵀ + λ² I` is not
-/// numerically positive definite (only possible with `λ = 0`).
+/// numerically invertible (only possible with `λ = 0`).
 #[inline]
-#[allow(clippy::needless_range_loop)] // triangular index loops read like the maths
 pub(crate) fn dls_step(cols: &[[Real; 6]], e: &[Real; 6], lambda2: Real, dq: &mut [Real]) -> bool {
-    // Lower triangle of A = Σ c cᵀ + λ² I.
-    let mut a = [[0.0; 6]; 6];
+    // J Jᵀ + λ² I = [[P, Q], [Qᵀ, R]]: P linear, R angular, Q mixed.
+    let mut p: Sym3 = [lambda2, lambda2, lambda2, 0.0, 0.0, 0.0];
+    let mut r: Sym3 = [lambda2, lambda2, lambda2, 0.0, 0.0, 0.0];
+    let mut q: Mat3 = [[0.0; 3]; 3];
     for c in cols {
-        for r in 0..6 {
-            for k in 0..=r {
-                a[r][k] += c[r] * c[k];
-            }
+        p[0] += c[0] * c[0];
+        p[1] += c[1] * c[1];
+        p[2] += c[2] * c[2];
+        p[3] += c[0] * c[1];
+        p[4] += c[0] * c[2];
+        p[5] += c[1] * c[2];
+        r[0] += c[3] * c[3];
+        r[1] += c[4] * c[4];
+        r[2] += c[5] * c[5];
+        r[3] += c[3] * c[4];
+        r[4] += c[3] * c[5];
+        r[5] += c[4] * c[5];
+        for (i, row) in q.iter_mut().enumerate() {
+            row[0] += c[i] * c[3];
+            row[1] += c[i] * c[4];
+            row[2] += c[i] * c[5];
         }
     }
-    for (i, row) in a.iter_mut().enumerate() {
-        row[i] += lambda2;
-    }
-    // A = L Lᵀ in place; `inv` holds 1 / L_jj.
-    let mut inv = [0.0; 6];
-    for j in 0..6 {
-        let mut d = a[j][j];
-        for k in 0..j {
-            d -= a[j][k] * a[j][k];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return false;
-        }
-        let l = d.sqrt();
-        a[j][j] = l;
-        inv[j] = 1.0 / l;
-        for i in (j + 1)..6 {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * a[j][k];
-            }
-            a[i][j] = s * inv[j];
-        }
-    }
-    // L z = e, then Lᵀ y = z.
-    let mut y = [0.0; 6];
-    for i in 0..6 {
-        let mut s = e[i];
-        for k in 0..i {
-            s -= a[i][k] * y[k];
-        }
-        y[i] = s * inv[i];
-    }
-    for i in (0..6).rev() {
-        let mut s = y[i];
-        for k in (i + 1)..6 {
-            s -= a[k][i] * y[k];
-        }
-        y[i] = s * inv[i];
-    }
+    let Some(ri) = inverse_sym3(&r) else {
+        return false;
+    };
+    // M = Q R⁻¹; S = P − M Qᵀ (the Schur complement of R).
+    let m: Mat3 = [
+        sym3_mul(&ri, &q[0]),
+        sym3_mul(&ri, &q[1]),
+        sym3_mul(&ri, &q[2]),
+    ];
+    let dot = |a: &[Real; 3], b: &[Real; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let s: Sym3 = [
+        p[0] - dot(&m[0], &q[0]),
+        p[1] - dot(&m[1], &q[1]),
+        p[2] - dot(&m[2], &q[2]),
+        p[3] - dot(&m[0], &q[1]),
+        p[4] - dot(&m[0], &q[2]),
+        p[5] - dot(&m[1], &q[2]),
+    ];
+    let Some(si) = inverse_sym3(&s) else {
+        return false;
+    };
+    // y₁ = S⁻¹ (e₁ − M e₂), y₂ = R⁻¹ (e₂ − Qᵀ y₁).
+    let e1 = [e[0], e[1], e[2]];
+    let e2 = [e[3], e[4], e[5]];
+    let y1 = sym3_mul(
+        &si,
+        &[
+            e1[0] - dot(&m[0], &e2),
+            e1[1] - dot(&m[1], &e2),
+            e1[2] - dot(&m[2], &e2),
+        ],
+    );
+    let qt_y1 = [
+        q[0][0] * y1[0] + q[1][0] * y1[1] + q[2][0] * y1[2],
+        q[0][1] * y1[0] + q[1][1] * y1[1] + q[2][1] * y1[2],
+        q[0][2] * y1[0] + q[1][2] * y1[1] + q[2][2] * y1[2],
+    ];
+    let y2 = sym3_mul(&ri, &[e2[0] - qt_y1[0], e2[1] - qt_y1[1], e2[2] - qt_y1[2]]);
+    let y = [y1[0], y1[1], y1[2], y2[0], y2[1], y2[2]];
     for (d, c) in dq.iter_mut().zip(cols) {
-        *d = c.iter().zip(&y).map(|(a, b)| a * b).sum();
+        *d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5];
     }
-    true
+    let finite = y.iter().all(|x| x.is_finite());
+    finite
 }
 
 #[cfg(test)]
@@ -69,21 +124,40 @@ mod tests {
     use super::dls_step;
     use nalgebra::{DMatrix, DVector};
 
+    fn check(cols: &[[f64; 6]], lambda2: f64, tol: f64) {
+        let e = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2];
+        let mut dq = vec![0.0; cols.len()];
+        assert!(dls_step(cols, &e, lambda2, &mut dq));
+        let j = DMatrix::from_fn(6, cols.len(), |i, k| cols[k][i]);
+        let a = &j * j.transpose() + DMatrix::identity(6, 6) * lambda2;
+        let y = a.cholesky().unwrap().solve(&DVector::from_row_slice(&e));
+        let expected = j.transpose() * y;
+        for (a, b) in dq.iter().zip(expected.iter()) {
+            assert!((a - b).abs() < tol * (1.0 + b.abs()), "{a} vs {b}");
+        }
+    }
+
     #[test]
     fn matches_the_normal_equations() {
         let cols: Vec<[f64; 6]> = (0..7)
             .map(|j| std::array::from_fn(|i| ((i * 7 + j * 3) as f64 * 0.37).sin()))
             .collect();
-        let e = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2];
-        let lambda2 = 1e-3;
-        let mut dq = vec![0.0; 7];
-        assert!(dls_step(&cols, &e, lambda2, &mut dq));
-        let j = DMatrix::from_fn(6, 7, |i, k| cols[k][i]);
-        let a = &j * j.transpose() + DMatrix::identity(6, 6) * lambda2;
-        let y = a.lu().solve(&DVector::from_row_slice(&e)).unwrap();
-        let expected = j.transpose() * y;
-        for (a, b) in dq.iter().zip(expected.iter()) {
-            assert!((a - b).abs() < 1e-12);
+        check(&cols, 1e-3, 1e-9);
+        // Rank-deficient J (a fully stretched arm): only the damping regularises,
+        // and both solutions lose digits in the damped directions.
+        let mut flat = cols.clone();
+        for c in &mut flat {
+            c[2] = 0.0;
+            c[5] = 0.0;
         }
+        check(&flat, 2.5e-5, 1e-6);
+        check(&cols[..3], 2.5e-5, 1e-6);
+    }
+
+    #[test]
+    fn undamped_singular_systems_are_refused() {
+        let cols = [[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]];
+        let mut dq = [0.0];
+        assert!(!dls_step(&cols, &[0.0; 6], 0.0, &mut dq));
     }
 }

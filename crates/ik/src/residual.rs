@@ -11,17 +11,27 @@ pub(crate) struct Residual {
     /// `[p_target − p; log(R_target · Rᵀ)]`: the twist that moves `current`
     /// onto `target` to first order.
     pub(crate) e: [Real; 6],
-    /// ‖p_target − p‖ (metres).
-    pub(crate) position: Real,
-    /// The rotation angle between the two orientations (radians, in [0, π]).
-    pub(crate) orientation: Real,
+    /// ‖p_target − p‖² (square metres).
+    pub(crate) position2: Real,
+    /// The squared rotation angle between the two orientations (rad²).
+    pub(crate) orientation2: Real,
 }
 
 impl Residual {
     /// `‖e‖²`, the quantity the solver ranks configurations by.
     #[inline]
     pub(crate) fn norm2(&self) -> Real {
-        self.e.iter().map(|x| x * x).sum()
+        self.position2 + self.orientation2
+    }
+
+    /// ‖p_target − p‖ (metres).
+    pub(crate) fn position(&self) -> Real {
+        self.position2.sqrt()
+    }
+
+    /// The rotation angle between the two orientations (radians, in [0, π]).
+    pub(crate) fn orientation(&self) -> Real {
+        self.orientation2.sqrt()
     }
 }
 
@@ -29,7 +39,8 @@ impl Residual {
 ///
 /// With `rₖ`, `tₖ` the columns of the current and target rotations,
 /// `R_target·Rᵀ = Σ tₖ rₖᵀ`, so its trace is `Σ rₖ·tₖ` and the vector of its
-/// antisymmetric part (`sin θ · axis`) is `½ Σ rₖ × tₖ`.
+/// antisymmetric part (`sin θ · axis`) is `½ Σ rₖ × tₖ`. Small angles, the
+/// common case near convergence, need neither a square root nor `atan2`.
 #[inline]
 pub(crate) fn residual(target: &Frame, current: &Frame) -> Residual {
     let (r, t) = (&current.r, &target.r);
@@ -44,19 +55,22 @@ pub(crate) fn residual(target: &Frame, current: &Frame) -> Residual {
     }
     let cos = 0.5 * (trace - 1.0);
     let sin2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-    let sin = sin2.sqrt();
-    let (angle, w) = if cos > 0.0 && sin < 1e-2 {
-        // θ = asin(sin θ) by its series; θ / sin θ multiplies v.
-        let angle = sin * (1.0 + sin2 * (1.0 / 6.0 + sin2 * (3.0 / 40.0 + sin2 * (5.0 / 112.0))));
+    let (angle2, w) = if cos > 0.0 && sin2 < 1e-4 {
+        // θ / sin θ = asin(s) / s by its series in s² (error < 1e-17 for s < 0.01).
         let scale = 1.0 + sin2 * (1.0 / 6.0 + sin2 * (3.0 / 40.0 + sin2 * (5.0 / 112.0)));
-        (angle, [v[0] * scale, v[1] * scale, v[2] * scale])
-    } else if sin > 1e-6 {
+        (
+            sin2 * scale * scale,
+            [v[0] * scale, v[1] * scale, v[2] * scale],
+        )
+    } else if sin2 > 1e-12 {
+        let sin = sin2.sqrt();
         let angle = sin.atan2(cos);
         let scale = angle / sin;
-        (angle, [v[0] * scale, v[1] * scale, v[2] * scale])
+        (angle * angle, [v[0] * scale, v[1] * scale, v[2] * scale])
     } else {
         // θ ≈ π: the axis is the dominant column of (R_err + I) / 2 ≈ k kᵀ.
-        half_turn(target, current)
+        let (angle, w) = half_turn(target, current);
+        (angle * angle, w)
     };
     let dp = [
         target.t[0] - current.t[0],
@@ -65,8 +79,8 @@ pub(crate) fn residual(target: &Frame, current: &Frame) -> Residual {
     ];
     Residual {
         e: [dp[0], dp[1], dp[2], w[0], w[1], w[2]],
-        position: (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt(),
-        orientation: angle,
+        position2: dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2],
+        orientation2: angle2,
     }
 }
 
@@ -112,7 +126,7 @@ fn half_turn(target: &Frame, current: &Frame) -> (Real, [Real; 3]) {
 /// ```
 pub fn pose_error(a: &Pose, b: &Pose) -> (Real, Real) {
     let r = residual(&Frame::from_pose(a), &Frame::from_pose(b));
-    (r.position, r.orientation)
+    (r.position(), r.orientation())
 }
 
 #[cfg(test)]
@@ -130,9 +144,9 @@ mod tests {
             let target = Pose::from_parts(base.translation, rel * base.rotation);
             let r = residual(&Frame::from_pose(&target), &Frame::from_pose(&base));
             assert!(
-                (r.orientation - angle).abs() < 1e-12,
+                (r.orientation() - angle).abs() < 1e-12,
                 "{angle}: {}",
-                r.orientation
+                r.orientation()
             );
             let w = Vector3::new(r.e[3], r.e[4], r.e[5]);
             let expected = axis * angle;

@@ -4,8 +4,9 @@
 //! version is accurate for every input but slow, and the baseline x86-64
 //! target has no hardware rounding or FMA. Joint angles are small, so this
 //! version reduces the argument by π/2 with a two-part Cody–Waite constant
-//! and evaluates Taylor polynomials on [-π/4, π/4] (truncation error below
-//! 5e-17). Arguments beyond [`FAST_RANGE`] fall back to the standard library.
+//! and evaluates near-minimax polynomials on [-π/4, π/4] (absolute error
+//! below 3e-15, far inside the 1e-9 that kinematics need). Arguments beyond
+//! [`FAST_RANGE`] fall back to the standard library.
 
 /// Largest |x| handled by the polynomial path (k·π/2 with k < 2^20 stays
 /// exact in the two-part reduction).
@@ -17,11 +18,26 @@ const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
 const PIO2_HI: f64 = 1.570_796_326_734_125_6;
 /// π/2 − PIO2_HI.
 const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
+// Near-minimax coefficients on [-π/4, π/4] (fitted by weighted least
+// squares with Lawson iterations): sin r ≈ r + r³·S(r²) with absolute
+// error < 2.5e-15, cos r ≈ 1 + r²·C(r²) with absolute error < 6e-16.
+const S1: f64 = -0.166_666_666_666_060_84;
+const S2: f64 = 0.008_333_333_321_925_884;
+const S3: f64 = -0.000_198_412_623_668_450_35;
+const S4: f64 = 2.755_509_906_151_104_6e-6;
+const S5: f64 = -2.474_546_935_663_992_2e-8;
+const C1: f64 = -0.499_999_999_999_998_5;
+const C2: f64 = 0.041_666_666_666_521_78;
+const C3: f64 = -0.001_388_888_886_889_481_6;
+const C4: f64 = 2.480_157_710_226_600_8e-5;
+const C5: f64 = -2.755_490_843_758_95e-7;
+const C6: f64 = 2.060_812_645_727_566_3e-9;
+
 /// 1.5·2^52: adding and subtracting it rounds to the nearest integer.
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
-/// `(sin x, cos x)`, accurate to about one ulp for |x| ≤ 1e5 and exact to
-/// the standard library beyond.
+/// `(sin x, cos x)` to within 4e-15 for |x| ≤ 1e5, the standard library's
+/// beyond.
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() > FAST_RANGE {
@@ -30,24 +46,8 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let k = (x * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let r2 = r * r;
-    // sin r = r − r³/3! + … − r¹⁵/15!,  cos r = 1 − r²/2! + … + r¹⁶/16!
-    let s = r + r
-        * r2
-        * (-1.0 / 6.0
-            + r2 * (1.0 / 120.0
-                + r2 * (-1.0 / 5040.0
-                    + r2 * (1.0 / 362_880.0
-                        + r2 * (-1.0 / 39_916_800.0
-                            + r2 * (1.0 / 6_227_020_800.0 + r2 * (-1.0 / 1_307_674_368_000.0)))))));
-    let c = 1.0
-        + r2 * (-0.5
-            + r2 * (1.0 / 24.0
-                + r2 * (-1.0 / 720.0
-                    + r2 * (1.0 / 40_320.0
-                        + r2 * (-1.0 / 3_628_800.0
-                            + r2 * (1.0 / 479_001_600.0
-                                + r2 * (-1.0 / 87_178_291_200.0
-                                    + r2 * (1.0 / 20_922_789_888_000.0))))))));
+    let s = r + r * r2 * (S1 + r2 * (S2 + r2 * (S3 + r2 * (S4 + r2 * S5))));
+    let c = 1.0 + r2 * (C1 + r2 * (C2 + r2 * (C3 + r2 * (C4 + r2 * (C5 + r2 * C6)))));
     // Quadrant k mod 4 without branches (a random quadrant would defeat
     // the branch predictor): swap sin and cos for odd k, negate sin for
     // k ≡ 2, 3 and cos for k ≡ 1, 2 (mod 4).
@@ -76,7 +76,7 @@ mod tests {
             let (s0, c0) = x.sin_cos();
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
         }
-        assert!(worst < 4e-16, "worst deviation {worst:e}");
+        assert!(worst < 4e-15, "worst deviation {worst:e}");
     }
 
     #[test]

@@ -200,6 +200,8 @@ pub fn solve_with(
     ws.resize(dof);
     let target_frame = Frame::from_pose(target);
     let lambda2 = config.damping * config.damping;
+    let tol_p2 = config.position_tolerance * config.position_tolerance;
+    let tol_o2 = config.orientation_tolerance * config.orientation_tolerance;
     let (lower, upper) = (&chain.lower, &chain.upper);
     for (i, q) in ws.q.iter_mut().enumerate() {
         *q = q0[i].max(lower[i]).min(upper[i]);
@@ -216,22 +218,20 @@ pub fn solve_with(
             let frame = chain.fk_jacobian(&ws.q, &mut ws.cols);
             let r = residual(&target_frame, &frame);
             iterations += 1;
-            if r.position <= config.position_tolerance
-                && r.orientation <= config.orientation_tolerance
-            {
+            if r.position2 <= tol_p2 && r.orientation2 <= tol_o2 {
                 let mut q = ws.q.clone();
                 wrap_continuous(chain, &mut q, q0);
                 return Ok(IkSolution {
                     q,
-                    position_error: r.position,
-                    orientation_error: r.orientation,
+                    position_error: r.position(),
+                    orientation_error: r.orientation(),
                     iterations,
                     restarts,
                 });
             }
             let err2 = r.norm2();
             if err2 < best.0 {
-                best = (err2, r.position, r.orientation);
+                best = (err2, r.position2, r.orientation2);
                 ws.best_q.copy_from_slice(&ws.q);
             }
             if err2 < progress_mark * config.stall_factor {
@@ -253,8 +253,8 @@ pub fn solve_with(
     let mut best_q = ws.best_q.clone();
     wrap_continuous(chain, &mut best_q, q0);
     Err(IkError::NotConverged {
-        position_error: best.1,
-        orientation_error: best.2,
+        position_error: best.1.sqrt(),
+        orientation_error: best.2.sqrt(),
         iterations,
         restarts,
         best_q,
