@@ -115,8 +115,7 @@ pub(crate) fn dls_step(cols: &[[Real; 6]], e: &[Real; 6], lambda2: Real, dq: &mu
     for (d, c) in dq.iter_mut().zip(cols) {
         *d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5];
     }
-    let finite = y.iter().all(|x| x.is_finite());
-    finite
+    y.iter().all(|x| x.is_finite())
 }
 
 #[cfg(test)]
