@@ -43,52 +43,49 @@ pub fn successful_fetch_and_deliver_params(
     tree: &TaskTree,
     parent: &TaskPath,
 ) -> Vec<FetchDeliverParams> {
+    let fetches = successful_with_navigation(tree, parent, "fetching", "picking-up");
+    let delivers = successful_with_navigation(tree, parent, "delivering", "placing");
     let mut out = Vec::new();
-    let succeeded = |s: Status| s == Status::Succeeded;
-    for (fetch, _) in action_subtask(tree, parent, Some("fetching")) {
-        if !succeeded(fetch.status) {
-            continue;
-        }
-        let fetch_path = &fetch.path;
-        for (pick, pick_action) in action_subtask(tree, fetch_path, Some("picking-up")) {
-            if !succeeded(pick.status) {
-                continue;
-            }
-            let Some(pick_nav) = action_task_previous_sibling(tree, fetch_path, pick, "navigating")
-            else {
-                continue;
-            };
-            let Some(pick_nav_action) = pick_nav.designator() else {
-                continue;
-            };
-            for (deliver, _) in action_subtask(tree, parent, Some("delivering")) {
-                if !succeeded(deliver.status) {
-                    continue;
-                }
-                let deliver_path = &deliver.path;
-                for (place, place_action) in action_subtask(tree, deliver_path, Some("placing")) {
-                    if !succeeded(place.status) {
-                        continue;
-                    }
-                    let Some(place_nav) =
-                        action_task_previous_sibling(tree, deliver_path, place, "navigating")
-                    else {
-                        continue;
-                    };
-                    let Some(place_nav_action) = place_nav.designator() else {
-                        continue;
-                    };
+    for (fetch_path, picks) in &fetches {
+        for (pick_nav, pick) in picks {
+            for (deliver_path, places) in &delivers {
+                for (place_nav, place) in places {
                     out.push(FetchDeliverParams {
                         fetch_task: fetch_path.clone(),
                         deliver_task: deliver_path.clone(),
-                        pick_navigating: pick_nav_action.clone(),
-                        picking_up: pick_action.clone(),
-                        place_navigating: place_nav_action.clone(),
-                        placing: place_action.clone(),
+                        pick_navigating: (*pick_nav).clone(),
+                        picking_up: (*pick).clone(),
+                        place_navigating: (*place_nav).clone(),
+                        placing: (*place).clone(),
                     });
                 }
             }
         }
     }
     out
+}
+
+/// Every succeeded `outer` task below `parent`, with the succeeded `inner`
+/// actions below it paired with the navigating action just before each.
+type WithNavigation<'t> = Vec<(TaskPath, Vec<(&'t Designator, &'t Designator)>)>;
+
+fn successful_with_navigation<'t>(
+    tree: &'t TaskTree,
+    parent: &TaskPath,
+    outer: &str,
+    inner: &str,
+) -> WithNavigation<'t> {
+    action_subtask(tree, parent, Some(outer))
+        .filter(|(t, _)| t.status == Status::Succeeded)
+        .map(|(t, _)| {
+            let pairs = action_subtask(tree, &t.path, Some(inner))
+                .filter(|(n, _)| n.status == Status::Succeeded)
+                .filter_map(|(n, action)| {
+                    let nav = action_task_previous_sibling(tree, &t.path, n, "navigating")?;
+                    Some((nav.designator()?, action))
+                })
+                .collect();
+            (t.path.clone(), pairs)
+        })
+        .collect()
 }

@@ -1,24 +1,44 @@
 //! Task paths: `transporting/fetching/navigating#2`.
 
-use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The unique path of a task: the names of its ancestors and itself,
 /// separated by `/`, each with `#k` when it is the *k*-th (k ≥ 2) sibling
 /// of that name (`fetching/navigating#2` is the second navigating task of
-/// fetching). The root task of a run has the empty path.
-#[derive(Debug, Clone, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct TaskPath(String);
+/// fetching). The root task of a run has the empty path. Cheap to clone
+/// (shared text).
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TaskPath(Arc<str>);
+
+impl Default for TaskPath {
+    fn default() -> Self {
+        TaskPath::root()
+    }
+}
+
+impl Serialize for TaskPath {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for TaskPath {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(TaskPath::new(&String::deserialize(d)?))
+    }
+}
 
 impl TaskPath {
     /// The path of the root task: empty.
     pub fn root() -> Self {
-        TaskPath(String::new())
+        TaskPath(Arc::from(""))
     }
 
     /// A path from its text (leading and trailing `/` are ignored).
     pub fn new(text: &str) -> Self {
-        TaskPath(text.trim_matches('/').to_owned())
+        TaskPath(Arc::from(text.trim_matches('/')))
     }
 
     /// The path as text.
@@ -48,7 +68,7 @@ impl TaskPath {
             use std::fmt::Write;
             let _ = write!(s, "#{index}");
         }
-        TaskPath(s)
+        TaskPath(Arc::from(s))
     }
 
     /// The path of the parent, or `None` for the root.
@@ -56,8 +76,8 @@ impl TaskPath {
         if self.is_root() {
             return None;
         }
-        Some(TaskPath(
-            self.0.rsplit_once('/').map_or("", |(p, _)| p).to_owned(),
+        Some(TaskPath::new(
+            self.0.rsplit_once('/').map_or("", |(p, _)| p),
         ))
     }
 
@@ -65,7 +85,7 @@ impl TaskPath {
     pub fn is_within(&self, ancestor: &TaskPath) -> bool {
         ancestor.is_root()
             || self.0 == ancestor.0
-            || (self.0.starts_with(&ancestor.0)
+            || (self.0.starts_with(&*ancestor.0)
                 && self.0.as_bytes().get(ancestor.0.len()) == Some(&b'/'))
     }
 
