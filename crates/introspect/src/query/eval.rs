@@ -106,19 +106,20 @@ impl Query {
 }
 
 fn unify(env: &Env, args: &[Arg], tuple: Vec<Binding>) -> Option<Env> {
+    // Check first, so that rejected tuples cost no copy of the bindings.
+    let consistent = args.iter().zip(&tuple).all(|(arg, value)| match arg {
+        Arg::Const(c) => c.matches(value),
+        Arg::Var(i) => env[*i].as_ref().is_none_or(|b| b.matches(value)),
+    });
+    if !consistent {
+        return None;
+    }
     let mut e = env.clone();
     for (arg, value) in args.iter().zip(tuple) {
-        match arg {
-            Arg::Const(c) => {
-                if !c.matches(&value) {
-                    return None;
-                }
-            }
-            Arg::Var(i) => match &e[*i] {
-                Some(b) if !b.matches(&value) => return None,
-                Some(_) => {}
-                None => e[*i] = Some(value),
-            },
+        if let Arg::Var(i) = arg
+            && e[*i].is_none()
+        {
+            e[*i] = Some(value);
         }
     }
     Some(e)
