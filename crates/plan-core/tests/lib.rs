@@ -3,6 +3,8 @@
 
 mod fixtures;
 
+mod composition_model;
+
 mod failure_handling;
 mod failure_hierarchy;
 mod observer_log;
