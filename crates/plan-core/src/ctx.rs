@@ -11,8 +11,8 @@ use prospect_designators::{Designator, Resolver};
 
 use crate::clock::{Clock, Sleep, YieldNow};
 use crate::{
-    Failure, FailureClass, NodeId, PlanError, PlanResult, Plans, TaskPath, TaskTreeBuilder,
-    Timestamp,
+    Failure, FailureClass, NodeId, PlanError, PlanResult, Plans, Program, TaskPath, TaskTree,
+    TaskTreeBuilder, Timestamp,
 };
 
 /// Everything one run owns. Lives on the run's thread only.
@@ -116,6 +116,24 @@ impl<S: 'static> Ctx<S> {
     /// Lends the run's state to `f`.
     pub fn with<R>(&self, f: impl FnOnce(&mut S) -> R) -> R {
         f(&mut self.run.state.borrow_mut())
+    }
+
+    /// The program this run executes (its plans and rules), e.g. to
+    /// project a segment of the plan in runs of its own (the paper's
+    /// `with-projected-task-tree`): each projection is a separate
+    /// [`Program::run`](crate::Program::run) on a fork of the state, on
+    /// this or another thread.
+    pub fn program(&self) -> Program<S> {
+        Program::from_shared(
+            self.run.plans.clone(),
+            self.run.resolver.borrow().rules().clone(),
+        )
+    }
+
+    /// A copy of the task tree as recorded so far (tasks still running
+    /// show as running).
+    pub fn tree_snapshot(&self) -> TaskTree {
+        self.run.tree.borrow().snapshot()
     }
 
     /// The task this handle runs in.

@@ -24,7 +24,7 @@ pub use ctx::Ctx;
 pub use error::PlanError;
 pub use failure::{Failure, FailureDetails};
 pub use failure_class::{FailureClass, UnknownFailureClass};
-pub use observer::{Observer, StatusChange, StatusLog};
+pub use observer::{Observer, StatusChange, StatusCounts, StatusLog};
 pub use plans::{Plan, PlanResult, Plans};
 pub use program::{Program, Report, RunConfig};
 pub use recorder::TaskTreeBuilder;

@@ -1,6 +1,7 @@
 //! The one observer interface that every recorder of task status uses.
 
 use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::rc::Rc;
 
 use crate::{NodeId, Status, TaskNode, Timestamp};
@@ -72,5 +73,51 @@ impl Observer for StatusLog {
             prev,
             new,
         });
+    }
+}
+
+/// How often each task (by path) reached each status, as
+/// BehaviorTree.CPP's `TreeObserver`: handy in tests ("navigating failed
+/// twice"). Clone the handle before giving the observer to the run.
+#[derive(Debug, Clone, Default)]
+pub struct StatusCounts {
+    counts: Rc<RefCell<BTreeMap<String, BTreeMap<Status, usize>>>>,
+}
+
+impl StatusCounts {
+    /// How often the task at `path` (`""` for the root) reached `status`.
+    pub fn count(&self, path: &str, status: Status) -> usize {
+        self.counts
+            .borrow()
+            .get(path)
+            .and_then(|m| m.get(&status))
+            .copied()
+            .unwrap_or(0)
+    }
+
+    /// How many tasks whose name (last path segment without `#k`) is
+    /// `name` reached `status`.
+    pub fn count_named(&self, name: &str, status: Status) -> usize {
+        self.counts
+            .borrow()
+            .iter()
+            .filter(|(path, _)| {
+                let last = path.rsplit('/').next().unwrap_or("");
+                crate::split_segment(last).0 == name
+            })
+            .filter_map(|(_, m)| m.get(&status))
+            .sum()
+    }
+}
+
+impl Observer for StatusCounts {
+    fn on_status(&mut self, _time: Timestamp, node: &TaskNode, _prev: Option<Status>, new: Status) {
+        *self
+            .counts
+            .borrow_mut()
+            .entry(node.path.as_str().to_owned())
+            .or_default()
+            .entry(new)
+            .or_default() += 1;
     }
 }

@@ -127,6 +127,10 @@ impl<S: 'static> Program<S> {
         }
     }
 
+    pub(crate) fn from_shared(plans: Arc<Plans<S>>, rules: Arc<Rules<S>>) -> Self {
+        Program { plans, rules }
+    }
+
     /// The plans.
     pub fn plans(&self) -> &Arc<Plans<S>> {
         &self.plans

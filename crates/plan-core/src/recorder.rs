@@ -204,6 +204,11 @@ impl TaskTreeBuilder {
         self.transition(id, Status::Evaporated, time);
     }
 
+    /// A copy of the tree as recorded so far.
+    pub fn snapshot(&self) -> TaskTree {
+        TaskTree::from_nodes(self.nodes.clone())
+    }
+
     /// The finished tree (the observer is dropped).
     pub fn finish(self) -> TaskTree {
         TaskTree::from_nodes(self.nodes)

@@ -10,6 +10,7 @@ mod failure_hierarchy;
 mod observer_log;
 mod par_evaporation;
 mod perform_statuses;
+mod projection_in_a_plan;
 mod pursue_first_wins;
 mod runs_on_threads;
 mod tree_json_and_text;
