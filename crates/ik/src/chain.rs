@@ -1,6 +1,7 @@
 //! [`Chain`]: the joints from a root frame to a tip frame, the thing IK
 //! solves for, with fixed joints folded into the next movable joint.
 
+use crate::cpu::{dispatch, madd};
 use crate::error::IkError;
 use crate::frame::{Frame, Place};
 use crate::joint::{JointLimits, JointSpec, Motion};
@@ -27,8 +28,8 @@ pub(crate) struct ChainJoint {
 impl ChainJoint {
     /// `f ← f · origin`.
     #[inline(always)]
-    pub(crate) fn place(&self, f: &mut Frame) {
-        self.place.apply(f);
+    pub(crate) fn place<const F: bool>(&self, f: &mut Frame) {
+        self.place.apply::<F>(f);
     }
 }
 
@@ -91,7 +92,7 @@ impl Chain {
         let mut joints = Vec::new();
         let mut tree_variables: Vec<usize> = Vec::new();
         for (spec, drive) in path {
-            let origin = acc.compose(&Frame::from_pose(&spec.origin));
+            let origin = acc.compose::<false>(&Frame::from_pose(&spec.origin));
             let Some(d) = drive else {
                 acc = origin;
                 continue;
@@ -274,26 +275,38 @@ impl Chain {
     /// The tip frame; `q.len() == dof` is the caller's duty.
     #[inline]
     pub(crate) fn tip_frame(&self, q: &[Real]) -> Frame {
-        let Some((first, rest)) = self.joints.split_first() else {
-            return self.start;
-        };
-        let mut f = self.start;
-        first
-            .motion
-            .apply(&mut f, first.scale * q[first.var] + first.offset);
-        for j in rest {
-            j.place(&mut f);
-            j.motion.apply(&mut f, j.scale * q[j.var] + j.offset);
-        }
-        self.place_tip(&mut f);
-        f
+        tip_frame(self, q)
     }
 
     /// `f ← f · tip_offset`.
     #[inline(always)]
-    pub(crate) fn place_tip(&self, f: &mut Frame) {
-        self.tip_place.apply(f);
+    pub(crate) fn place_tip<const F: bool>(&self, f: &mut Frame) {
+        self.tip_place.apply::<F>(f);
     }
+}
+
+dispatch! {
+    /// The tip frame of `chain` at `q` (`q.len() == dof` is the caller's duty).
+    fn tip_frame(chain: &Chain, q: &[Real]) -> Frame => tip_frame_body
+}
+
+/// See [`tip_frame`].
+#[inline(always)]
+pub(crate) fn tip_frame_body<const F: bool>(chain: &Chain, q: &[Real]) -> Frame {
+    let Some((first, rest)) = chain.joints.split_first() else {
+        return chain.start;
+    };
+    let mut f = chain.start;
+    first
+        .motion
+        .apply::<F>(&mut f, madd::<F>(first.scale, q[first.var], first.offset));
+    for j in rest {
+        j.place::<F>(&mut f);
+        j.motion
+            .apply::<F>(&mut f, madd::<F>(j.scale, q[j.var], j.offset));
+    }
+    chain.place_tip::<F>(&mut f);
+    f
 }
 
 /// A pose whose every number is NaN.

@@ -6,6 +6,7 @@
 //! joint axes of the Jacobian for free (a column of the rotation). Public
 //! results are converted to [`Pose`] once, at the end.
 
+use crate::cpu::madd;
 use crate::math::{Pose, Real, Rotation, Translation};
 use nalgebra::{Matrix3, Rotation3};
 
@@ -58,24 +59,21 @@ impl Frame {
 
     /// `R·v`.
     #[inline(always)]
-    pub(crate) fn rotate(&self, v: &[Real; 3]) -> [Real; 3] {
+    pub(crate) fn rotate<const F: bool>(&self, v: &[Real; 3]) -> [Real; 3] {
         let r = &self.r;
-        [
-            r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
-            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
-            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
-        ]
+        let row = |i: usize| madd::<F>(r[0][i], v[0], madd::<F>(r[1][i], v[1], r[2][i] * v[2]));
+        [row(0), row(1), row(2)]
     }
 
     /// `self ∘ other`: first `other`, then `self`.
     #[inline(always)]
-    pub(crate) fn compose(&self, other: &Frame) -> Frame {
-        let rt = self.rotate(&other.t);
+    pub(crate) fn compose<const F: bool>(&self, other: &Frame) -> Frame {
+        let rt = self.rotate::<F>(&other.t);
         Frame {
             r: [
-                self.rotate(&other.r[0]),
-                self.rotate(&other.r[1]),
-                self.rotate(&other.r[2]),
+                self.rotate::<F>(&other.r[0]),
+                self.rotate::<F>(&other.r[1]),
+                self.rotate::<F>(&other.r[2]),
             ],
             t: [self.t[0] + rt[0], self.t[1] + rt[1], self.t[2] + rt[2]],
         }
@@ -83,8 +81,8 @@ impl Frame {
 
     /// Moves the origin by `R·v` (a translation in the local frame).
     #[inline(always)]
-    pub(crate) fn translate_local(&mut self, v: &[Real; 3]) {
-        let rv = self.rotate(v);
+    pub(crate) fn translate_local<const F: bool>(&mut self, v: &[Real; 3]) {
+        let rv = self.rotate::<F>(v);
         self.t[0] += rv[0];
         self.t[1] += rv[1];
         self.t[2] += rv[2];
@@ -127,41 +125,45 @@ impl Place {
 
     /// `f ← f · self`.
     #[inline(always)]
-    pub(crate) fn apply(&self, f: &mut Frame) {
+    pub(crate) fn apply<const F: bool>(&self, f: &mut Frame) {
         match self {
             Place::Identity => {}
-            Place::AlongX(d) => f.t = add_scaled(&f.t, *d, &f.r[0]),
-            Place::AlongY(d) => f.t = add_scaled(&f.t, *d, &f.r[1]),
-            Place::AlongZ(d) => f.t = add_scaled(&f.t, *d, &f.r[2]),
-            Place::Translate(t) => f.translate_local(t),
-            Place::Full(m) => *f = f.compose(m),
+            Place::AlongX(d) => f.t = add_scaled::<F>(&f.t, *d, &f.r[0]),
+            Place::AlongY(d) => f.t = add_scaled::<F>(&f.t, *d, &f.r[1]),
+            Place::AlongZ(d) => f.t = add_scaled::<F>(&f.t, *d, &f.r[2]),
+            Place::Translate(t) => f.translate_local::<F>(t),
+            Place::Full(m) => *f = f.compose::<F>(m),
         }
     }
 }
 
 /// `t + d·c` for 3-vectors.
 #[inline(always)]
-fn add_scaled(t: &[Real; 3], d: Real, c: &[Real; 3]) -> [Real; 3] {
-    [t[0] + d * c[0], t[1] + d * c[1], t[2] + d * c[2]]
+fn add_scaled<const F: bool>(t: &[Real; 3], d: Real, c: &[Real; 3]) -> [Real; 3] {
+    [
+        madd::<F>(d, c[0], t[0]),
+        madd::<F>(d, c[1], t[1]),
+        madd::<F>(d, c[2], t[2]),
+    ]
 }
 
 /// `a·x + b·y` for 3-vectors.
 #[inline(always)]
-pub(crate) fn lin2(a: Real, x: &[Real; 3], b: Real, y: &[Real; 3]) -> [Real; 3] {
+pub(crate) fn lin2<const F: bool>(a: Real, x: &[Real; 3], b: Real, y: &[Real; 3]) -> [Real; 3] {
     [
-        a * x[0] + b * y[0],
-        a * x[1] + b * y[1],
-        a * x[2] + b * y[2],
+        madd::<F>(a, x[0], b * y[0]),
+        madd::<F>(a, x[1], b * y[1]),
+        madd::<F>(a, x[2], b * y[2]),
     ]
 }
 
 /// `a × b`.
 #[inline(always)]
-pub(crate) fn cross(a: &[Real; 3], b: &[Real; 3]) -> [Real; 3] {
+pub(crate) fn cross<const F: bool>(a: &[Real; 3], b: &[Real; 3]) -> [Real; 3] {
     [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
+        madd::<F>(a[1], b[2], -(a[2] * b[1])),
+        madd::<F>(a[2], b[0], -(a[0] * b[2])),
+        madd::<F>(a[0], b[1], -(a[1] * b[0])),
     ]
 }
 
@@ -177,7 +179,7 @@ mod tests {
         let fa = Frame::from_pose(&a);
         let back = fa.to_pose();
         assert!((back.to_homogeneous() - a.to_homogeneous()).abs().max() < 1e-15);
-        let ab = fa.compose(&Frame::from_pose(&b)).to_pose();
+        let ab = fa.compose::<false>(&Frame::from_pose(&b)).to_pose();
         assert!((ab.to_homogeneous() - (a * b).to_homogeneous()).abs().max() < 1e-15);
     }
 }

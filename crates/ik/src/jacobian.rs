@@ -2,6 +2,7 @@
 //! tip pose in one pass over the joints.
 
 use crate::chain::Chain;
+use crate::cpu::{dispatch, madd};
 use crate::error::IkError;
 use crate::frame::{Frame, cross};
 use crate::math::{Jacobian, Pose, Real};
@@ -51,46 +52,62 @@ impl Chain {
 
     /// Tip frame and Jacobian columns `[vx, vy, vz, wx, wy, wz]`;
     /// `q.len() == cols.len() == dof` is the caller's duty.
-    ///
-    /// Column `v` is `Σ s·[z × (p_tip − p); z]` over the joints driven by
-    /// variable `v` (rotations; `[s·z; 0]` for translations), accumulated as
-    /// `angular × p_tip − Σ s·z × p` so that one pass suffices.
     #[inline]
     pub(crate) fn fk_jacobian(&self, q: &[Real], cols: &mut [[Real; 6]]) -> Frame {
-        for c in cols.iter_mut() {
-            *c = [0.0; 6];
-        }
-        let mut f = self.start;
-        for (k, j) in self.joints.iter().enumerate() {
-            if k > 0 {
-                j.place(&mut f);
-            }
-            let z = j.motion.axis_in(&f);
-            let s = j.scale;
-            let c = &mut cols[j.var];
-            if j.motion.is_rotation() {
-                let m = cross(&z, &f.t);
-                c[0] -= s * m[0];
-                c[1] -= s * m[1];
-                c[2] -= s * m[2];
-                c[3] += s * z[0];
-                c[4] += s * z[1];
-                c[5] += s * z[2];
-            } else {
-                c[0] += s * z[0];
-                c[1] += s * z[1];
-                c[2] += s * z[2];
-            }
-            j.motion.apply(&mut f, s * q[j.var] + j.offset);
-        }
-        self.place_tip(&mut f);
-        let p = f.t;
-        for c in cols.iter_mut() {
-            let m = cross(&[c[3], c[4], c[5]], &p);
-            c[0] += m[0];
-            c[1] += m[1];
-            c[2] += m[2];
-        }
-        f
+        fk_jacobian(self, q, cols)
     }
+}
+
+dispatch! {
+    /// See [`fk_jacobian_body`].
+    fn fk_jacobian(chain: &Chain, q: &[Real], cols: &mut [[Real; 6]]) -> Frame => fk_jacobian_body
+}
+
+/// Tip frame and Jacobian columns `[vx, vy, vz, wx, wy, wz]`.
+///
+/// Column `v` is `Σ s·[z × (p_tip − p); z]` over the joints driven by
+/// variable `v` (rotations; `[s·z; 0]` for translations), accumulated as
+/// `angular × p_tip − Σ s·z × p` so that one pass suffices.
+#[inline(always)]
+pub(crate) fn fk_jacobian_body<const F: bool>(
+    chain: &Chain,
+    q: &[Real],
+    cols: &mut [[Real; 6]],
+) -> Frame {
+    for c in cols.iter_mut() {
+        *c = [0.0; 6];
+    }
+    let mut f = chain.start;
+    for (k, j) in chain.joints.iter().enumerate() {
+        if k > 0 {
+            j.place::<F>(&mut f);
+        }
+        let z = j.motion.axis_in::<F>(&f);
+        let s = j.scale;
+        let c = &mut cols[j.var];
+        if j.motion.is_rotation() {
+            let m = cross::<F>(&z, &f.t);
+            c[0] = madd::<F>(-s, m[0], c[0]);
+            c[1] = madd::<F>(-s, m[1], c[1]);
+            c[2] = madd::<F>(-s, m[2], c[2]);
+            c[3] = madd::<F>(s, z[0], c[3]);
+            c[4] = madd::<F>(s, z[1], c[4]);
+            c[5] = madd::<F>(s, z[2], c[5]);
+        } else {
+            c[0] = madd::<F>(s, z[0], c[0]);
+            c[1] = madd::<F>(s, z[1], c[1]);
+            c[2] = madd::<F>(s, z[2], c[2]);
+        }
+        j.motion
+            .apply::<F>(&mut f, madd::<F>(s, q[j.var], j.offset));
+    }
+    chain.place_tip::<F>(&mut f);
+    let p = f.t;
+    for c in cols.iter_mut() {
+        let m = cross::<F>(&[c[3], c[4], c[5]], &p);
+        c[0] += m[0];
+        c[1] += m[1];
+        c[2] += m[2];
+    }
+    f
 }

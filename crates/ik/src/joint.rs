@@ -211,39 +211,39 @@ impl Motion {
 
     /// The joint axis in the frame `f` is attached to.
     #[inline(always)]
-    pub(crate) fn axis_in(&self, f: &Frame) -> [Real; 3] {
+    pub(crate) fn axis_in<const F: bool>(&self, f: &Frame) -> [Real; 3] {
         match self {
             Motion::RotX => f.r[0],
             Motion::RotY => f.r[1],
             Motion::RotZ => f.r[2],
-            Motion::Rot(a) | Motion::Trans(a) => f.rotate(a),
+            Motion::Rot(a) | Motion::Trans(a) => f.rotate::<F>(a),
         }
     }
 
     /// `f ← f · motion(value)`.
     #[inline(always)]
-    pub(crate) fn apply(&self, f: &mut Frame, value: Real) {
+    pub(crate) fn apply<const F: bool>(&self, f: &mut Frame, value: Real) {
         match self {
             Motion::RotX => {
-                let (s, c) = sin_cos(value);
+                let (s, c) = sin_cos::<F>(value);
                 let (c1, c2) = (f.r[1], f.r[2]);
-                f.r[1] = lin2(c, &c1, s, &c2);
-                f.r[2] = lin2(-s, &c1, c, &c2);
+                f.r[1] = lin2::<F>(c, &c1, s, &c2);
+                f.r[2] = lin2::<F>(-s, &c1, c, &c2);
             }
             Motion::RotY => {
-                let (s, c) = sin_cos(value);
+                let (s, c) = sin_cos::<F>(value);
                 let (c0, c2) = (f.r[0], f.r[2]);
-                f.r[0] = lin2(c, &c0, -s, &c2);
-                f.r[2] = lin2(s, &c0, c, &c2);
+                f.r[0] = lin2::<F>(c, &c0, -s, &c2);
+                f.r[2] = lin2::<F>(s, &c0, c, &c2);
             }
             Motion::RotZ => {
-                let (s, c) = sin_cos(value);
+                let (s, c) = sin_cos::<F>(value);
                 let (c0, c1) = (f.r[0], f.r[1]);
-                f.r[0] = lin2(c, &c0, s, &c1);
-                f.r[1] = lin2(-s, &c0, c, &c1);
+                f.r[0] = lin2::<F>(c, &c0, s, &c1);
+                f.r[1] = lin2::<F>(-s, &c0, c, &c1);
             }
             Motion::Rot(k) => {
-                let (s, c) = sin_cos(value);
+                let (s, c) = sin_cos::<F>(value);
                 let v = 1.0 - c;
                 // Rodrigues: columns of c·I + s·[k]× + (1−c)·k·kᵀ.
                 let m = Frame {
@@ -266,10 +266,14 @@ impl Motion {
                     ],
                     t: [0.0; 3],
                 };
-                f.r = [f.rotate(&m.r[0]), f.rotate(&m.r[1]), f.rotate(&m.r[2])];
+                f.r = [
+                    f.rotate::<F>(&m.r[0]),
+                    f.rotate::<F>(&m.r[1]),
+                    f.rotate::<F>(&m.r[2]),
+                ];
             }
             Motion::Trans(a) => {
-                f.translate_local(&[a[0] * value, a[1] * value, a[2] * value]);
+                f.translate_local::<F>(&[a[0] * value, a[1] * value, a[2] * value]);
             }
         }
     }
@@ -299,7 +303,7 @@ mod tests {
                 let (motion, sign) = Motion::compile(kind, &axis);
                 let q = 0.77;
                 let mut f = base;
-                motion.apply(&mut f, sign * q);
+                motion.apply::<false>(&mut f, sign * q);
                 let expected = if kind == JointKind::Prismatic {
                     base.to_pose() * Translation::from(axis.into_inner() * q)
                 } else {
@@ -309,7 +313,7 @@ mod tests {
                     .abs()
                     .max();
                 assert!(err < 1e-14, "{axis:?} {kind:?}: {err}");
-                let z = motion.axis_in(&base);
+                let z = motion.axis_in::<false>(&base);
                 let z_expected = base.to_pose().rotation * axis.into_inner() * sign;
                 assert!((Vector3::from(z) - z_expected).norm() < 1e-15);
             }

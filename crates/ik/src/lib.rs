@@ -3,6 +3,7 @@
 
 pub mod bench;
 mod chain;
+mod cpu;
 mod error;
 mod frame;
 mod jacobian;

@@ -7,6 +7,7 @@
 //! 3×3 blocks (linear rows, angular rows) with a Schur complement, so the
 //! critical path holds two 3×3 inversions by adjugate and little else.
 
+use crate::cpu::madd;
 use crate::math::Real;
 
 /// A symmetric 3×3 matrix `[xx, yy, zz, xy, xz, yz]`.
@@ -48,29 +49,41 @@ fn sym3_mul(s: &Sym3, v: &[Real; 3]) -> [Real; 3] {
 /// Writes the damped-least-squares step for residual `e` into `dq` (one
 /// entry per Jacobian column) and returns `false` if `J Jᵀ + λ² I` is not
 /// numerically invertible (only possible with `λ = 0`).
-#[inline]
-pub(crate) fn dls_step(cols: &[[Real; 6]], e: &[Real; 6], lambda2: Real, dq: &mut [Real]) -> bool {
+#[inline(always)]
+pub(crate) fn dls_step<const F: bool>(
+    cols: &[[Real; 6]],
+    e: &[Real; 6],
+    lambda2: Real,
+    dq: &mut [Real],
+) -> bool {
     // J Jᵀ + λ² I = [[P, Q], [Qᵀ, R]]: P linear, R angular, Q mixed.
     let mut p: Sym3 = [lambda2, lambda2, lambda2, 0.0, 0.0, 0.0];
     let mut r: Sym3 = [lambda2, lambda2, lambda2, 0.0, 0.0, 0.0];
     let mut q: Mat3 = [[0.0; 3]; 3];
+    let fm = |a, b, c| madd::<F>(a, b, c);
     for c in cols {
-        p[0] += c[0] * c[0];
-        p[1] += c[1] * c[1];
-        p[2] += c[2] * c[2];
-        p[3] += c[0] * c[1];
-        p[4] += c[0] * c[2];
-        p[5] += c[1] * c[2];
-        r[0] += c[3] * c[3];
-        r[1] += c[4] * c[4];
-        r[2] += c[5] * c[5];
-        r[3] += c[3] * c[4];
-        r[4] += c[3] * c[5];
-        r[5] += c[4] * c[5];
+        p = [
+            fm(c[0], c[0], p[0]),
+            fm(c[1], c[1], p[1]),
+            fm(c[2], c[2], p[2]),
+            fm(c[0], c[1], p[3]),
+            fm(c[0], c[2], p[4]),
+            fm(c[1], c[2], p[5]),
+        ];
+        r = [
+            fm(c[3], c[3], r[0]),
+            fm(c[4], c[4], r[1]),
+            fm(c[5], c[5], r[2]),
+            fm(c[3], c[4], r[3]),
+            fm(c[3], c[5], r[4]),
+            fm(c[4], c[5], r[5]),
+        ];
         for (i, row) in q.iter_mut().enumerate() {
-            row[0] += c[i] * c[3];
-            row[1] += c[i] * c[4];
-            row[2] += c[i] * c[5];
+            *row = [
+                fm(c[i], c[3], row[0]),
+                fm(c[i], c[4], row[1]),
+                fm(c[i], c[5], row[2]),
+            ];
         }
     }
     let Some(ri) = inverse_sym3(&r) else {
@@ -113,7 +126,9 @@ pub(crate) fn dls_step(cols: &[[Real; 6]], e: &[Real; 6], lambda2: Real, dq: &mu
     let y2 = sym3_mul(&ri, &[e2[0] - qt_y1[0], e2[1] - qt_y1[1], e2[2] - qt_y1[2]]);
     let y = [y1[0], y1[1], y1[2], y2[0], y2[1], y2[2]];
     for (d, c) in dq.iter_mut().zip(cols) {
-        *d = c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5];
+        let lin = fm(c[0], y[0], fm(c[1], y[1], c[2] * y[2]));
+        let ang = fm(c[3], y[3], fm(c[4], y[4], c[5] * y[5]));
+        *d = lin + ang;
     }
     y.iter().all(|x| x.is_finite())
 }
@@ -126,7 +141,7 @@ mod tests {
     fn check(cols: &[[f64; 6]], lambda2: f64, tol: f64) {
         let e = [0.1, -0.2, 0.05, 0.3, -0.1, 0.2];
         let mut dq = vec![0.0; cols.len()];
-        assert!(dls_step(cols, &e, lambda2, &mut dq));
+        assert!(dls_step::<false>(cols, &e, lambda2, &mut dq));
         let j = DMatrix::from_fn(6, cols.len(), |i, k| cols[k][i]);
         let a = &j * j.transpose() + DMatrix::identity(6, 6) * lambda2;
         let y = a.cholesky().unwrap().solve(&DVector::from_row_slice(&e));
@@ -157,6 +172,6 @@ mod tests {
     fn undamped_singular_systems_are_refused() {
         let cols = [[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]];
         let mut dq = [0.0];
-        assert!(!dls_step(&cols, &[0.0; 6], 0.0, &mut dq));
+        assert!(!dls_step::<false>(&cols, &[0.0; 6], 0.0, &mut dq));
     }
 }

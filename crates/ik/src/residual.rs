@@ -41,13 +41,13 @@ impl Residual {
 /// `R_target·Rᵀ = Σ tₖ rₖᵀ`, so its trace is `Σ rₖ·tₖ` and the vector of its
 /// antisymmetric part (`sin θ · axis`) is `½ Σ rₖ × tₖ`. Small angles, the
 /// common case near convergence, need neither a square root nor `atan2`.
-#[inline]
-pub(crate) fn residual(target: &Frame, current: &Frame) -> Residual {
+#[inline(always)]
+pub(crate) fn residual<const F: bool>(target: &Frame, current: &Frame) -> Residual {
     let (r, t) = (&current.r, &target.r);
     let mut v = [0.0; 3];
     let mut trace = 0.0;
     for k in 0..3 {
-        let c = cross(&r[k], &t[k]);
+        let c = cross::<F>(&r[k], &t[k]);
         v[0] += 0.5 * c[0];
         v[1] += 0.5 * c[1];
         v[2] += 0.5 * c[2];
@@ -125,7 +125,7 @@ fn half_turn(target: &Frame, current: &Frame) -> (Real, [Real; 3]) {
 /// assert!((p - 0.001).abs() < 1e-15 && (o - 0.002).abs() < 1e-15);
 /// ```
 pub fn pose_error(a: &Pose, b: &Pose) -> (Real, Real) {
-    let r = residual(&Frame::from_pose(a), &Frame::from_pose(b));
+    let r = residual::<false>(&Frame::from_pose(a), &Frame::from_pose(b));
     (r.position(), r.orientation())
 }
 
@@ -142,7 +142,7 @@ mod tests {
             let base = Pose::new(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.4, 0.5, -0.6));
             let rel = Rotation::from_scaled_axis(axis * angle);
             let target = Pose::from_parts(base.translation, rel * base.rotation);
-            let r = residual(&Frame::from_pose(&target), &Frame::from_pose(&base));
+            let r = residual::<false>(&Frame::from_pose(&target), &Frame::from_pose(&base));
             assert!(
                 (r.orientation() - angle).abs() < 1e-12,
                 "{angle}: {}",

@@ -8,6 +8,8 @@
 //! below 3e-15, far inside the 1e-9 that kinematics need). Arguments beyond
 //! [`FAST_RANGE`] fall back to the standard library.
 
+use crate::cpu::madd;
+
 /// Largest |x| handled by the polynomial path (k·π/2 with k < 2^20 stays
 /// exact in the two-part reduction).
 const FAST_RANGE: f64 = 1.0e5;
@@ -39,15 +41,21 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 /// `(sin x, cos x)` to within 4e-15 for |x| ≤ 1e5, the standard library's
 /// beyond.
 #[inline(always)]
-pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos<const F: bool>(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() > FAST_RANGE {
         return x.sin_cos();
     }
-    let k = (x * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let m = |a, b, c| madd::<F>(a, b, c);
+    let k = m(x, FRAC_2_PI, ROUND_MAGIC) - ROUND_MAGIC;
+    // k·PIO2_HI is exact, so fusing the first subtraction changes nothing.
+    let r = m(-k, PIO2_LO, x - k * PIO2_HI);
     let r2 = r * r;
-    let s = r + r * r2 * (S1 + r2 * (S2 + r2 * (S3 + r2 * (S4 + r2 * S5))));
-    let c = 1.0 + r2 * (C1 + r2 * (C2 + r2 * (C3 + r2 * (C4 + r2 * (C5 + r2 * C6)))));
+    let s = m(r * r2, m(r2, m(r2, m(r2, m(r2, S5, S4), S3), S2), S1), r);
+    let c = m(
+        r2,
+        m(r2, m(r2, m(r2, m(r2, m(r2, C6, C5), C4), C3), C2), C1),
+        1.0,
+    );
     // Quadrant k mod 4 without branches (a random quadrant would defeat
     // the branch predictor): swap sin and cos for odd k, negate sin for
     // k ≡ 2, 3 and cos for k ≡ 1, 2 (mod 4).
@@ -64,7 +72,10 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::sin_cos as sc;
+    fn sin_cos(x: f64) -> (f64, f64) {
+        sc::<false>(x)
+    }
 
     #[test]
     fn matches_std_on_a_dense_grid() {

@@ -6,8 +6,10 @@ use std::f64::consts::PI;
 use std::time::{Duration, Instant};
 
 use crate::chain::Chain;
+use crate::cpu::dispatch;
 use crate::error::IkError;
 use crate::frame::Frame;
+use crate::jacobian::fk_jacobian_body;
 use crate::joint::JointKind;
 use crate::linalg::dls_step;
 use crate::math::{Pose, Real};
@@ -27,7 +29,7 @@ pub struct IkConfig {
     /// Iterations of one attempt (from the seed or from a random restart)
     /// before the next restart. Default 40.
     pub max_iterations: usize,
-    /// Random restarts after the first attempt. Default 100.
+    /// Restarts after the first attempt. Default 500.
     pub max_restarts: usize,
     /// Optional wall-time budget, checked between attempts. `None` (the
     /// default) makes the result a function of the inputs only.
@@ -35,7 +37,7 @@ pub struct IkConfig {
     /// Damping `λ` of `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e`. Default 5e-3.
     pub damping: Real,
     /// An attempt that has not reduced its residual by `stall_factor`
-    /// within this many iterations is abandoned for a restart. Default 8.
+    /// within this many iterations is abandoned for a restart. Default 5.
     pub stall_iterations: usize,
     /// See `stall_iterations`: the factor (in `(0, 1]`) by which the squared
     /// residual must shrink to count as progress. Default 0.5.
@@ -43,6 +45,16 @@ pub struct IkConfig {
     /// How many times a step is re-solved for the free variables after
     /// some hit their limits (0: plain clamping). Default 2.
     pub limit_passes: usize,
+    /// Largest change of any variable in one step (radians or metres); a
+    /// longer step is shortened as a whole. Default 0.7.
+    pub max_step: Real,
+    /// Every `perturb_every`-th restart starts near the best configuration
+    /// found so far (each variable moved uniformly within
+    /// `±perturbation`) instead of anywhere within the limits; 0 disables.
+    /// Default 3.
+    pub perturb_every: usize,
+    /// See `perturb_every` (radians or metres). Default 0.5.
+    pub perturbation: Real,
     /// Seed of the restart generator. Default 0.
     pub seed: u64,
 }
@@ -53,12 +65,15 @@ impl Default for IkConfig {
             position_tolerance: 1e-5,
             orientation_tolerance: 1e-5,
             max_iterations: 40,
-            max_restarts: 100,
+            max_restarts: 500,
             time_budget: None,
             damping: 5e-3,
-            stall_iterations: 8,
+            stall_iterations: 5,
             stall_factor: 0.5,
             limit_passes: 2,
+            max_step: 0.7,
+            perturb_every: 3,
+            perturbation: 0.5,
             seed: 0,
         }
     }
@@ -84,6 +99,9 @@ impl IkConfig {
             return Err(IkError::InvalidConfig(
                 "damping must be finite and not negative",
             ));
+        }
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
+            return Err(IkError::InvalidConfig("max_step must be positive"));
         }
         if !(self.stall_factor > 0.0 && self.stall_factor <= 1.0) {
             return Err(IkError::InvalidConfig("stall_factor must be in (0, 1]"));
@@ -144,10 +162,17 @@ impl IkWorkspace {
 /// (in the chain's root frame) is within the tolerances of `target`.
 ///
 /// The first attempt starts at `q0` (clamped into the limits); further
-/// attempts start at configurations drawn uniformly within the limits by a
+/// attempts start at configurations drawn uniformly within the limits, or
+/// every `perturb_every`-th near the best configuration so far, by a
 /// generator seeded with `config.seed`, so equal inputs give equal results.
-/// Each attempt takes damped-least-squares steps, clamping at the limits,
-/// until it converges, stalls or uses `max_iterations`.
+/// Each attempt takes damped-least-squares steps of at most `max_step`;
+/// joints a step would push past a limit are set onto it and the others
+/// re-solved. An attempt ends when it converges, stalls or uses
+/// `max_iterations`.
+///
+/// On x86-64 CPUs with AVX2 and FMA the loop runs in a build for them
+/// (chosen at run time); results are then equal to the portable build's up
+/// to rounding, and deterministic on a given machine.
 ///
 /// ```
 /// use prospect_ik::{solve, IkConfig, JointKind, JointLimits, JointSpec, KinematicTree, LinkSpec, Pose};
@@ -196,9 +221,60 @@ pub fn solve_with(
             what: "target pose".into(),
         });
     }
-    let dof = chain.dof();
-    ws.resize(dof);
+    ws.resize(chain.dof());
     let target_frame = Frame::from_pose(target);
+    let found = search(chain, &target_frame, q0, config, ws);
+    if found.converged {
+        let mut q = ws.q.clone();
+        wrap_continuous(chain, &mut q, q0);
+        return Ok(IkSolution {
+            q,
+            position_error: found.position2.sqrt(),
+            orientation_error: found.orientation2.sqrt(),
+            iterations: found.iterations,
+            restarts: found.restarts,
+        });
+    }
+    let mut best_q = ws.best_q.clone();
+    wrap_continuous(chain, &mut best_q, q0);
+    Err(IkError::NotConverged {
+        position_error: found.position2.sqrt(),
+        orientation_error: found.orientation2.sqrt(),
+        iterations: found.iterations,
+        restarts: found.restarts,
+        best_q,
+    })
+}
+
+/// What [`search`] found: a solution in `ws.q` (`converged`) or the best
+/// configuration in `ws.best_q`, with its squared errors.
+struct Found {
+    converged: bool,
+    position2: Real,
+    orientation2: Real,
+    iterations: usize,
+    restarts: usize,
+}
+
+dispatch! {
+    /// The restart loop of [`solve_with`] on validated inputs.
+    fn search(
+        chain: &Chain,
+        target: &Frame,
+        q0: &[Real],
+        config: &IkConfig,
+        ws: &mut IkWorkspace,
+    ) -> Found => search_body
+}
+
+#[inline(always)]
+fn search_body<const F: bool>(
+    chain: &Chain,
+    target: &Frame,
+    q0: &[Real],
+    config: &IkConfig,
+    ws: &mut IkWorkspace,
+) -> Found {
     let lambda2 = config.damping * config.damping;
     let tol_p2 = config.position_tolerance * config.position_tolerance;
     let tol_o2 = config.orientation_tolerance * config.orientation_tolerance;
@@ -215,19 +291,17 @@ pub fn solve_with(
         let mut progress_mark = Real::INFINITY;
         let mut progress_at = 0;
         for it in 0..config.max_iterations {
-            let frame = chain.fk_jacobian(&ws.q, &mut ws.cols);
-            let r = residual(&target_frame, &frame);
+            let frame = fk_jacobian_body::<F>(chain, &ws.q, &mut ws.cols);
+            let r = residual::<F>(target, &frame);
             iterations += 1;
             if r.position2 <= tol_p2 && r.orientation2 <= tol_o2 {
-                let mut q = ws.q.clone();
-                wrap_continuous(chain, &mut q, q0);
-                return Ok(IkSolution {
-                    q,
-                    position_error: r.position(),
-                    orientation_error: r.orientation(),
+                return Found {
+                    converged: true,
+                    position2: r.position2,
+                    orientation2: r.orientation2,
                     iterations,
                     restarts,
-                });
+                };
             }
             let err2 = r.norm2();
             if err2 < best.0 {
@@ -240,7 +314,15 @@ pub fn solve_with(
             } else if it - progress_at >= config.stall_iterations {
                 break;
             }
-            if !limited_step(ws, &r.e, lambda2, lower, upper, config.limit_passes) {
+            if !limited_step::<F>(
+                ws,
+                &r.e,
+                lambda2,
+                lower,
+                upper,
+                config.limit_passes,
+                config.max_step,
+            ) {
                 break;
             }
         }
@@ -248,17 +330,25 @@ pub fn solve_with(
             break;
         }
         restarts += 1;
-        random_configuration_into(chain, &mut rng, q0, &mut ws.q);
+        if config.perturb_every > 0 && restarts % config.perturb_every == 0 {
+            // Local search around the best configuration so far.
+            for (i, q) in ws.q.iter_mut().enumerate() {
+                let r = config.perturbation;
+                *q = (ws.best_q[i] + rng.uniform(-r, r))
+                    .max(lower[i])
+                    .min(upper[i]);
+            }
+        } else {
+            random_configuration_into(chain, &mut rng, q0, &mut ws.q);
+        }
     }
-    let mut best_q = ws.best_q.clone();
-    wrap_continuous(chain, &mut best_q, q0);
-    Err(IkError::NotConverged {
-        position_error: best.1.sqrt(),
-        orientation_error: best.2.sqrt(),
+    Found {
+        converged: false,
+        position2: best.1,
+        orientation2: best.2,
         iterations,
         restarts,
-        best_q,
-    })
+    }
 }
 
 /// One damped-least-squares step from `ws.q`, respecting the limits: a
@@ -266,19 +356,28 @@ pub fn solve_with(
 /// share of the motion is subtracted from the residual, and the remaining
 /// variables are solved again (up to `passes` times), so redundant joints
 /// make up for the clamped ones instead of the step being cut short.
-fn limited_step(
+#[inline(always)]
+fn limited_step<const F: bool>(
     ws: &mut IkWorkspace,
     e: &[Real; 6],
     lambda2: Real,
     lower: &[Real],
     upper: &[Real],
     passes: usize,
+    max_step: Real,
 ) -> bool {
-    if !dls_step(&ws.cols, e, lambda2, &mut ws.dq) {
+    if !dls_step::<F>(&ws.cols, e, lambda2, &mut ws.dq) {
         return false;
     }
     let mut copied = false;
     let mut e = *e;
+    // The step is linear in e: shrinking both keeps them consistent.
+    let largest = ws.dq.iter().fold(0.0, |m: Real, d| m.max(d.abs()));
+    if largest > max_step {
+        let f = max_step / largest;
+        ws.dq.iter_mut().for_each(|d| *d *= f);
+        e.iter_mut().for_each(|x| *x *= f);
+    }
     for _ in 0..passes {
         let mut violated = false;
         for i in 0..ws.q.len() {
@@ -306,7 +405,7 @@ fn limited_step(
         if !violated {
             break;
         }
-        if !dls_step(&ws.free_cols, &e, lambda2, &mut ws.dq) {
+        if !dls_step::<F>(&ws.free_cols, &e, lambda2, &mut ws.dq) {
             return false;
         }
         // Variables set onto a limit have zero columns, hence zero steps.

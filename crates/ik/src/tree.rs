@@ -399,7 +399,7 @@ impl KinematicTree {
                         pose.translation.vector += pose.rotation * (j.axis.into_inner() * value);
                     }
                     JointKind::Revolute | JointKind::Continuous => {
-                        let (s, c) = sin_cos(0.5 * value);
+                        let (s, c) = sin_cos::<false>(0.5 * value);
                         let a = &j.axis;
                         let qj =
                             Rotation::new_unchecked(Quaternion::new(c, s * a.x, s * a.y, s * a.z));
