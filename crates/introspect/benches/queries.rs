@@ -77,3 +77,10 @@ fn fetch_and_deliver_params_one_transport(bencher: Bencher) {
     let sub = TaskPath::new("transporting#7");
     bencher.bench(|| successful_fetch_and_deliver_params(&tree, &sub).len());
 }
+
+/// Only the first goal of the query.
+#[divan::bench]
+fn query_text_one_goal(bencher: Bencher) {
+    let tree = tree();
+    bencher.bench(|| query(&tree, "action_subtask(P, picking-up, T, A)").map(|a| a.rows.len()));
+}
