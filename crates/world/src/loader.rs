@@ -27,6 +27,7 @@ use crate::convert::iso_from_xyz_rpy;
 use crate::description::RobotDescription;
 use crate::environment::Environment;
 use crate::error::WorldError;
+use crate::object::ObjectModel;
 use crate::robot::Robot;
 use crate::robot_model::{CollisionModel, JointKind, JointModel, LinkModel, RobotModel, UrdfModel};
 use crate::shape::{CollisionMode, Geometry, MeshData};
@@ -257,6 +258,24 @@ pub fn load_robot_urdf(urdf: &Path, config: &LoadConfig) -> Result<Robot, WorldE
 pub fn load_environment(urdf: &Path, config: &LoadConfig) -> Result<Environment, WorldError> {
     let model = load_robot_model(urdf, config)?;
     Environment::new(&model, &[])
+}
+
+/// Loads an object model from a URDF of one link with one `<collision>`
+/// element (its origin is the object's frame offset).
+pub fn load_object(urdf: &Path, name: &str, kind: &str) -> Result<ObjectModel, WorldError> {
+    let (model, _) = read_urdf(urdf, &LoadConfig::default())?;
+    let collisions: Vec<&CollisionModel> = model.links.iter().flat_map(|l| &l.collisions).collect();
+    match collisions.as_slice() {
+        [c] => ObjectModel::with_origin(name, kind, c.geometry.clone(), c.origin),
+        other => Err(WorldError::invalid_urdf(
+            urdf,
+            "robot",
+            format!(
+                "an object model needs exactly one <collision> element, this one has {}",
+                other.len()
+            ),
+        )),
+    }
 }
 
 type MeshKey = (PathBuf, [u64; 3]);

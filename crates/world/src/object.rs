@@ -22,8 +22,8 @@ pub struct ObjectModel {
     pub geometry: Geometry,
     /// The parry shape, posed in the object frame by `shape_offset`.
     pub shape: SharedShape,
-    /// The parry shape's pose in the object frame (identity except for
-    /// cylinders).
+    /// The parry shape's pose in the object frame (the geometry's origin,
+    /// and for cylinders the turn from parry's y axis to z).
     pub shape_offset: nalgebra::Isometry3<f64>,
     /// The bounding box of the shape in the object frame.
     pub local_aabb: Aabb,
@@ -49,11 +49,22 @@ impl ObjectModel {
     /// # Ok::<(), prospect_world::WorldError>(())
     /// ```
     pub fn new(name: &str, kind: &str, geometry: Geometry) -> Result<ObjectModel, WorldError> {
-        let s = Shape::new(
+        ObjectModel::with_origin(name, kind, geometry, nalgebra::Isometry3::identity())
+    }
+
+    /// Builds an object whose geometry sits at `origin` in the object frame.
+    pub fn with_origin(
+        name: &str,
+        kind: &str,
+        geometry: Geometry,
+        origin: nalgebra::Isometry3<f64>,
+    ) -> Result<ObjectModel, WorldError> {
+        let mut s = Shape::new(
             &geometry,
             CollisionMode::Convex,
             &format!("object \"{name}\""),
         )?;
+        s.offset = origin * s.offset;
         let local_aabb = s
             .local_aabb
             .transform_by(&crate::convert::pose_from_iso(&s.offset));

@@ -90,8 +90,10 @@ pub fn placement_stability(
         .local_aabb
         .transform_by(&pose_from_iso(&start))
         .loosened(config.neighbourhood.max(0.0));
-    let mut phys = PhysicsWorld::default();
-    phys.gravity = parry3d::math::Vector::new(0.0, 0.0, -9.81);
+    let mut phys = PhysicsWorld {
+        gravity: parry3d::math::Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
     phys.integration_parameters.dt = config.dt as f32;
     let env = statics.environment();
     for e in env

@@ -159,7 +159,7 @@ impl RobotModel {
             }
             parent_joint[c] = Some(j);
             if let Some((lo, hi)) = joint.limits
-                && !(lo <= hi)
+                && (lo > hi || lo.is_nan() || hi.is_nan())
             {
                 return Err(WorldError::invalid_urdf(
                     &file,
