@@ -1,16 +1,37 @@
 """Typed stubs of the native module prospect._native (crates/py)."""
 
 import os
-from typing import Any, Mapping, Optional, Sequence, Union
+from pathlib import Path
+from typing import Any, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import TypeAlias
+
+__all__ = [
+    "__version__",
+    "ProspectError",
+    "ParseError",
+    "LoadError",
+    "UrdfError",
+    "DescriptionError",
+    "SceneError",
+    "PlanningError",
+    "KinematicsError",
+    "IkError",
+    "IkNotConverged",
+    "Robot",
+    "Chain",
+    "IkSolution",
+    "World",
+]
 
 __version__: str
 
-JointValues = Union[Mapping[str, float], Sequence[float], npt.ArrayLike]
-ChainSpec = Union[str, tuple[str, str], "Chain"]
-StrPath = Union[str, "os.PathLike[str]"]
+_JointValues: TypeAlias = Union[Mapping[str, float], Sequence[float], npt.ArrayLike]
+_ChainSpec: TypeAlias = Union[str, tuple[str, str], "Chain"]
+_StrPath: TypeAlias = Union[str, "os.PathLike[str]"]
+_Side: TypeAlias = tuple[str, str]
 
 class ProspectError(Exception): ...
 class ParseError(ProspectError): ...
@@ -29,6 +50,7 @@ class IkNotConverged(IkError):
     iterations: int
     restarts: int
 
+@final
 class IkSolution:
     @property
     def q(self) -> npt.NDArray[np.float64]: ...
@@ -41,6 +63,7 @@ class IkSolution:
     @property
     def restarts(self) -> int: ...
 
+@final
 class Chain:
     @property
     def name(self) -> Optional[str]: ...
@@ -58,24 +81,25 @@ class Chain:
     def upper(self) -> npt.NDArray[np.float64]: ...
     @property
     def park(self) -> Optional[npt.NDArray[np.float64]]: ...
-    def fk(self, q: JointValues) -> npt.NDArray[np.float64]: ...
+    def fk(self, q: _JointValues) -> npt.NDArray[np.float64]: ...
     def fk_batch(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
-    def jacobian(self, q: JointValues) -> npt.NDArray[np.float64]: ...
+    def jacobian(self, q: _JointValues) -> npt.NDArray[np.float64]: ...
 
+@final
 class Robot:
     @staticmethod
     def from_urdf(
-        path: StrPath,
-        description: Optional[StrPath] = None,
-        package_dirs: Sequence[StrPath] = ...,
+        path: _StrPath,
+        description: Optional[_StrPath] = None,
+        package_dirs: Sequence[_StrPath] = ...,
         collision: str = "convex",
     ) -> Robot: ...
     @staticmethod
-    def load(description: StrPath) -> Robot: ...
+    def load(description: _StrPath) -> Robot: ...
     @property
     def name(self) -> str: ...
     @property
-    def urdf(self) -> str: ...
+    def urdf(self) -> Path: ...
     @property
     def link_names(self) -> list[str]: ...
     @property
@@ -90,34 +114,33 @@ class Robot:
     def default_configuration(self) -> dict[str, float]: ...
     @property
     def arms(self) -> dict[str, Chain]: ...
-    def chain(self, chain: ChainSpec) -> Chain: ...
-    def fk(self, q: Optional[JointValues] = None) -> dict[str, npt.NDArray[np.float64]]: ...
-    def jacobian(self, chain: ChainSpec, q: JointValues) -> npt.NDArray[np.float64]: ...
+    def chain(self, chain: _ChainSpec) -> Chain: ...
+    def fk(self, q: Optional[_JointValues] = None) -> dict[str, npt.NDArray[np.float64]]: ...
+    def jacobian(self, chain: _ChainSpec, q: _JointValues) -> npt.NDArray[np.float64]: ...
     def ik(
         self,
-        chain: ChainSpec,
+        chain: _ChainSpec,
         target: npt.ArrayLike,
-        q0: Optional[JointValues] = None,
+        q0: Optional[_JointValues] = None,
         **options: Any,
     ) -> IkSolution: ...
     def ik_batch(
         self,
-        chain: ChainSpec,
+        chain: _ChainSpec,
         targets: npt.ArrayLike,
-        q0: Optional[Union[JointValues, npt.ArrayLike]] = None,
+        q0: Optional[Union[_JointValues, npt.ArrayLike]] = None,
         threads: Optional[int] = None,
         **options: Any,
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.bool_]]: ...
 
-Side = tuple[str, str]
-
+@final
 class World:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: Robot,
-        environment: Optional[StrPath] = None,
-        package_dirs: Sequence[StrPath] = ...,
-    ) -> None: ...
+        environment: Optional[_StrPath] = None,
+        package_dirs: Sequence[_StrPath] = ...,
+    ) -> World: ...
     @property
     def robot(self) -> Robot: ...
     @property
@@ -137,7 +160,7 @@ class World:
         objects: bool = True,
         self_collision: bool = True,
         margin: float = 0.0,
-    ) -> list[tuple[Side, Side]]: ...
+    ) -> list[tuple[_Side, _Side]]: ...
     def in_collision(
         self,
         *,

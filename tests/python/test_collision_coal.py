@@ -148,6 +148,7 @@ def test_collision_agrees_with_coal(coal: Any, pin: Any, setup: dict[str, Any], 
     world = setup["world"]
     agree, ours_hits, coal_hits = 0, 0, 0
     disagreements = []
+    near = []  # coal's smallest distance of the configurations that do not collide
     for k in range(N_CONFIGS):
         base = (float(rng.uniform(-BASE_RANGE, BASE_RANGE)), float(rng.uniform(-BASE_RANGE, BASE_RANGE)), float(rng.uniform(-math.pi, math.pi)))
         q = random_configuration(limits, rng)
@@ -157,12 +158,16 @@ def test_collision_agrees_with_coal(coal: Any, pin: Any, setup: dict[str, Any], 
         theirs, dmin, pairs = coal_check(coal, pin, setup, base, q)
         ours_hits += ours
         coal_hits += theirs
+        if not theirs:
+            near.append(dmin)
         if ours == theirs:
             agree += 1
         else:
             ours_pairs = [(a[1], b[1]) for a, b in world.collisions(self_collision=False, objects=False)]
             disagreements.append((k, ours, theirs, dmin, ours_pairs, pairs))
     print(f"\ncollision vs coal: {agree}/{N_CONFIGS} agree ({100.0 * agree / N_CONFIGS:.2f}%); prospect {ours_hits} collide, coal {coal_hits}")
+    near_mm = np.array(near) * 1e3
+    print(f"  free configurations: {np.sum(near_mm < 10)} within 10 mm of the kitchen, {np.sum(near_mm < 1)} within 1 mm, closest {near_mm.min():.3f} mm")
     for k, ours, theirs, dmin, ours_pairs, pairs in disagreements:
         print(f"  configuration {k}: prospect {ours}, coal {theirs}, coal's smallest distance {dmin:.3e} m; prospect pairs {ours_pairs}, coal pairs {pairs}")
     assert 0.3 <= coal_hits / N_CONFIGS <= 0.7, "the sampling should make about half the configurations collide"

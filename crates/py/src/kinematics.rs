@@ -6,7 +6,10 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use nalgebra::Isometry3;
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayLike3};
+use numpy::{
+    AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2, PyArrayLike3,
+    PyArrayMethods,
+};
 use prospect_ik::{Chain, IkConfig, IkError as RustIkError, IkWorkspace, solve_with};
 use prospect_world::{CollisionMode, LoadConfig, Robot, loader};
 use pyo3::exceptions::PyTypeError;
@@ -178,14 +181,58 @@ fn tree_q(robot: &Robot, q: Option<&Bound<'_, PyAny>>) -> Result<Vec<f64>, Error
     Ok(v)
 }
 
-/// A 1-d float sequence (numpy array, list, tuple).
+/// A 1-d float sequence (numpy array, list, tuple). float64 arrays are read
+/// directly; anything else goes through `numpy.asarray` (about 1 µs more).
 fn sequence(q: &Bound<'_, PyAny>) -> Result<Vec<f64>, Error> {
+    if let Ok(a) = q.cast::<PyArray1<f64>>() {
+        return Ok(a.try_readonly().map_err(borrow_error)?.as_array().to_vec());
+    }
     if let Ok(a) = q.extract::<PyArrayLike1<'_, f64, AllowTypeChange>>() {
         return Ok(a.as_array().to_vec());
     }
     Err(Error::Py(PyTypeError::new_err(
         "expected a dict joint name -> value or a 1-d sequence of floats",
     )))
+}
+
+/// An array that is being written elsewhere.
+fn borrow_error(e: numpy::BorrowError) -> Error {
+    Error::Value(format!("cannot read the array: {e}"))
+}
+
+/// A target pose from a (4, 4) array-like (float64 arrays read directly).
+fn pose_arg(target: &Bound<'_, PyAny>) -> Result<Isometry3<f64>, Error> {
+    let what = || "target".to_string();
+    if let Ok(a) = target.cast::<PyArray2<f64>>() {
+        return pose_from_view(a.try_readonly().map_err(borrow_error)?.as_array(), &what);
+    }
+    let a: PyArrayLike2<'_, f64, AllowTypeChange> = target.extract()?;
+    pose_from_view(a.as_array(), &what)
+}
+
+/// Target poses from an (N, 4, 4) array-like.
+fn poses_arg(targets: &Bound<'_, PyAny>) -> Result<Vec<Isometry3<f64>>, Error> {
+    let convert =
+        |view: numpy::ndarray::ArrayView3<'_, f64>| -> Result<Vec<Isometry3<f64>>, Error> {
+            let shape = view.shape();
+            if shape[1] != 4 || shape[2] != 4 {
+                return Err(Error::Kinematics(format!(
+                    "targets have shape {shape:?}, expected (N, 4, 4)"
+                )));
+            }
+            (0..shape[0])
+                .map(|i| {
+                    pose_from_view(view.index_axis(numpy::ndarray::Axis(0), i), &|| {
+                        format!("targets[{i}]")
+                    })
+                })
+                .collect()
+        };
+    if let Ok(a) = targets.cast::<PyArray3<f64>>() {
+        return convert(a.try_readonly().map_err(borrow_error)?.as_array());
+    }
+    let a: PyArrayLike3<'_, f64, AllowTypeChange> = targets.extract()?;
+    convert(a.as_array())
 }
 
 /// The variable index of joint `name`, with an error that says why a
@@ -491,13 +538,13 @@ impl PyRobot {
         &self,
         py: Python<'py>,
         chain: &Bound<'py, PyAny>,
-        target: PyArrayLike2<'py, f64, AllowTypeChange>,
+        target: &Bound<'py, PyAny>,
         q0: Option<&Bound<'py, PyAny>>,
         options: Option<&Bound<'py, PyDict>>,
     ) -> Result<IkSolution, Error> {
         let chain = self.resolve(chain)?;
         check_ik_chain(&chain.chain)?;
-        let target = pose_from_view(target.as_array(), &|| "target".to_string())?;
+        let target = pose_arg(target)?;
         let q0 = match q0 {
             Some(q) => chain_q(&self.robot, &chain.chain, q)?,
             None => default_seed(&chain),
@@ -528,7 +575,7 @@ impl PyRobot {
         &self,
         py: Python<'py>,
         chain: &Bound<'py, PyAny>,
-        targets: PyArrayLike3<'py, f64, AllowTypeChange>,
+        targets: &Bound<'py, PyAny>,
         q0: Option<&Bound<'py, PyAny>>,
         threads: Option<usize>,
         options: Option<&Bound<'py, PyDict>>,
@@ -536,21 +583,8 @@ impl PyRobot {
         let chain = self.resolve(chain)?;
         check_ik_chain(&chain.chain)?;
         let dof = chain.chain.dof();
-        let view = targets.as_array();
-        let shape = view.shape();
-        if shape[1] != 4 || shape[2] != 4 {
-            return Err(Error::Kinematics(format!(
-                "targets have shape {shape:?}, expected (N, 4, 4)"
-            )));
-        }
-        let n = shape[0];
-        let mut poses = Vec::with_capacity(n);
-        for i in 0..n {
-            poses.push(pose_from_view(
-                view.index_axis(numpy::ndarray::Axis(0), i),
-                &|| format!("targets[{i}]"),
-            )?);
-        }
+        let poses = poses_arg(targets)?;
+        let n = poses.len();
         let (seeds, stride) = match q0 {
             None => (default_seed(&chain), 0),
             Some(q) => {

@@ -1,0 +1,55 @@
+"""What Python adds to IK (issue 6): the cost of one `Robot.ik` call above
+the Rust solve, and `ik_batch`'s rate on one core and on all of them.
+
+The figures are printed; they are asserted only with PROSPECT_ASSERT_SPEED=1,
+on a quiet machine (a shared, loaded one makes them meaningless)."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+from conftest import PR2_TOML
+
+import prospect
+
+N = 1000
+
+
+def best_of(n: int, f) -> float:  # type: ignore[no-untyped-def]
+    best = float("inf")
+    for _ in range(n):
+        t = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def test_ik_overhead_and_batch_rate() -> None:
+    robot = prospect.Robot.load(PR2_TOML)
+    chain = robot.chain("right")
+    rng = np.random.default_rng(0)
+    lo = np.where(np.isfinite(chain.lower), chain.lower, -np.pi)
+    hi = np.where(np.isfinite(chain.upper), chain.upper, np.pi)
+    targets = chain.fk_batch(rng.uniform(lo, hi, size=(N, chain.dof)))
+    park = chain.park
+
+    def singles() -> None:
+        for t in targets:
+            try:
+                robot.ik(chain, t, q0=park)
+            except prospect.IkNotConverged:
+                pass
+
+    one_core = best_of(5, lambda: robot.ik_batch(chain, targets, q0=park, threads=1))
+    all_cores = best_of(5, lambda: robot.ik_batch(chain, targets, q0=park))
+    single = best_of(3, singles)
+    overhead_us = (single - one_core) / N * 1e6
+    print(
+        f"\nik_batch: {N / one_core:,.0f} solves/s on one core, {N / all_cores:,.0f} on all cores ({os.cpu_count()});"
+        f" a single ik call adds {overhead_us:.2f} us above the batched Rust solve"
+    )
+    if os.environ.get("PROSPECT_ASSERT_SPEED") == "1":
+        assert overhead_us <= 2.0
+        assert N / one_core >= 70_000
