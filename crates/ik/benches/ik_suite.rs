@@ -20,9 +20,19 @@ fn main() {
     let chain = pr2_fixture::right_arm();
     let targets = random_targets(&chain, TARGETS, TARGET_SEED);
     let config = IkConfig::default();
-    // Warm caches and clocks, then measure.
+    // Warm caches and clocks, then measure a few rounds: on a shared
+    // machine single rounds vary; the solves themselves are deterministic.
     let _ = ik_suite(&chain, &targets, &pr2_fixture::PARK, &config);
-    match ik_suite(&chain, &targets, &pr2_fixture::PARK, &config) {
+    for _ in 0..ROUNDS {
+        report(ik_suite(&chain, &targets, &pr2_fixture::PARK, &config));
+    }
+}
+
+/// Rounds of the suite.
+const ROUNDS: usize = 5;
+
+fn report(stats: Result<prospect_ik::bench::IkStats, prospect_ik::IkError>) {
+    match stats {
         Ok(s) => println!(
             "ik_suite: PR2 right arm, {} targets (seed {TARGET_SEED}) from the park pose: \
              success {:.1}%, median {:.2} µs, mean {:.2} µs, p99 {:.2} µs, max {:.1} µs; \

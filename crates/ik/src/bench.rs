@@ -162,8 +162,8 @@ pub fn fk_us(chain: &Chain, configs: &[Vec<Real>], rounds: usize) -> Real {
     per_call_us(start, rounds * configs.len())
 }
 
-/// Mean time (µs) of one [`Chain::jacobian`] (FK plus the 6×N Jacobian) over
-/// `rounds` passes over `configs`.
+/// Mean time (µs) of one [`Chain::jacobian`] (the pass computes the tip
+/// frame and the 6×N Jacobian) over `rounds` passes over `configs`.
 pub fn jacobian_us(chain: &Chain, configs: &[Vec<Real>], rounds: usize) -> Result<Real, IkError> {
     let mut jac = chain.jacobian_buffer();
     let start = Instant::now();

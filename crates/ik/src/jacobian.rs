@@ -17,8 +17,9 @@ impl Chain {
     /// The geometric Jacobian at `q`, written into `out` (6 × [`dof`](Self::dof)):
     /// column `i` maps the rate of variable `i` to the tip's linear velocity
     /// (rows 0..3) and angular velocity (rows 3..6), both in the root frame,
-    /// with the tip as reference point. Returns the tip pose, which the same
-    /// pass computes. Allocation-free.
+    /// with the tip as reference point. Allocation-free. (The pass computes
+    /// the tip frame too; [`fk_and_jacobian`](Self::fk_and_jacobian) also
+    /// returns it as a pose.)
     ///
     /// ```
     /// # use prospect_ik::{JointKind, JointSpec, KinematicTree, LinkSpec, Pose};
@@ -31,13 +32,24 @@ impl Chain {
     /// # ])?;
     /// let chain = tree.chain("base", "tool")?;
     /// let mut jac = chain.jacobian_buffer();
-    /// let tip = chain.jacobian(&[0.0], &mut jac)?;
+    /// chain.jacobian(&[0.0], &mut jac)?;
     /// // Turning about z at the origin moves a tip at (1, 0, 0) along +y.
     /// assert_eq!(jac.column(0).as_slice(), &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    /// let tip = chain.fk_and_jacobian(&[0.0], &mut jac)?;
     /// assert_eq!(tip.translation.x, 1.0);
     /// # Ok::<(), prospect_ik::IkError>(())
     /// ```
-    pub fn jacobian(&self, q: &[Real], out: &mut Jacobian) -> Result<Pose, IkError> {
+    pub fn jacobian(&self, q: &[Real], out: &mut Jacobian) -> Result<(), IkError> {
+        self.jacobian_frame(q, out).map(|_| ())
+    }
+
+    /// [`jacobian`](Self::jacobian), also returning the tip pose
+    /// ([`fk`](Self::fk)) that the same pass computes.
+    pub fn fk_and_jacobian(&self, q: &[Real], out: &mut Jacobian) -> Result<Pose, IkError> {
+        self.jacobian_frame(q, out).map(Frame::to_pose)
+    }
+
+    fn jacobian_frame(&self, q: &[Real], out: &mut Jacobian) -> Result<Frame, IkError> {
         self.check_q(q)?;
         if out.ncols() != self.dof() {
             return Err(IkError::DimensionMismatch {
@@ -47,7 +59,7 @@ impl Chain {
             });
         }
         let (cols, _) = out.as_mut_slice().as_chunks_mut::<6>();
-        Ok(self.fk_jacobian(q, cols).to_pose())
+        Ok(self.fk_jacobian(q, cols))
     }
 
     /// Tip frame and Jacobian columns `[vx, vy, vz, wx, wy, wz]`;

@@ -4,6 +4,7 @@
 use std::collections::HashMap;
 
 use crate::chain::Chain;
+use crate::cpu::dispatch;
 use crate::error::IkError;
 use crate::joint::{JointKind, JointLimits, JointSpec};
 use crate::math::{Pose, Real, Rotation, UnitVector3};
@@ -381,35 +382,7 @@ impl KinematicTree {
                 what: format!("q[{i}]"),
             });
         }
-        for link in 0..out.len() {
-            let (Some(Some(j)), Some(Some(p))) = (self.joints.get(link), self.parent.get(link))
-            else {
-                out[link] = *root;
-                continue;
-            };
-            let mut pose = if j.origin_is_identity {
-                out[*p]
-            } else {
-                out[*p] * j.origin
-            };
-            if let Some(d) = j.drive {
-                let value = d.scale * q[d.var] + d.offset;
-                match j.kind {
-                    JointKind::Prismatic => {
-                        pose.translation.vector += pose.rotation * (j.axis.into_inner() * value);
-                    }
-                    JointKind::Revolute | JointKind::Continuous => {
-                        let (s, c) = sin_cos::<false>(0.5 * value);
-                        let a = &j.axis;
-                        let qj =
-                            Rotation::new_unchecked(Quaternion::new(c, s * a.x, s * a.y, s * a.z));
-                        pose.rotation *= qj;
-                    }
-                    JointKind::Fixed => {}
-                }
-            }
-            out[link] = pose;
-        }
+        fk_all(self, q, root, out);
         Ok(())
     }
 
@@ -452,5 +425,41 @@ impl KinematicTree {
             &joints,
             &self.variables,
         ))
+    }
+}
+
+dispatch! {
+    /// The loop of [`KinematicTree::fk_all`] on checked inputs.
+    fn fk_all(tree: &KinematicTree, q: &[Real], root: &Pose, out: &mut [Pose]) -> () => fk_all_body
+}
+
+#[inline(always)]
+fn fk_all_body<const F: bool>(tree: &KinematicTree, q: &[Real], root: &Pose, out: &mut [Pose]) {
+    for link in 0..out.len() {
+        let (Some(Some(j)), Some(Some(p))) = (tree.joints.get(link), tree.parent.get(link)) else {
+            out[link] = *root;
+            continue;
+        };
+        let mut pose = if j.origin_is_identity {
+            out[*p]
+        } else {
+            out[*p] * j.origin
+        };
+        if let Some(d) = j.drive {
+            let value = d.scale * q[d.var] + d.offset;
+            match j.kind {
+                JointKind::Prismatic => {
+                    pose.translation.vector += pose.rotation * (j.axis.into_inner() * value);
+                }
+                JointKind::Revolute | JointKind::Continuous => {
+                    let (s, c) = sin_cos::<F>(0.5 * value);
+                    let a = &j.axis;
+                    let qj = Rotation::new_unchecked(Quaternion::new(c, s * a.x, s * a.y, s * a.z));
+                    pose.rotation *= qj;
+                }
+                JointKind::Fixed => {}
+            }
+        }
+        out[link] = pose;
     }
 }

@@ -235,7 +235,7 @@ fn jacobian_matches_finite_differences() {
         let mut jac = chain.jacobian_buffer();
         for _ in 0..200 {
             let q = random_configuration(&chain, &mut rng);
-            let tip = chain.jacobian(&q, &mut jac).unwrap();
+            let tip = chain.fk_and_jacobian(&q, &mut jac).unwrap();
             assert_eq!(tip, chain.fk(&q));
             let fd = finite_difference_jacobian(&chain, &q);
             let err = (&jac - &fd).abs().max();

@@ -62,7 +62,7 @@ fn jacobian_matches_pinocchio() {
     let mut jac = chain.jacobian_buffer();
     let mut worst: f64 = 0.0;
     for s in samples() {
-        let tip = chain.jacobian(&s.q, &mut jac).unwrap();
+        let tip = chain.fk_and_jacobian(&s.q, &mut jac).unwrap();
         assert!(max_pose_deviation(&tip, &s.pose) <= 1e-9);
         for i in 0..6 {
             for j in 0..7 {
