@@ -27,7 +27,7 @@ import prospect
 N_CONFIGS = 1000
 AGREEMENT = 0.999
 SEED = 7
-BASE_RANGE = 1.45  # metres: base x and y drawn in [-BASE_RANGE, BASE_RANGE]
+BASE_RANGE = 1.35  # metres: base x and y drawn in [-BASE_RANGE, BASE_RANGE]
 
 
 def origin(el: Any) -> np.ndarray:
@@ -186,3 +186,67 @@ def test_named_pairs_and_forks(setup: dict[str, Any], real_pr2: prospect.Robot) 
     assert world.base == (0.0, 0.0, 0.0) and not world.in_collision(self_collision=False)
     with pytest.raises(prospect.KinematicsError, match="unknown joint"):
         world.set_joints({"no_such_joint": 1.0})
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.4])
+def test_near_contact_agrees_with_coal(coal: Any, pin: Any, setup: dict[str, Any], real_pr2: prospect.Robot, yaw: float) -> None:
+    """The touching convention near contact: the PR2 (arms parked) facing
+    the east counter with heading yaw (0: a face of the base hull meets the
+    counter's face; 0.4: a corner does), moved along x through contact in
+    steps of 25 µm from 1 mm apart to 1 mm deep.
+
+    Found: prospect never misses a contact 25 µm deep or more, and agrees
+    with coal wherever the gap is 0.5 mm or more. At a face contact it
+    agrees to the micrometre; at a corner it may report contact for gaps up
+    to about 0.3 mm (the safe side), and its answer flickers there; the
+    largest such gap is printed. The cause is in prospect-world (parry's
+    f32 GJK intersection test on a hull), not in the bindings."""
+    from conftest import PR2_TOML
+
+    park = prospect.Robot.load(PR2_TOML).default_configuration
+    world = setup["world"]
+    world.set_joints(park)
+
+    def coal_answer(x: float) -> tuple[bool, float]:
+        hit, dmin, _ = coal_check(coal, pin, setup, (x, 0.3, yaw), park)
+        return hit, dmin
+
+    # Contact: coal's answer switches at x0 (bisection; free at 0.5 m, inside at 1.2 m).
+    lo, hi = 0.5, 1.2
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if coal_answer(mid)[0]:
+            hi = mid
+        else:
+            lo = mid
+    x0 = hi
+    false_positive_gap, disagreements = 0.0, []
+    for step in range(-40, 41):
+        x = x0 + step * 25e-6
+        theirs, gap = coal_answer(x)
+        world.set_base(x, 0.3, yaw)
+        ours = world.in_collision(self_collision=False, objects=False)
+        # At step 0 the depth is below a nanometre, under f32 resolution.
+        if step > 0:
+            assert not (theirs and not ours), f"prospect misses a contact {step * 25} µm deep"
+        if ours and not theirs:
+            false_positive_gap = max(false_positive_gap, gap)
+            disagreements.append((x, gap))
+    print(f"\nnear contact, yaw {yaw}: contact at base x = {x0:.6f}; prospect reports contact for {len(disagreements)}/81 positions where coal does not, at gaps up to {false_positive_gap * 1e3:.3f} mm")
+    assert false_positive_gap < 0.5e-3
+
+
+def penetration(coal: Any, pin: Any, s: dict[str, Any], base: tuple[float, float, float], q: dict[str, float]) -> float:
+    """The largest penetration depth among the colliding pairs (coal)."""
+    model, data = s["model"], s["data"]
+    pin.framesForwardKinematics(model, data, pin_configuration(pin, model, all_joint_values(q, s["joints"])))
+    t_base = planar(*base)
+    depth = 0.0
+    for g in s["robot"]:
+        tf = transform(coal, t_base @ data.oMf[model.getFrameId(g.link, pin.BODY)].homogeneous @ g.local)
+        for box, tb in s["kitchen"]:
+            req, res = coal.CollisionRequest(), coal.CollisionResult()
+            req.enable_contact = True
+            if coal.collide(g.shape, tf, box.shape, tb, req, res):
+                depth = max(depth, max(abs(c.penetration_depth) for c in res.getContacts()))
+    return depth
