@@ -35,21 +35,49 @@ def test_ik_overhead_and_batch_rate() -> None:
     targets = chain.fk_batch(rng.uniform(lo, hi, size=(N, chain.dof)))
     park = chain.park
 
-    def singles() -> None:
-        for t in targets:
-            try:
-                robot.ik(chain, t, q0=park)
-            except prospect.IkNotConverged:
-                pass
-
     one_core = best_of(5, lambda: robot.ik_batch(chain, targets, q0=park, threads=1))
     all_cores = best_of(5, lambda: robot.ik_batch(chain, targets, q0=park))
-    single = best_of(3, singles)
-    overhead_us = (single - one_core) / N * 1e6
+
+    # The overhead on a cheap solve (a few iterations), so that the solve's
+    # own variation does not hide it: N single calls against the batch of
+    # the same N targets on one thread.
+    easy = np.repeat(chain.fk(park + 0.05)[None], N, axis=0)
+
+    def singles() -> None:
+        for t in easy:
+            robot.ik(chain, t, q0=park)
+
+    batch_easy = best_of(5, lambda: robot.ik_batch(chain, easy, q0=park, threads=1))
+    single = best_of(5, singles)
+    overhead_us = (single - batch_easy) / N * 1e6
     print(
         f"\nik_batch: {N / one_core:,.0f} solves/s on one core, {N / all_cores:,.0f} on all cores ({os.cpu_count()});"
-        f" a single ik call adds {overhead_us:.2f} us above the batched Rust solve"
+        f" a single ik call takes {single / N * 1e6:.2f} us, {overhead_us:.2f} us above the Rust solve ({batch_easy / N * 1e6:.2f} us)"
     )
     if os.environ.get("PROSPECT_ASSERT_SPEED") == "1":
         assert overhead_us <= 2.0
         assert N / one_core >= 70_000
+
+
+def test_ik_batch_releases_the_gil() -> None:
+    """While ik_batch runs on another thread, this thread keeps running Python."""
+    import threading
+
+    robot = prospect.Robot.load(PR2_TOML)
+    chain = robot.chain("right")
+    far = chain.fk(chain.park)
+    far[:3, 3] += 5.0  # unreachable: every solve uses its whole budget
+    targets = np.repeat(far[None], 400, axis=0)
+    done = threading.Event()
+
+    def work() -> None:
+        robot.ik_batch(chain, targets, threads=1)
+        done.set()
+
+    t = threading.Thread(target=work)
+    ticks = 0
+    t.start()
+    while not done.is_set():
+        ticks += 1
+    t.join()
+    assert ticks > 1000
