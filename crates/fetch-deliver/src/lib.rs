@@ -1,1 +1,29 @@
-//! prospect-fetch-deliver: see ARCHITECTURE.md.
+//! The fetch-and-deliver domain of prospect: process modules (projection and
+//! simulated reality), reasoning rules, the searching / fetching / delivering
+//! / transporting plans, `with_projected_task_tree` with parallel rollouts,
+//! scenes and the breakfast experiment. See ARCHITECTURE.md.
+#![warn(missing_docs)]
+
+pub mod cost;
+pub mod costmap;
+pub mod domain;
+pub mod error;
+pub mod grasp;
+pub mod noise;
+pub mod plans;
+pub mod pose;
+pub mod process_module;
+pub mod projected;
+pub mod projection;
+pub mod random;
+pub mod reality;
+pub mod rules;
+pub mod scenario;
+pub mod scene;
+pub mod seed;
+pub mod stats;
+pub mod teleport;
+
+pub use domain::{Agent, Domain, ProjectionSettings, Retries};
+pub use error::FetchDeliverError;
+pub use scene::Scene;

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use prospect_plan_core::{FailureClass, TaskNode, TaskTree};
+use prospect_plan_core::{FailureClass, TaskNode, TaskPath, TaskTree};
 use serde::Serialize;
 
 /// Counts of failures over one or more task trees. Each failure is counted
@@ -67,8 +67,14 @@ impl FailureStats {
 
     /// Adds the failures of `tree`.
     pub fn add_tree(&mut self, tree: &TaskTree) {
+        self.add_subtree(tree, &TaskPath::root());
+    }
+
+    /// Adds the failures raised in the subtree of `tree` at `subtree` (the
+    /// task there and every task below it).
+    pub fn add_subtree(&mut self, tree: &TaskTree, subtree: &TaskPath) {
         self.trees += 1;
-        for node in tree.nodes() {
+        for node in tree.nodes().iter().filter(|n| n.path.is_within(subtree)) {
             let Some(f) = node.raised_failure() else {
                 continue;
             };

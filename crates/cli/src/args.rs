@@ -1,0 +1,142 @@
+//! The command line: what `prospect --help` teaches.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Fast plan projection for mobile manipulation robots.
+///
+/// prospect runs a general transport plan ("bring the milk to the table")
+/// several times in a fast geometric copy of the robot's belief state, picks
+/// the best successful parameterisation (base poses, arm, grasp) with a cost
+/// function, and executes it. Without --scene, every command uses the
+/// built-in breakfast scene: a PR2 in a kitchen modelled on the IAI kitchen,
+/// transporting milk, cup, breakfast cereal, bowl and spoon to the table.
+#[derive(Debug, Parser)]
+#[command(name = "prospect", version, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// One scenario run in simulated reality: every object transported, a
+    /// summary table like the paper's "one scenario run" and the task tree.
+    Run(RunArgs),
+    /// Projection only: every rollout of one object's fetch and deliver, with
+    /// its parameters, failures, cost and wall time, and the choice.
+    Project(ProjectArgs),
+    /// The paper's breakfast experiment: N runs without projection and N with,
+    /// the four tables and a summary of Figure 7 with 95% confidence intervals.
+    Experiment(ExperimentArgs),
+    /// Measure the headline figures (kinematics, collision, forks, rollouts).
+    Bench(BenchArgs),
+    /// Robot descriptions.
+    #[command(subcommand)]
+    Robot(RobotCommand),
+}
+
+/// Options every scenario command shares.
+#[derive(Debug, Args)]
+pub struct SceneArgs {
+    /// Scene file (TOML, see docs/scene.md); the built-in breakfast scene if omitted.
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+    /// Seed of the run: the same seed gives the same result on any number of threads.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print JSON for scripts instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `prospect run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Project each object's fetch and deliver before executing it.
+    #[arg(long)]
+    pub projection: bool,
+    /// Rollouts per projection.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub rollouts: u32,
+    /// Cost function that ranks successful rollouts.
+    #[arg(long, value_enum, default_value_t = CostArg::Distance)]
+    pub cost: CostArg,
+    /// Do not print the task tree.
+    #[arg(long)]
+    pub no_tree: bool,
+}
+
+/// `prospect project`.
+#[derive(Debug, Args)]
+pub struct ProjectArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Object (its name in the scene) whose fetch and deliver is projected.
+    #[arg(long, default_value = "milk")]
+    pub object: String,
+    /// Number of rollouts.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub rollouts: u32,
+    /// Cost function that ranks successful rollouts.
+    #[arg(long, value_enum, default_value_t = CostArg::Distance)]
+    pub cost: CostArg,
+}
+
+/// `prospect experiment`.
+#[derive(Debug, Args)]
+pub struct ExperimentArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Scenario runs each way (without and with projection).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
+    pub runs: u32,
+    /// Rollouts per projection.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub rollouts: u32,
+    /// Cost function that ranks successful rollouts.
+    #[arg(long, value_enum, default_value_t = CostArg::Distance)]
+    pub cost: CostArg,
+}
+
+/// `prospect bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Print JSON for scripts instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Number of IK targets (seeded random reachable tool poses).
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub targets: u32,
+    /// Seed of the generated inputs.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// `prospect robot ...`.
+#[derive(Debug, Subcommand)]
+pub enum RobotCommand {
+    /// Load a robot description and its URDF and report chains, tool frames,
+    /// limits, collision shapes and self-collisions in the park pose.
+    Check {
+        /// The robot description file (TOML, see docs/robot-description.md).
+        file: PathBuf,
+        /// Print JSON for scripts instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// The cost functions the CLI offers (Rust and Python users can pass any).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CostArg {
+    /// The paper's heuristic: length of the route current base → pick base → place base, with turning.
+    Distance,
+    /// The fewest failures in the rollout.
+    Failures,
+}

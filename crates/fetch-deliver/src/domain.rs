@@ -1,0 +1,180 @@
+//! The domain of one scene, built once and shared by every run and rollout
+//! (`Arc`, read-only), and the [`Agent`]: the state one run owns, which its
+//! plans reach through their `Ctx`.
+
+use std::sync::Arc;
+
+use prospect_plan_core::Program;
+
+use crate::cost::CostFunction;
+use crate::costmap::FloorPlan;
+use crate::error::FetchDeliverError;
+use crate::process_module::ProcessModules;
+use crate::random::Rng;
+use crate::scene::Scene;
+use crate::teleport::Kinematics;
+
+/// How often the plans retry (CRAM's fetch and deliver retries by default).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Retries {
+    /// Search: other poses on the search surface.
+    pub search_poses: u32,
+    /// Fetch: other base locations (relocation).
+    pub base_locations: u32,
+    /// Fetch: other arm and grasp combinations at one base location.
+    pub grasps: u32,
+    /// Fetch: grasping again after the gripper closed on nothing.
+    pub regrasps: u32,
+    /// Deliver: other base locations for one target.
+    pub place_locations: u32,
+    /// Deliver: other target locations near the requested one.
+    pub target_locations: u32,
+}
+
+impl Default for Retries {
+    fn default() -> Self {
+        Retries {
+            search_poses: 10,
+            base_locations: 50,
+            grasps: 5,
+            regrasps: 2,
+            place_locations: 20,
+            target_locations: 2,
+        }
+    }
+}
+
+/// How `with_projected_task_tree` projects.
+#[derive(Clone)]
+pub struct ProjectionSettings {
+    /// Rollouts per projection (the paper: 4).
+    pub rollouts: usize,
+    /// Ranks the successful rollouts.
+    pub cost: CostFunction,
+    /// Re-project before grasping when re-perception moved the object by
+    /// more than this (metres, radians); `None` keeps the projected choice
+    /// (the paper's policy).
+    pub reproject: Option<(f64, f64)>,
+}
+
+impl std::fmt::Debug for ProjectionSettings {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ProjectionSettings")
+            .field("rollouts", &self.rollouts)
+            .field("cost", &self.cost.name())
+            .field("reproject", &self.reproject)
+            .finish()
+    }
+}
+
+impl Default for ProjectionSettings {
+    fn default() -> Self {
+        ProjectionSettings {
+            rollouts: 4,
+            cost: CostFunction::Distance,
+            reproject: None,
+        }
+    }
+}
+
+/// Everything about a scene that does not change while the robot acts.
+pub struct Domain {
+    /// The scene.
+    pub scene: Scene,
+    /// The robot's arms and torso, resolved for teleporting.
+    pub kinematics: Arc<Kinematics>,
+    /// The environment's floor plan, for base-location costmaps.
+    pub floor_plan: FloorPlan,
+    /// The radius of the base's inscribed circle (for costmaps).
+    pub footprint: f64,
+    /// Retry budgets of the plans.
+    pub retries: Retries,
+    /// The plans and reasoning rules.
+    pub program: Program<Agent>,
+}
+
+impl std::fmt::Debug for Domain {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Domain")
+            .field("scene", &self.scene.name)
+            .field("retries", &self.retries)
+            .finish()
+    }
+}
+
+impl Domain {
+    /// The domain of `scene` with the default retries.
+    pub fn new(scene: Scene) -> Result<Arc<Domain>, FetchDeliverError> {
+        Self::with_retries(scene, Retries::default())
+    }
+
+    /// The domain of `scene` with `retries`.
+    pub fn with_retries(scene: Scene, retries: Retries) -> Result<Arc<Domain>, FetchDeliverError> {
+        let kinematics = Arc::new(Kinematics::new(&scene.statics)?);
+        if kinematics.arms.is_empty() {
+            return Err(FetchDeliverError::invalid(
+                &scene.file,
+                "[robot]",
+                "the robot has no arm: fetch and deliver need one",
+            ));
+        }
+        let floor_plan = FloorPlan::new(&scene.statics);
+        let radius = scene
+            .statics
+            .robot()
+            .description()
+            .base
+            .as_ref()
+            .map_or(0.0, |b| b.footprint_radius);
+        // The inscribed circle of a square base is 1/√2 of its corner radius.
+        let footprint = radius * std::f64::consts::FRAC_1_SQRT_2;
+        Ok(Arc::new(Domain {
+            scene,
+            kinematics,
+            floor_plan,
+            footprint,
+            retries,
+            program: crate::plans::program(),
+        }))
+    }
+}
+
+/// The state of one run: its process modules, its own seeded RNG and what
+/// it recorded. Nothing in it is shared with another run.
+pub struct Agent {
+    /// The process modules (projection or reality).
+    pub pm: Box<dyn ProcessModules>,
+    /// Sampling in reasoning rules (costmaps, arm and grasp order).
+    pub rng: Rng,
+    /// The scene's domain.
+    pub domain: Arc<Domain>,
+    /// `Some` when transports project before they execute.
+    pub projection: Option<ProjectionSettings>,
+    /// The run's seed, from which projections derive their rollouts' seeds.
+    pub seed: u64,
+    /// What each projection of this run did.
+    pub projections: Vec<crate::projected::ProjectionRecord>,
+}
+
+impl std::fmt::Debug for Agent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Agent")
+            .field("seed", &self.seed)
+            .field("projection", &self.projection)
+            .finish()
+    }
+}
+
+impl Agent {
+    /// An agent acting through `pm` with its RNG seeded by `seed`.
+    pub fn new(pm: Box<dyn ProcessModules>, domain: Arc<Domain>, seed: u64) -> Agent {
+        Agent {
+            pm,
+            rng: Rng::new(seed),
+            domain,
+            projection: None,
+            seed,
+            projections: Vec::new(),
+        }
+    }
+}

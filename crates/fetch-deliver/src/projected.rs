@@ -1,0 +1,287 @@
+//! `with_projected_task_tree`: project a segment of a plan several times in
+//! forks of the belief state, read the parameters of each successful rollout
+//! back from its task tree by introspection, rank them with a cost function,
+//! and run the segment for real with the best ones suggested.
+//!
+//! Rollouts run concurrently on rayon. Each has its own fork, process
+//! modules, RNG (seeded from the run seed and the rollout index) and task
+//! tree; nothing mutable is shared, so the choice is the same on any number
+//! of threads. A rollout that panics (a bug, a user callback) is recorded as
+//! a failed rollout with its cause; the others go on.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::time::Instant;
+
+use prospect_designators::{Designator, Pose};
+use prospect_introspect::{FailureStats, successful_fetch_and_deliver_params};
+use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig, TaskPath, TaskTree};
+use prospect_world::{BasePose, World};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::domain::{Agent, Domain, ProjectionSettings};
+use crate::plans::fetch_and_deliver;
+use crate::pose::base_of;
+use crate::projection::Projection;
+use crate::seed::derive_seed;
+
+/// The parameters projection chooses: the paper's four.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Parameters {
+    /// Where the base stood to pick the object up.
+    pub pick_base: Pose,
+    /// The arm it picked with.
+    pub arm: String,
+    /// The grasp.
+    pub grasp: String,
+    /// Where the base stood to place it.
+    pub place_base: Pose,
+}
+
+impl Parameters {
+    /// The pick base pose as a planar pose.
+    pub fn pick_base_pose(&self) -> BasePose {
+        base_of(&self.pick_base)
+    }
+
+    /// The place base pose as a planar pose.
+    pub fn place_base_pose(&self) -> BasePose {
+        base_of(&self.place_base)
+    }
+
+    /// The parameters of a successful rollout's task tree, by introspection
+    /// (the paper's `successful_fetch_and_deliver_params`).
+    pub fn from_tree(tree: &TaskTree) -> Option<Parameters> {
+        let found = successful_fetch_and_deliver_params(tree, &TaskPath::root());
+        let p = found.last()?;
+        let pose_of = |nav: &Designator| {
+            nav.get_designator("location")
+                .and_then(|l| l.get_pose("pose"))
+                .copied()
+        };
+        Some(Parameters {
+            pick_base: pose_of(&p.pick_navigating)?,
+            arm: p.picking_up.get_symbol("arm")?.to_owned(),
+            grasp: p.picking_up.get_symbol("grasp")?.to_owned(),
+            place_base: pose_of(&p.place_navigating)?,
+        })
+    }
+}
+
+/// One rollout of a projection.
+#[derive(Debug, Clone, Serialize)]
+pub struct Rollout {
+    /// Its index in the projection.
+    pub index: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// Whether fetch and deliver succeeded.
+    pub success: bool,
+    /// The parameters it used, if it succeeded.
+    pub parameters: Option<Parameters>,
+    /// Failures raised in it (handled ones included).
+    pub failures: usize,
+    /// Collision failures among them.
+    pub collision_failures: usize,
+    /// Reachability failures among them.
+    pub reachability_failures: usize,
+    /// Why it failed, if it did: the top-level failure class.
+    pub outcome: Option<String>,
+    /// Its cost, if it succeeded.
+    pub cost: Option<f64>,
+    /// Simulated time the segment would take (seconds).
+    pub sim_time_s: f64,
+    /// Wall time of the rollout (milliseconds).
+    pub wall_ms: f64,
+    /// Its task tree.
+    #[serde(skip)]
+    pub tree: Option<TaskTree>,
+}
+
+/// What one projection did.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProjectionRecord {
+    /// The object projected for.
+    pub object: String,
+    /// Every rollout, in index order.
+    pub rollouts: Vec<Rollout>,
+    /// The index of the chosen rollout, if any succeeded.
+    pub chosen: Option<usize>,
+    /// Wall time of the whole projection (milliseconds).
+    pub wall_ms: f64,
+    /// The cost function used.
+    pub cost_function: String,
+}
+
+impl ProjectionRecord {
+    /// The chosen parameters.
+    pub fn chosen_parameters(&self) -> Option<&Parameters> {
+        self.chosen
+            .and_then(|i| self.rollouts.get(i))
+            .and_then(|r| r.parameters.as_ref())
+    }
+}
+
+/// Counts of collision and reachability failures as the paper tables them.
+pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
+    let collision = stats.count_is_a(FailureClass::ManipulationGoalInCollision)
+        + stats.count_is_a(FailureClass::NavigationGoalInCollision);
+    let reach = stats.count_is_a(FailureClass::ManipulationPoseUnreachable)
+        + stats.count_is_a(FailureClass::NavigationPoseUnreachable)
+        + stats.count_is_a(FailureClass::ObjectUnreachable);
+    (collision, reach)
+}
+
+fn run_rollout(
+    domain: &Arc<Domain>,
+    belief: World,
+    object: &Designator,
+    target: &Designator,
+    index: usize,
+    seed: u64,
+) -> Rollout {
+    let start = Instant::now();
+    let pm = Projection::new(
+        belief,
+        domain.kinematics.clone(),
+        domain.scene.timing.clone(),
+        derive_seed(seed, 0),
+    );
+    let agent = Agent::new(Box::new(pm), domain.clone(), derive_seed(seed, 1));
+    let config = RunConfig {
+        root_name: "projection".into(),
+        observer: None,
+    };
+    let run = catch_unwind(AssertUnwindSafe(|| {
+        domain.program.run(agent, config, |ctx| async move {
+            fetch_and_deliver(&ctx, object, target, None).await
+        })
+    }));
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let failed = |outcome: String| Rollout {
+        index,
+        seed,
+        success: false,
+        parameters: None,
+        failures: 0,
+        collision_failures: 0,
+        reachability_failures: 0,
+        outcome: Some(outcome),
+        cost: None,
+        sim_time_s: 0.0,
+        wall_ms,
+        tree: None,
+    };
+    let report = match run {
+        Ok(Ok(r)) => r,
+        Ok(Err(e)) => return failed(format!("authoring-error: {e}")),
+        Err(cause) => {
+            let why = cause
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| cause.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            return failed(format!("panic: {why}"));
+        }
+    };
+    let stats = FailureStats::from_trees([&report.tree]);
+    let (collision, reach) = paper_counts(&stats);
+    let parameters = if report.outcome.is_ok() {
+        Parameters::from_tree(&report.tree)
+    } else {
+        None
+    };
+    Rollout {
+        index,
+        seed,
+        success: parameters.is_some(),
+        parameters,
+        failures: stats.total,
+        collision_failures: collision,
+        reachability_failures: reach,
+        outcome: report
+            .outcome
+            .as_ref()
+            .err()
+            .map(|f| f.class.name().to_owned()),
+        cost: None,
+        sim_time_s: report.end.sim.as_secs_f64(),
+        wall_ms,
+        tree: Some(report.tree),
+    }
+}
+
+/// Projects fetching and delivering `object` to `target` from the belief
+/// state `belief`: `settings.rollouts` rollouts, concurrently, ranked by
+/// `settings.cost` from the robot's current base pose.
+pub fn project(
+    domain: &Arc<Domain>,
+    belief: &World,
+    object: &Designator,
+    target: &Designator,
+    settings: &ProjectionSettings,
+    seed: u64,
+) -> ProjectionRecord {
+    let start = Instant::now();
+    let from = belief.state().base;
+    let mut rollouts: Vec<Rollout> = (0..settings.rollouts)
+        .into_par_iter()
+        .map(|i| {
+            run_rollout(
+                domain,
+                belief.fork(),
+                object,
+                target,
+                i,
+                derive_seed(seed, i as u64),
+            )
+        })
+        .collect();
+    let mut chosen: Option<(usize, f64)> = None;
+    for r in &mut rollouts {
+        if !r.success {
+            continue;
+        }
+        let c = catch_unwind(AssertUnwindSafe(|| settings.cost.cost(r, from))).unwrap_or(f64::NAN);
+        if c.is_nan() {
+            r.outcome = Some("cost function failed".into());
+            continue;
+        }
+        r.cost = Some(c);
+        if chosen.is_none_or(|(_, best)| c < best) {
+            chosen = Some((r.index, c));
+        }
+    }
+    ProjectionRecord {
+        object: object.get_symbol("name").unwrap_or("?").to_owned(),
+        rollouts,
+        chosen: chosen.map(|(i, _)| i),
+        wall_ms: start.elapsed().as_secs_f64() * 1e3,
+        cost_function: settings.cost.name().to_owned(),
+    }
+}
+
+/// The paper's `with-projected-task-tree` around fetch and deliver: projects
+/// the segment from the current belief, then performs it for real with the
+/// chosen pick base location, arm, grasp and place base location suggested
+/// to the designators (or with none if no rollout succeeded: the plan's own
+/// failure handling then works as without projection).
+pub async fn with_projected_task_tree(
+    ctx: &Ctx<Agent>,
+    object: &Designator,
+    target: &Designator,
+) -> PlanResult {
+    let (domain, belief, settings, seed) = ctx.with(|a| {
+        (
+            a.domain.clone(),
+            a.pm.belief().fork(),
+            a.projection.clone().unwrap_or_default(),
+            derive_seed(a.seed, 1_000 + a.projections.len() as u64),
+        )
+    });
+    let record = project(&domain, &belief, object, target, &settings, seed);
+    let params = record.chosen_parameters().cloned();
+    ctx.with(|a| a.projections.push(record));
+    fetch_and_deliver(ctx, object, target, params.as_ref()).await
+}

@@ -1,0 +1,197 @@
+//! The projection backend: the robot teleports through key poses in a fork
+//! of its belief world. Reachability (IK) and collisions are checked at
+//! every key pose; nothing sleeps, nothing is logged per step; the durations
+//! it returns are estimates from the scene's timing, so a cost function can
+//! use them.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use nalgebra::{Isometry3, Point3};
+use prospect_plan_core::{Failure, FailureClass};
+use prospect_world::{BasePose, World};
+
+use crate::noise::Timing;
+use crate::process_module::{Detection, ProcessModules};
+use crate::random::Rng;
+use crate::teleport::{Kinematics, Teleporter, wrap_angle};
+
+/// Process modules that act on a fork of the belief world.
+#[derive(Debug)]
+pub struct Projection {
+    world: World,
+    teleporter: Teleporter,
+    timing: Timing,
+    rng: Rng,
+}
+
+/// The simulated time of driving from `from` to `to`: turn, drive, turn.
+pub fn drive_duration(timing: &Timing, from: BasePose, to: BasePose) -> Duration {
+    let (dx, dy) = (to.x - from.x, to.y - from.y);
+    let distance = (dx * dx + dy * dy).sqrt();
+    let turning = if distance > 1e-3 {
+        let heading = dy.atan2(dx);
+        wrap_angle(heading - from.yaw).abs() + wrap_angle(to.yaw - heading).abs()
+    } else {
+        wrap_angle(to.yaw - from.yaw).abs()
+    };
+    Duration::from_secs_f64(distance / timing.drive_speed_mps + turning / timing.turn_speed_radps)
+}
+
+pub(crate) fn secs(s: f64) -> Duration {
+    Duration::from_secs_f64(s.max(0.0))
+}
+
+impl Projection {
+    /// Projection on `world` (a fork of the belief), with its own `seed`.
+    pub fn new(world: World, kinematics: Arc<Kinematics>, timing: Timing, seed: u64) -> Projection {
+        let teleporter = Teleporter::new(world.statics().clone(), kinematics);
+        Projection {
+            world,
+            teleporter,
+            timing,
+            rng: Rng::new(seed),
+        }
+    }
+
+    /// The world as projection left it.
+    pub fn into_world(self) -> World {
+        self.world
+    }
+}
+
+impl ProcessModules for Projection {
+    fn belief(&self) -> &World {
+        &self.world
+    }
+
+    fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure> {
+        let from = self.world.state().base;
+        self.teleporter
+            .place_base(&mut self.world, goal.x, goal.y, goal.yaw)
+            .map_err(|f| {
+                // leave the robot where it was: the navigation stack refuses goals in collision
+                let _ = self.world.set_base(from.x, from.y, from.yaw);
+                f
+            })?;
+        Ok(drive_duration(&self.timing, from, goal))
+    }
+
+    fn park_arms(&mut self) -> Result<Duration, Failure> {
+        let moved = self.teleporter.park(&mut self.world)?;
+        Ok(if moved {
+            secs(self.timing.arm_key_pose_s)
+        } else {
+            Duration::ZERO
+        })
+    }
+
+    fn move_torso(&mut self, height: f64) -> Result<Duration, Failure> {
+        let Some(v) = self.teleporter.kinematics().torso else {
+            return Ok(Duration::ZERO);
+        };
+        let current = self.world.state().q[v];
+        let name = self.world.statics().robot().model().tree().variables()[v]
+            .name
+            .clone();
+        self.world.set_joint(&name, height).map_err(|e| {
+            Failure::new(
+                FailureClass::ManipulationGoalNotReached,
+                format!("torso: {e}"),
+            )
+        })?;
+        Ok(secs((height - current).abs() / self.timing.torso_speed_mps))
+    }
+
+    fn look_at(&mut self, point: Point3<f64>) -> Result<Duration, Failure> {
+        self.teleporter.aim_camera(&mut self.world, &point)?;
+        Ok(secs(self.timing.head_s))
+    }
+
+    fn detect(&mut self, object_type: &str) -> Result<(Vec<Detection>, Duration), Failure> {
+        let mut found = Vec::new();
+        let objects: Vec<(String, String)> = self
+            .world
+            .statics()
+            .objects()
+            .iter()
+            .filter(|o| o.kind == object_type)
+            .map(|o| (o.name.clone(), o.kind.clone()))
+            .collect();
+        for (name, kind) in objects {
+            let (seen, _) = self.teleporter.sees(&self.world, &name)?;
+            if seen {
+                let pose = self
+                    .world
+                    .object_pose(&name)
+                    .map_err(|e| Failure::new(FailureClass::Simple, e.to_string()))?;
+                found.push(Detection {
+                    object: name,
+                    object_type: kind,
+                    pose,
+                });
+            }
+        }
+        let took = secs(self.timing.perception_s);
+        if found.is_empty() {
+            return Err(Failure::new(
+                FailureClass::PerceptionObjectNotFound,
+                format!("no {object_type} in view"),
+            ));
+        }
+        Ok((found, took))
+    }
+
+    fn move_arm(
+        &mut self,
+        arm: &str,
+        key_poses: &[Isometry3<f64>],
+        touching: Option<&str>,
+    ) -> Result<Duration, Failure> {
+        let seed = self.rng.next_u64();
+        self.teleporter
+            .move_arm(&mut self.world, arm, key_poses, touching, seed)?;
+        Ok(secs(self.timing.arm_key_pose_s * key_poses.len() as f64))
+    }
+
+    fn set_gripper(&mut self, arm: &str, opening: f64) -> Result<Duration, Failure> {
+        self.teleporter
+            .gripper(arm)?
+            .open_to(&mut self.world, opening)?;
+        Ok(secs(self.timing.gripper_s))
+    }
+
+    fn grip(&mut self, arm: &str, object: &str, _force: f64) -> Result<Duration, Failure> {
+        let g = self.teleporter.gripper(arm)?;
+        self.world
+            .attach(object, &g.tool)
+            .map_err(|e| Failure::new(FailureClass::GripperLowLevel, format!("grip: {e}")))?;
+        Ok(secs(self.timing.gripper_s))
+    }
+
+    fn release(&mut self, arm: &str) -> Result<Duration, Failure> {
+        let g = self.teleporter.gripper(arm)?;
+        release_from(&mut self.world, &g.tool)?;
+        g.open_to(&mut self.world, g.max_opening())?;
+        Ok(secs(self.timing.gripper_s))
+    }
+}
+
+/// Detaches whatever is attached to link `tool` in `world`.
+pub(crate) fn release_from(world: &mut World, tool: &str) -> Result<(), Failure> {
+    let statics = world.statics().clone();
+    let tool_link = statics.robot().model().link_index(tool);
+    let held: Vec<String> = statics
+        .objects()
+        .iter()
+        .zip(&world.state().objects)
+        .filter(|(_, s)| s.attached.is_some_and(|a| Some(a.link) == tool_link))
+        .map(|(o, _)| o.name.clone())
+        .collect();
+    for name in held {
+        world
+            .detach(&name)
+            .map_err(|e| Failure::new(FailureClass::GripperLowLevel, format!("release: {e}")))?;
+    }
+    Ok(())
+}

@@ -1,0 +1,294 @@
+//! The reasoning rules that ground the plans' designators: the knowledge
+//! preconditions of fetching and delivering in the paper
+//! (`robot_base_location`, `arm`, `grasp_type`, `gripper_opening`,
+//! `reaching_trajectory`, `grasping_force`, `lifting_trajectory`), as lazy
+//! streams of groundings. Each retry of a plan asks for the next solution.
+//!
+//! A designator may carry *suggestions* (`suggested-pose`, `suggested-arm`,
+//! `suggested-grasp`): the parameters projection chose. They come first; the
+//! rest of the stream follows, so that when a suggestion fails in reality
+//! the plan's own failure handling goes on as without projection.
+
+use prospect_designators::{Designator, Kind, Rules, Solutions, Value};
+use prospect_world::BasePose;
+
+use crate::costmap::Ring;
+use crate::domain::Agent;
+use crate::grasp::{Grasp, pick_key_poses, place_key_poses};
+use crate::pose::{base_to_desig, from_desig, to_desig};
+
+/// Samples a costmap may reject before the stream ends.
+const COSTMAP_TRIES: usize = 200;
+
+/// Where the robot stands to pick an object up: 0.45–0.85 m from it.
+pub const PICK_RING: (f64, f64) = (0.45, 0.85);
+/// Where it stands to look at a point of a search surface.
+pub const SEARCH_RING: (f64, f64) = (0.75, 1.2);
+/// Where it stands to place an object.
+pub const PLACE_RING: (f64, f64) = (0.45, 0.85);
+
+/// Registers every rule of the domain.
+pub fn register(rules: &mut Rules<Agent>) {
+    rules.register_any(Kind::Location, location);
+    rules.register(Kind::Action, "picking-up", picking_up);
+    rules.register(Kind::Action, "placing", placing);
+}
+
+/// The pose stored under `key` of `d`, or of the designator stored there.
+pub fn pose_of(d: &Designator, key: &str) -> Option<prospect_designators::Pose> {
+    match d.get(key)? {
+        Value::Pose(p) => Some(*p),
+        Value::Designator(inner) => inner.get_pose("pose").copied(),
+        _ => None,
+    }
+}
+
+fn ring_stream(
+    d: &Designator,
+    center: [f64; 2],
+    (lo, hi): (f64, f64),
+    count: u32,
+) -> Solutions<Agent> {
+    let d = d.clone();
+    let ring = Ring {
+        center,
+        min_radius: lo,
+        max_radius: hi,
+        yaw_sigma: 0.15,
+    };
+    let mut left = count;
+    Solutions::from_fn(move |agent: &mut Agent| {
+        if left == 0 {
+            return None;
+        }
+        left -= 1;
+        let domain = agent.domain.clone();
+        let b = ring.sample(
+            &domain.floor_plan,
+            domain.footprint,
+            &mut agent.rng,
+            COSTMAP_TRIES,
+        )?;
+        Some(d.clone().with("pose", base_to_desig(b)))
+    })
+}
+
+/// Location designators:
+/// - `(a location (pose P))`: P itself;
+/// - `(suggested-pose P)`: P first, then the rest of the description's stream;
+/// - `(reachable-for robot) (object O)`: base poses from which O may be reached;
+/// - `(reachable-for robot) (target-pose P)`: base poses to place at P;
+/// - `(visible-for robot) (point P)`: base poses from which P may be seen;
+/// - `(on S) (target-pose P)`: P, then poses near P on surface S;
+/// - `(on S)`: points on support surface S (where to search).
+pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
+    if let Some(suggested) = d.get_pose("suggested-pose").copied() {
+        let rest = d.clone().without("suggested-pose");
+        let first = rest.clone().with("pose", suggested);
+        return Solutions::once(first).chain(location(&rest, agent));
+    }
+    if d.has("pose") && !d.has("reachable-for") && !d.has("visible-for") {
+        return Solutions::once(d.clone());
+    }
+    let retries = agent.domain.retries.clone();
+    if d.has("reachable-for") {
+        if let Some(p) = pose_of(d, "object") {
+            return ring_stream(
+                d,
+                [p.position[0], p.position[1]],
+                PICK_RING,
+                retries.base_locations + 1,
+            );
+        }
+        if let Some(p) = pose_of(d, "target-pose") {
+            return ring_stream(
+                d,
+                [p.position[0], p.position[1]],
+                PLACE_RING,
+                retries.place_locations + 1,
+            );
+        }
+        return Solutions::empty();
+    }
+    if d.has("visible-for") {
+        if let Some(p) = pose_of(d, "point") {
+            return ring_stream(d, [p.position[0], p.position[1]], SEARCH_RING, 3);
+        }
+        return Solutions::empty();
+    }
+    if let Some(surface) = d.get_symbol("on").map(str::to_owned) {
+        if let Some(target) = d.get_pose("target-pose").copied() {
+            return near_target(d, target, retries.target_locations);
+        }
+        return surface_points(d, surface, retries.search_poses + 1);
+    }
+    Solutions::empty()
+}
+
+/// The requested target first, then poses within 4 cm and 0.2 rad of it.
+fn near_target(d: &Designator, target: prospect_designators::Pose, count: u32) -> Solutions<Agent> {
+    let first = d.clone().with("pose", target);
+    let d = d.clone();
+    let mut left = count;
+    Solutions::once(first).chain(Solutions::from_fn(move |agent: &mut Agent| {
+        if left == 0 {
+            return None;
+        }
+        left -= 1;
+        let t = from_desig(&target);
+        let (dx, dy, dyaw) = (
+            agent.rng.uniform(-0.04, 0.04),
+            agent.rng.uniform(-0.04, 0.04),
+            agent.rng.uniform(-0.2, 0.2),
+        );
+        let moved = nalgebra::Isometry3::new(
+            nalgebra::Vector3::new(dx, dy, 0.0),
+            nalgebra::Vector3::z() * dyaw,
+        );
+        let iso = nalgebra::Translation3::from(t.translation.vector)
+            * moved
+            * nalgebra::Isometry3::from_parts(nalgebra::Translation3::identity(), t.rotation);
+        Some(d.clone().with("pose", to_desig(&iso)))
+    }))
+}
+
+/// Uniform points on a support surface, a little above it.
+fn surface_points(d: &Designator, surface: String, count: u32) -> Solutions<Agent> {
+    let d = d.clone();
+    let mut left = count;
+    Solutions::from_fn(move |agent: &mut Agent| {
+        if left == 0 {
+            return None;
+        }
+        left -= 1;
+        let region = agent.pm.belief().surface_region(&surface).ok()?.clone();
+        let u = agent
+            .rng
+            .uniform(-region.half_extents[0], region.half_extents[0]);
+        let v = agent
+            .rng
+            .uniform(-region.half_extents[1], region.half_extents[1]);
+        let [x, y, z] = region.point(u, v);
+        Some(d.clone().with(
+            "pose",
+            prospect_designators::Pose::from_position([x, y, z + 0.05]),
+        ))
+    })
+}
+
+/// The object a description names, as the scene knows it.
+fn scene_object<'a>(agent: &'a Agent, d: &Designator) -> Option<&'a crate::scene::SceneObject> {
+    let name = d
+        .get_designator("object")
+        .and_then(|o| o.get_symbol("name"))?;
+    agent.domain.scene.objects.iter().find(|o| o.name == name)
+}
+
+/// Grasping force per object type (newtons): light objects, light grip.
+fn grasping_force(object_type: &str) -> f64 {
+    match object_type {
+        "milk" | "breakfast_cereal" => 50.0,
+        "spoon" => 20.0,
+        _ => 30.0,
+    }
+}
+
+fn poses(list: &[nalgebra::Isometry3<f64>]) -> Value {
+    Value::List(list.iter().map(|p| Value::Pose(to_desig(p))).collect())
+}
+
+/// `picking-up`: every arm with every grasp the object's shape allows, in
+/// random order (suggestions first), each with its gripper opening,
+/// grasping force and key poses (reaching: pre-grasp and grasp; lifting).
+pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
+    let Some(object) = scene_object(agent, d).cloned() else {
+        return Solutions::empty();
+    };
+    let Some(pose) = d
+        .get_designator("object")
+        .and_then(|o| o.get_pose("pose"))
+        .copied()
+    else {
+        return Solutions::empty();
+    };
+    let arms: Vec<String> = agent
+        .domain
+        .kinematics
+        .arms
+        .iter()
+        .map(|a| a.name.clone())
+        .collect();
+    let mut combos: Vec<(String, Grasp)> = arms
+        .iter()
+        .flat_map(|a| object.grasps.iter().map(move |g| (a.clone(), *g)))
+        .collect();
+    agent.rng.shuffle(&mut combos);
+    let (sa, sg) = (
+        d.get_symbol("suggested-arm").map(str::to_owned),
+        d.get_symbol("suggested-grasp").map(str::to_owned),
+    );
+    if let (Some(sa), Some(sg)) = (&sa, &sg)
+        && let Some(i) = combos.iter().position(|(a, g)| a == sa && g.as_str() == sg)
+    {
+        let c = combos.remove(i);
+        combos.insert(0, c);
+    }
+    let given_arm = d.get_symbol("arm").map(str::to_owned);
+    let given_grasp = d.get_symbol("grasp").map(str::to_owned);
+    combos.retain(|(a, g)| {
+        given_arm.as_ref().is_none_or(|x| x == a)
+            && given_grasp.as_ref().is_none_or(|x| x == g.as_str())
+    });
+    let object_pose = from_desig(&pose);
+    let base = d
+        .clone()
+        .without("suggested-arm")
+        .without("suggested-grasp");
+    let force = grasping_force(&object.object_type);
+    Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {
+        let k = pick_key_poses(&object_pose, grasp, object.half_height);
+        base.clone()
+            .with("arm", arm.as_str())
+            .with("grasp", grasp.as_str())
+            .with("gripper-opening", 0.09)
+            .with("grasping-force", force)
+            .with("reach-poses", poses(&[k.pre_grasp, k.grasp]))
+            .with("lift-poses", poses(&[k.lift]))
+    }))
+}
+
+/// `placing`: the key poses for the arm and grasp the object is held with
+/// (reaching: above and at the target; retreating after release).
+pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
+    let Some(object) = scene_object(agent, d).cloned() else {
+        return Solutions::empty();
+    };
+    let held = d.get_designator("object");
+    let Some(grasp) = held
+        .and_then(|o| o.get_symbol("grasp"))
+        .and_then(|g| g.parse::<Grasp>().ok())
+    else {
+        return Solutions::empty();
+    };
+    let Some(arm) = held.and_then(|o| o.get_symbol("arm")).map(str::to_owned) else {
+        return Solutions::empty();
+    };
+    let Some(target) = pose_of(d, "target") else {
+        return Solutions::empty();
+    };
+    // Let go a few millimetres above the surface.
+    let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target);
+    let k = place_key_poses(&t, grasp, object.half_height);
+    Solutions::once(
+        d.clone()
+            .with("arm", arm.as_str())
+            .with("grasp", grasp.as_str())
+            .with("reach-poses", poses(&[k.pre_place, k.place]))
+            .with("retreat-poses", poses(&[k.retreat])),
+    )
+}
+
+/// The base pose a grounded location designator stands for.
+pub fn base_pose(d: &Designator) -> Option<BasePose> {
+    d.get_pose("pose").map(crate::pose::base_of)
+}

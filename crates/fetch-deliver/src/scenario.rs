@@ -1,0 +1,237 @@
+//! One scenario run in simulated reality: every transport of the scene, in
+//! order, with or without projection, judged by the ground truth.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use prospect_introspect::FailureStats;
+use prospect_plan_core::{FailureClass, RunConfig, Status, TaskPath, TaskTree};
+use serde::Serialize;
+
+use crate::domain::{Agent, Domain, ProjectionSettings};
+use crate::error::FetchDeliverError;
+use crate::plans::transport_designator;
+use crate::projected::{ProjectionRecord, paper_counts};
+use crate::reality::SimulatedReality;
+use crate::seed::derive_seed;
+
+/// An object counts as delivered when the ground truth has it this close
+/// (horizontally, metres) to its target, standing.
+pub const DELIVERY_TOLERANCE_M: f64 = 0.05;
+
+/// How one transport went.
+#[derive(Debug, Clone, Serialize)]
+pub struct TransportResult {
+    /// The object.
+    pub object: String,
+    /// Delivered, as the ground truth says.
+    pub success: bool,
+    /// The failure the transport ended with, if it failed.
+    pub failure: Option<String>,
+    /// Collision failures (manipulation- and navigation-goal-in-collision).
+    pub collision_failures: usize,
+    /// Reachability failures (manipulation-pose-unreachable,
+    /// navigation-pose-unreachable, object-unreachable).
+    pub reachability_failures: usize,
+    /// Every failure raised (perception and grasp slips included).
+    pub all_failures: usize,
+    /// Simulated execution time (seconds).
+    pub sim_time_s: f64,
+    /// The arm of the successful pick-up.
+    pub arm: Option<String>,
+    /// Its grasp.
+    pub grasp: Option<String>,
+    /// The projection before fetching, if the run projects.
+    pub projection: Option<ProjectionSummary>,
+}
+
+/// What a projection did, in brief.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProjectionSummary {
+    /// Rollouts that succeeded.
+    pub successful_rollouts: usize,
+    /// Rollouts run.
+    pub rollouts: usize,
+    /// Wall time of the projection (milliseconds).
+    pub wall_ms: f64,
+    /// The chosen arm and grasp, if any rollout succeeded.
+    pub chosen: Option<(String, String)>,
+}
+
+impl From<&ProjectionRecord> for ProjectionSummary {
+    fn from(r: &ProjectionRecord) -> Self {
+        ProjectionSummary {
+            successful_rollouts: r.rollouts.iter().filter(|x| x.success).count(),
+            rollouts: r.rollouts.len(),
+            wall_ms: r.wall_ms,
+            chosen: r
+                .chosen_parameters()
+                .map(|p| (p.arm.clone(), p.grasp.clone())),
+        }
+    }
+}
+
+/// One scenario run.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScenarioRun {
+    /// Its seed.
+    pub seed: u64,
+    /// Whether it projected.
+    pub projection: bool,
+    /// Every transport, in order.
+    pub transports: Vec<TransportResult>,
+    /// Simulated time of the whole run (seconds).
+    pub sim_time_s: f64,
+    /// Wall time of the whole run (milliseconds).
+    pub wall_ms: f64,
+    /// The task tree of the run.
+    #[serde(skip)]
+    pub tree: TaskTree,
+    /// Every projection's record (rollouts with their trees).
+    #[serde(skip)]
+    pub projections: Vec<ProjectionRecord>,
+}
+
+fn subtree_stats(tree: &TaskTree, path: &TaskPath) -> FailureStats {
+    let mut s = FailureStats::default();
+    s.add_subtree(tree, path);
+    s
+}
+
+/// Runs every transport of the domain's scene in a fresh simulated reality
+/// seeded with `seed`, projecting before each fetch when `projection` is set.
+pub fn run_scenario(
+    domain: &Arc<Domain>,
+    seed: u64,
+    projection: Option<ProjectionSettings>,
+) -> Result<ScenarioRun, FetchDeliverError> {
+    let start = Instant::now();
+    let scene = &domain.scene;
+    let reality = SimulatedReality::new(
+        scene.initial.fork(),
+        domain.kinematics.clone(),
+        scene.noise.clone(),
+        scene.timing.clone(),
+        derive_seed(scene.noise.seed, seed),
+    );
+    let mut agent = Agent::new(Box::new(reality), domain.clone(), derive_seed(seed, 0x5eed));
+    let projects = projection.is_some();
+    agent.projection = projection;
+    let mut designators = Vec::new();
+    for t in &scene.transports {
+        let o = scene.object(&t.object)?;
+        designators.push(transport_designator(t, &o.object_type));
+    }
+    let config = RunConfig {
+        root_name: scene.name.clone(),
+        observer: None,
+    };
+    let report = domain
+        .program
+        .run(agent, config, |ctx| async move {
+            let mut outcomes = Vec::new();
+            for d in designators {
+                let started = ctx.now().sim.as_secs_f64();
+                let r = ctx.perform(d).await;
+                outcomes.push((
+                    r.err().map(|f| f.class),
+                    ctx.now().sim.as_secs_f64() - started,
+                ));
+            }
+            Ok(outcomes)
+        })
+        .map_err(|e| {
+            FetchDeliverError::Invalid(format!(
+                "{}: plan authoring error: {e}",
+                scene.file.display()
+            ))
+        })?;
+    let outcomes = report.outcome.unwrap_or_default();
+    let tree = report.tree;
+    let agent = report.state;
+    let root = TaskPath::root();
+    let transport_tasks: Vec<_> = tree
+        .nodes()
+        .iter()
+        .filter(|n| n.name == "transporting" && n.path.parent().is_some_and(|p| p == root))
+        .cloned()
+        .collect();
+    let mut transports = Vec::new();
+    let mut projections = agent.projections.iter();
+    for (i, t) in scene.transports.iter().enumerate() {
+        let task = transport_tasks.get(i);
+        let stats = task
+            .map(|n| subtree_stats(&tree, &n.path))
+            .unwrap_or_default();
+        let (collision, reach) = paper_counts(&stats);
+        let (failure, sim) = outcomes
+            .get(i)
+            .cloned()
+            .unwrap_or((Some(FailureClass::Simple), 0.0));
+        let delivered = agent
+            .pm
+            .belief()
+            .statics()
+            .object_index(&t.object)
+            .ok()
+            .and_then(|_| truth_pose(agent.pm.as_ref(), &t.object))
+            .is_some_and(|p| {
+                (p.translation.vector - t.target.translation.vector)
+                    .xy()
+                    .norm()
+                    <= DELIVERY_TOLERANCE_M
+            });
+        let pick = task.and_then(|n| {
+            tree.nodes()
+                .iter()
+                .filter(|m| {
+                    m.path.is_within(&n.path)
+                        && m.name == "picking-up"
+                        && m.status == Status::Succeeded
+                })
+                .last()
+                .and_then(|m| m.designator().cloned())
+        });
+        let projection = if projects && task.is_some() {
+            projections.next().map(ProjectionSummary::from)
+        } else {
+            None
+        };
+        transports.push(TransportResult {
+            object: t.object.clone(),
+            success: failure.is_none() && delivered,
+            failure: failure
+                .map(|c| c.name().to_owned())
+                .or_else(|| (!delivered).then(|| "not-at-target".to_owned())),
+            collision_failures: collision,
+            reachability_failures: reach,
+            all_failures: stats.total,
+            sim_time_s: sim,
+            arm: pick
+                .as_ref()
+                .and_then(|d| d.get_symbol("arm").map(str::to_owned)),
+            grasp: pick
+                .as_ref()
+                .and_then(|d| d.get_symbol("grasp").map(str::to_owned)),
+            projection,
+        });
+    }
+    Ok(ScenarioRun {
+        seed,
+        projection: projects,
+        transports,
+        sim_time_s: report.end.sim.as_secs_f64(),
+        wall_ms: start.elapsed().as_secs_f64() * 1e3,
+        tree,
+        projections: agent.projections,
+    })
+}
+
+/// The judge's view: where the ground truth has `object`. Only a simulated
+/// reality has a ground truth; other backends are judged by their belief.
+fn truth_pose(
+    pm: &dyn crate::process_module::ProcessModules,
+    object: &str,
+) -> Option<nalgebra::Isometry3<f64>> {
+    pm.truth().unwrap_or(pm.belief()).object_pose(object).ok()
+}

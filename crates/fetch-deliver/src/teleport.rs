@@ -1,0 +1,474 @@
+//! Teleporting the robot through key poses: the geometric core that both
+//! process-module backends share. A base goal is checked for collisions; an
+//! arm motion solves IK for each key pose (after a cheap reach test) and
+//! checks the robot, what it holds and the objects around it for collisions
+//! at each solution. Failures come back with the paper's classes and the
+//! colliding pairs or the IK residual.
+
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+use prospect_ik::{Chain, IkConfig, IkWorkspace, solve_with};
+use prospect_plan_core::{Failure, FailureClass};
+use prospect_world::{Body, CollisionQuery, CollisionScratch, StaticWorld, World, WorldError};
+
+use crate::error::FetchDeliverError;
+
+/// An arm, resolved for teleporting.
+#[derive(Debug, Clone)]
+pub struct ArmKinematics {
+    /// The arm's name in the robot description.
+    pub name: String,
+    /// Its index in `Robot::arms`.
+    pub index: usize,
+    /// From the robot's root link to the arm's chain root (e.g. through the torso).
+    pub mount: Chain,
+    /// Tree variables of `mount`.
+    mount_variables: Vec<usize>,
+    /// Tree variables of the arm chain.
+    variables: Vec<usize>,
+    /// Robot links of the arm's gripper (they may touch what the arm grasps).
+    gripper_links: Vec<usize>,
+    /// The park pose as (tree variable, value).
+    park: Vec<(usize, f64)>,
+}
+
+/// What teleporting needs to know about a robot, built once per scene.
+#[derive(Debug, Clone)]
+pub struct Kinematics {
+    /// The arms.
+    pub arms: Vec<ArmKinematics>,
+    /// The tree variable of the torso joint, if the robot has one.
+    pub torso: Option<usize>,
+}
+
+impl Kinematics {
+    /// Resolves every arm of the robot of `statics`.
+    pub fn new(statics: &StaticWorld) -> Result<Kinematics, FetchDeliverError> {
+        let robot = statics.robot();
+        let tree = robot.model().tree();
+        let root = tree.link_name(tree.root()).unwrap_or_default().to_string();
+        let mut arms = Vec::new();
+        for (index, arm) in robot.arms().iter().enumerate() {
+            let mount_root = robot.link_name(arm.root_link).to_string();
+            let mount = tree.chain(&root, &mount_root).map_err(|e| {
+                FetchDeliverError::Invalid(format!(
+                    "arm \"{}\": no chain from {root} to {mount_root}: {e}",
+                    arm.description.name
+                ))
+            })?;
+            let mut park = Vec::new();
+            for (joint, &value) in arm.description.joints.iter().zip(&arm.description.park) {
+                let v = robot.variable(joint)?;
+                park.push((v, value));
+            }
+            arms.push(ArmKinematics {
+                park,
+                name: arm.description.name.clone(),
+                index,
+                mount_variables: mount.tree_variables().to_vec(),
+                mount,
+                variables: arm.chain.tree_variables().to_vec(),
+                gripper_links: arm
+                    .gripper_links
+                    .iter()
+                    .copied()
+                    .chain([arm.tool_link])
+                    .collect(),
+            });
+        }
+        let torso = robot
+            .description()
+            .torso
+            .as_ref()
+            .and_then(|t| robot.variable(&t.joint).ok());
+        Ok(Kinematics { arms, torso })
+    }
+
+    /// The arm called `name`.
+    pub fn arm(&self, name: &str) -> Option<&ArmKinematics> {
+        self.arms.iter().find(|a| a.name == name)
+    }
+}
+
+/// Reusable buffers of one rollout (or one reality run): nothing here is
+/// shared between rollouts.
+pub struct Teleporter {
+    statics: Arc<StaticWorld>,
+    kinematics: Arc<Kinematics>,
+    scratch: CollisionScratch,
+    ik: IkWorkspace,
+    mount_q: Vec<f64>,
+    arm_q: Vec<f64>,
+    /// IK settings used for every key pose.
+    pub ik_config: IkConfig,
+}
+
+impl std::fmt::Debug for Teleporter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Teleporter")
+            .field("ik_config", &self.ik_config)
+            .finish()
+    }
+}
+
+/// IK settings for plans: tolerances of a real controller, a small budget,
+/// because unreachable key poses are the common case while sampling.
+pub fn planning_ik_config() -> IkConfig {
+    IkConfig {
+        position_tolerance: 1e-4,
+        orientation_tolerance: 1e-3,
+        max_iterations: 40,
+        max_restarts: 12,
+        ..IkConfig::default()
+    }
+}
+
+fn world_failure(e: WorldError) -> Failure {
+    Failure::new(FailureClass::Simple, format!("world: {e}"))
+}
+
+impl Teleporter {
+    /// A teleporter for worlds of `statics`.
+    pub fn new(statics: Arc<StaticWorld>, kinematics: Arc<Kinematics>) -> Teleporter {
+        let scratch = statics.scratch();
+        Teleporter {
+            statics,
+            kinematics,
+            scratch,
+            ik: IkWorkspace::default(),
+            mount_q: Vec::new(),
+            arm_q: Vec::new(),
+            ik_config: planning_ik_config(),
+        }
+    }
+
+    /// The robot's kinematics.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
+    }
+
+    /// Collision failure of `class` naming every colliding pair in the scratch.
+    fn collision_failure(&self, world: &World, class: FailureClass, what: &str) -> Failure {
+        let pairs = world.named_pairs(&self.scratch);
+        let mut f = Failure::new(class, format!("{what} in collision"));
+        for p in pairs {
+            f = f.with_collision(p.a.1, p.b.1);
+        }
+        f
+    }
+
+    /// Puts the base of `world` at `goal` and checks the robot against the
+    /// environment and the objects: `navigation-goal-in-collision` naming the
+    /// pairs if they touch.
+    pub fn place_base(
+        &mut self,
+        world: &mut World,
+        x: f64,
+        y: f64,
+        yaw: f64,
+    ) -> Result<(), Failure> {
+        world.set_base(x, y, yaw).map_err(|e| {
+            Failure::new(
+                FailureClass::NavigationPoseUnreachable,
+                format!("base goal: {e}"),
+            )
+        })?;
+        let query = CollisionQuery {
+            self_collision: false,
+            ..CollisionQuery::robot()
+        };
+        if world
+            .check(&mut self.scratch, &query)
+            .map_err(world_failure)?
+        {
+            return Err(self.collision_failure(
+                world,
+                FailureClass::NavigationGoalInCollision,
+                "base goal",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Whether the robot of `world` collides as it stands (environment,
+    /// objects, itself), ignoring contacts of `arm`'s gripper with `touching`.
+    pub fn robot_collides(
+        &mut self,
+        world: &World,
+        arm: Option<&ArmKinematics>,
+        touching: Option<usize>,
+    ) -> Result<bool, Failure> {
+        if !world
+            .check(&mut self.scratch, &CollisionQuery::robot())
+            .map_err(world_failure)?
+        {
+            return Ok(false);
+        }
+        let (Some(arm), Some(obj)) = (arm, touching) else {
+            return Ok(true);
+        };
+        let allowed = |a: Body, b: Body| match (a, b) {
+            (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
+                o == obj && arm.gripper_links.contains(&l)
+            }
+            _ => false,
+        };
+        Ok(self.scratch.pairs().iter().any(|p| !allowed(p.a, p.b)))
+    }
+
+    /// Moves the tool of `arm` through `key_poses`: for each, a reach test,
+    /// IK seeded with the current configuration, and a collision check at the
+    /// solution. On success the world holds the last configuration; on
+    /// failure it holds the last one reached.
+    pub fn move_arm(
+        &mut self,
+        world: &mut World,
+        arm: &str,
+        key_poses: &[Isometry3<f64>],
+        touching: Option<&str>,
+        seed: u64,
+    ) -> Result<(), Failure> {
+        let kin = self.kinematics.clone();
+        let arm_k = kin.arm(arm).ok_or_else(|| {
+            Failure::new(
+                FailureClass::ManipulationPoseUnreachable,
+                format!("the robot has no arm \"{arm}\""),
+            )
+        })?;
+        let touching = match touching {
+            Some(name) => Some(self.statics.object_index(name).map_err(world_failure)?),
+            None => None,
+        };
+        let statics = self.statics.clone();
+        let chain = &statics.robot().arms()[arm_k.index].chain;
+        for (k, target) in key_poses.iter().enumerate() {
+            let state = world.state();
+            self.mount_q.clear();
+            self.mount_q
+                .extend(arm_k.mount_variables.iter().map(|&v| state.q[v]));
+            let b = state.base;
+            let base = Isometry3::new(
+                nalgebra::Vector3::new(b.x, b.y, 0.0),
+                nalgebra::Vector3::z() * b.yaw,
+            );
+            let mount = base * arm_k.mount.fk(&self.mount_q);
+            let local = mount.inv_mul(target);
+            if !chain.may_reach(&local) {
+                let beyond =
+                    (local.translation.vector - chain.reach_center()).norm() - chain.max_reach();
+                return Err(Failure::new(
+                    FailureClass::ManipulationPoseUnreachable,
+                    format!("key pose {k} is {beyond:.3} m beyond the arm's reach"),
+                )
+                .with_ik_residual(beyond)
+                .with_detail("arm", arm)
+                .with_detail("key-pose", k as f64));
+            }
+            self.arm_q.clear();
+            self.arm_q
+                .extend(arm_k.variables.iter().map(|&v| state.q[v]));
+            let mut config = self.ik_config.clone();
+            config.seed = seed.wrapping_add(k as u64);
+            match solve_with(chain, &local, &self.arm_q, &config, &mut self.ik) {
+                Ok(sol) => {
+                    let mut next = world.state().clone();
+                    for (&v, &x) in arm_k.variables.iter().zip(&sol.q) {
+                        next.q[v] = x;
+                    }
+                    world.set_state(next).map_err(world_failure)?;
+                }
+                Err(prospect_ik::IkError::NotConverged {
+                    position_error,
+                    orientation_error,
+                    ..
+                }) => {
+                    return Err(Failure::new(
+                        FailureClass::ManipulationPoseUnreachable,
+                        format!("no IK solution for key pose {k}"),
+                    )
+                    .with_ik_residual(position_error + orientation_error)
+                    .with_detail("arm", arm)
+                    .with_detail("key-pose", k as f64));
+                }
+                Err(e) => {
+                    return Err(Failure::new(
+                        FailureClass::ManipulationPoseUnreachable,
+                        format!("IK: {e}"),
+                    ));
+                }
+            }
+            if self.robot_collides(world, Some(arm_k), touching)? {
+                return Err(self
+                    .collision_failure(
+                        world,
+                        FailureClass::ManipulationGoalInCollision,
+                        &format!("key pose {k}"),
+                    )
+                    .with_detail("arm", arm)
+                    .with_detail("key-pose", k as f64));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Teleporter {
+    /// Points the camera of the robot in `world` at `point` by setting its
+    /// pan and tilt joints (as far as the description names them):
+    /// `ptu-goal-unreachable` if the point is outside their limits.
+    pub fn aim_camera(
+        &mut self,
+        world: &mut World,
+        point: &nalgebra::Point3<f64>,
+    ) -> Result<(), Failure> {
+        let robot = self.statics.robot();
+        let Some(camera) = robot.camera() else {
+            return Err(Failure::new(
+                FailureClass::PtuGoalUnreachable,
+                "the robot has no camera",
+            ));
+        };
+        let d = camera.description.clone();
+        let cam = world
+            .link_pose(robot.link_name(camera.link))
+            .map_err(world_failure)?;
+        let b = world.state().base;
+        let (dx, dy) = (point.x - b.x, point.y - b.y);
+        let mut joints: Vec<(String, f64)> = Vec::new();
+        if let Some(pan) = &d.pan_joint {
+            let current = world.joint(pan).map_err(world_failure)?;
+            // The pan that faces the point from the base centre.
+            let wanted = wrap_angle(dy.atan2(dx) - b.yaw);
+            joints.push((pan.clone(), wrap_angle(wanted - current) + current));
+        }
+        if let Some(tilt) = &d.tilt_joint {
+            let horizontal = ((point.x - cam.translation.x).powi(2)
+                + (point.y - cam.translation.y).powi(2))
+            .sqrt();
+            let down = cam.translation.z - point.z;
+            joints.push((tilt.clone(), down.atan2(horizontal)));
+        }
+        for (name, value) in &joints {
+            let limits = robot.model().joint(name).and_then(|j| j.limits);
+            if let Some(l) = limits
+                && !(l.0..=l.1).contains(value)
+            {
+                return Err(Failure::new(
+                    FailureClass::PtuGoalUnreachable,
+                    format!(
+                        "{name} would need {value:.2} rad, outside [{:.2}, {:.2}]",
+                        l.0, l.1
+                    ),
+                ));
+            }
+        }
+        let refs: Vec<(&str, f64)> = joints.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        world.set_joints(&refs).map_err(world_failure)
+    }
+
+    /// Whether the robot's camera sees object `object` in `world`, and from
+    /// how far.
+    pub fn sees(&mut self, world: &World, object: &str) -> Result<(bool, f64), Failure> {
+        let v = prospect_world::visibility::object_visibility(
+            world,
+            &mut self.scratch,
+            object,
+            &Default::default(),
+        )
+        .map_err(world_failure)?;
+        let robot = self.statics.robot();
+        let distance = match robot.camera() {
+            Some(c) => {
+                let cam = world
+                    .link_pose(robot.link_name(c.link))
+                    .map_err(world_failure)?;
+                let o = world.object_pose(object).map_err(world_failure)?;
+                (cam.translation.vector - o.translation.vector).norm()
+            }
+            None => f64::INFINITY,
+        };
+        Ok((v.visible, distance))
+    }
+
+    /// Puts every arm of the robot in `world` into its park pose; whether
+    /// anything moved.
+    pub fn park(&mut self, world: &mut World) -> Result<bool, Failure> {
+        let mut state = world.state().clone();
+        let mut moved = false;
+        for k in &self.kinematics.arms {
+            for &(v, x) in &k.park {
+                moved |= (state.q[v] - x).abs() > 1e-6;
+                state.q[v] = x;
+            }
+        }
+        if moved {
+            world.set_state(state).map_err(world_failure)?;
+        }
+        Ok(moved)
+    }
+
+    /// The gripper of `arm`.
+    pub fn gripper(&self, arm: &str) -> Result<GripperHandle, Failure> {
+        let robot = self.statics.robot();
+        let a = robot.arm(arm).ok_or_else(|| {
+            Failure::new(
+                FailureClass::GripperLowLevel,
+                format!("the robot has no arm \"{arm}\""),
+            )
+        })?;
+        let g = a.description.gripper.clone().ok_or_else(|| {
+            Failure::new(
+                FailureClass::GripperLowLevel,
+                format!("arm \"{arm}\" has no gripper"),
+            )
+        })?;
+        Ok(GripperHandle {
+            joints: g.joints,
+            opening: g.opening,
+            joint_range: g.joint_range,
+            tool: robot.link_name(a.tool_link).to_string(),
+        })
+    }
+}
+
+/// The gripper of one arm, resolved from the description.
+#[derive(Debug, Clone)]
+pub struct GripperHandle {
+    joints: Vec<String>,
+    opening: [f64; 2],
+    joint_range: [f64; 2],
+    /// The tool frame's link name (what a grasped object is attached to).
+    pub tool: String,
+}
+
+impl GripperHandle {
+    /// Sets the gripper of `world` to `opening` metres.
+    pub fn open_to(&self, world: &mut World, opening: f64) -> Result<(), Failure> {
+        let [lo, hi] = self.opening;
+        let t = if hi > lo {
+            ((opening.clamp(lo, hi)) - lo) / (hi - lo)
+        } else {
+            0.0
+        };
+        let value = self.joint_range[0] + t * (self.joint_range[1] - self.joint_range[0]);
+        let joints: Vec<(&str, f64)> = self.joints.iter().map(|j| (j.as_str(), value)).collect();
+        world.set_joints(&joints).map_err(world_failure)
+    }
+
+    /// The widest opening.
+    pub fn max_opening(&self) -> f64 {
+        self.opening[1]
+    }
+}
+
+/// `a` wrapped into `(-π, π]`.
+pub fn wrap_angle(a: f64) -> f64 {
+    let mut x = a % std::f64::consts::TAU;
+    if x > std::f64::consts::PI {
+        x -= std::f64::consts::TAU;
+    } else if x <= -std::f64::consts::PI {
+        x += std::f64::consts::TAU;
+    }
+    x
+}
