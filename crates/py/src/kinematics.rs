@@ -50,8 +50,15 @@ impl RobotSource {
                 description: Some(d),
                 config,
             } => {
+                // The description's package paths (relative to it) extend
+                // the given ones; the given collision mode wins.
                 let desc = loader::read_description(d)?;
-                let model = loader::load_robot_model(urdf, config)?;
+                let dir = d.parent().unwrap_or_else(|| std::path::Path::new("."));
+                let mut config = config.clone();
+                config
+                    .package_paths
+                    .extend(desc.package_paths.iter().map(|p| dir.join(p)));
+                let model = loader::load_robot_model(urdf, &config)?;
                 Robot::new(model, desc, d)?
             }
             RobotSource::Description(d) => loader::load_robot(d)?,
