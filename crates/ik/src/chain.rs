@@ -6,6 +6,7 @@ use crate::error::IkError;
 use crate::frame::{Frame, Place};
 use crate::joint::{JointLimits, JointSpec, Motion};
 use crate::math::{Pose, Real, Rotation, Translation, Vector3};
+use crate::sincos::sin_cos;
 use crate::tree::{Drive, Variable};
 use nalgebra::Quaternion;
 
@@ -26,6 +27,18 @@ pub(crate) struct ChainJoint {
 }
 
 impl ChainJoint {
+    /// The joint's value at `q` and, for rotations, its sine and cosine.
+    #[inline(always)]
+    pub(crate) fn value_sin_cos<const F: bool>(&self, q: &[Real]) -> (Real, Real, Real) {
+        let value = madd::<F>(self.scale, q[self.var], self.offset);
+        let (s, c) = if self.motion.is_rotation() {
+            sin_cos::<F>(value)
+        } else {
+            (0.0, 1.0)
+        };
+        (value, s, c)
+    }
+
     /// `f ← f · origin`.
     #[inline(always)]
     pub(crate) fn place<const F: bool>(&self, f: &mut Frame) {
@@ -70,6 +83,8 @@ pub struct Chain {
     /// The first joint's origin (the tip offset for a chain without joints),
     /// where the hot loops start instead of composing it onto the identity.
     pub(crate) start: Frame,
+    /// Whether `start` has an identity rotation.
+    pub(crate) start_unrotated: bool,
     variables: Vec<Variable>,
     tree_variables: Vec<usize>,
     limits: Vec<Option<JointLimits>>,
@@ -157,6 +172,7 @@ impl Chain {
             tip: tip.to_string(),
             joints,
             tip_place: Place::of(&acc),
+            start_unrotated: start.has_identity_rotation(),
             start,
             tip_offset: acc,
             variables,
@@ -293,20 +309,37 @@ dispatch! {
 /// See [`tip_frame`].
 #[inline(always)]
 pub(crate) fn tip_frame_body<const F: bool>(chain: &Chain, q: &[Real]) -> Frame {
-    let Some((first, rest)) = chain.joints.split_first() else {
+    if chain.joints.is_empty() {
+        // `start` is then the tip offset itself.
         return chain.start;
-    };
+    }
     let mut f = chain.start;
-    first
-        .motion
-        .apply::<F>(&mut f, madd::<F>(first.scale, q[first.var], first.offset));
-    for j in rest {
-        j.place::<F>(&mut f);
-        j.motion
-            .apply::<F>(&mut f, madd::<F>(j.scale, q[j.var], j.offset));
+    for (k, j) in chain.joints.iter().enumerate() {
+        let (value, s, c) = j.value_sin_cos::<F>(q);
+        if k == 0 {
+            chain.first_motion::<F>(&mut f, value, s, c);
+        } else {
+            j.place::<F>(&mut f);
+            j.motion.apply_sc::<F>(&mut f, value, s, c);
+        }
     }
     chain.place_tip::<F>(&mut f);
     f
+}
+
+impl Chain {
+    /// `f ← f · motion(value)` for the first joint, `f` being [`Chain::start`].
+    #[inline(always)]
+    pub(crate) fn first_motion<const F: bool>(&self, f: &mut Frame, value: Real, s: Real, c: Real) {
+        let Some(first) = self.joints.first() else {
+            return;
+        };
+        if self.start_unrotated {
+            first.motion.apply_to_unrotated::<F>(f, value, s, c);
+        } else {
+            first.motion.apply_sc::<F>(f, value, s, c);
+        }
+    }
 }
 
 /// A pose whose every number is NaN.

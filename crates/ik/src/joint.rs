@@ -4,7 +4,6 @@
 use crate::error::IkError;
 use crate::frame::{Frame, lin2};
 use crate::math::{Pose, Real, UnitVector3};
-use crate::sincos::sin_cos;
 
 /// How a joint moves its child link relative to its parent link.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -220,30 +219,58 @@ impl Motion {
         }
     }
 
-    /// `f ← f · motion(value)`.
+    /// `f ← f · motion(value)` for a frame `f` whose rotation is the
+    /// identity (a chain's first joint), with `(s, c) = sin_cos(value)`
+    /// given: the rotation is written directly.
     #[inline(always)]
+    pub(crate) fn apply_to_unrotated<const F: bool>(
+        &self,
+        f: &mut Frame,
+        value: Real,
+        s: Real,
+        c: Real,
+    ) {
+        match self {
+            Motion::RotX => f.r = [[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]],
+            Motion::RotY => f.r = [[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]],
+            Motion::RotZ => f.r = [[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]],
+            Motion::Rot(_) | Motion::Trans(_) => self.apply_sc::<F>(f, value, s, c),
+        }
+    }
+
+    /// `f ← f · motion(value)` (the hot loops use [`Motion::apply_sc`] with
+    /// sines computed ahead).
+    #[cfg(test)]
     pub(crate) fn apply<const F: bool>(&self, f: &mut Frame, value: Real) {
+        let (s, c) = if self.is_rotation() {
+            crate::sincos::sin_cos::<F>(value)
+        } else {
+            (0.0, 1.0)
+        };
+        self.apply_sc::<F>(f, value, s, c);
+    }
+
+    /// `f ← f · motion(value)` with `(s, c) = sin_cos(value)` given (unused
+    /// by translations).
+    #[inline(always)]
+    pub(crate) fn apply_sc<const F: bool>(&self, f: &mut Frame, value: Real, s: Real, c: Real) {
         match self {
             Motion::RotX => {
-                let (s, c) = sin_cos::<F>(value);
                 let (c1, c2) = (f.r[1], f.r[2]);
                 f.r[1] = lin2::<F>(c, &c1, s, &c2);
                 f.r[2] = lin2::<F>(-s, &c1, c, &c2);
             }
             Motion::RotY => {
-                let (s, c) = sin_cos::<F>(value);
                 let (c0, c2) = (f.r[0], f.r[2]);
                 f.r[0] = lin2::<F>(c, &c0, -s, &c2);
                 f.r[2] = lin2::<F>(s, &c0, c, &c2);
             }
             Motion::RotZ => {
-                let (s, c) = sin_cos::<F>(value);
                 let (c0, c1) = (f.r[0], f.r[1]);
                 f.r[0] = lin2::<F>(c, &c0, s, &c1);
                 f.r[1] = lin2::<F>(-s, &c0, c, &c1);
             }
             Motion::Rot(k) => {
-                let (s, c) = sin_cos::<F>(value);
                 let v = 1.0 - c;
                 // Rodrigues: columns of c·I + s·[k]× + (1−c)·k·kᵀ.
                 let m = Frame {
@@ -313,6 +340,19 @@ mod tests {
                     .abs()
                     .max();
                 assert!(err < 1e-14, "{axis:?} {kind:?}: {err}");
+                let mut unrotated = Frame {
+                    r: Frame::IDENTITY.r,
+                    t: base.t,
+                };
+                let mut reference = unrotated;
+                motion.apply::<false>(&mut reference, sign * q);
+                let (s, c) = (sign * q).sin_cos();
+                motion.apply_to_unrotated::<false>(&mut unrotated, sign * q, s, c);
+                let d = (unrotated.to_pose().to_homogeneous()
+                    - reference.to_pose().to_homogeneous())
+                .abs()
+                .max();
+                assert!(d < 1e-14);
                 let z = motion.axis_in::<false>(&base);
                 let z_expected = base.to_pose().rotation * axis.into_inner() * sign;
                 assert!((Vector3::from(z) - z_expected).norm() < 1e-15);

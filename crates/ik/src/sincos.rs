@@ -45,8 +45,16 @@ pub(crate) fn sin_cos<const F: bool>(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() > FAST_RANGE {
         return x.sin_cos();
     }
+    kernel::<F>(x)
+}
+
+/// The branch-free part of [`sin_cos`], valid for |x| ≤ [`FAST_RANGE`].
+#[inline(always)]
+fn kernel<const F: bool>(x: f64) -> (f64, f64) {
     let m = |a, b, c| madd::<F>(a, b, c);
-    let k = m(x, FRAC_2_PI, ROUND_MAGIC) - ROUND_MAGIC;
+    // The low bits of `shifted` hold k = round(x·2/π) (two's complement).
+    let shifted = m(x, FRAC_2_PI, ROUND_MAGIC);
+    let k = shifted - ROUND_MAGIC;
     // k·PIO2_HI is exact, so fusing the first subtraction changes nothing.
     let r = m(-k, PIO2_LO, x - k * PIO2_HI);
     let r2 = r * r;
@@ -59,7 +67,7 @@ pub(crate) fn sin_cos<const F: bool>(x: f64) -> (f64, f64) {
     // Quadrant k mod 4 without branches (a random quadrant would defeat
     // the branch predictor): swap sin and cos for odd k, negate sin for
     // k ≡ 2, 3 and cos for k ≡ 1, 2 (mod 4).
-    let k = k as i64 as u64;
+    let k = shifted.to_bits();
     let swap = (k & 1).wrapping_neg();
     let (sb, cb) = (s.to_bits(), c.to_bits());
     let sin = (sb & !swap) | (cb & swap);

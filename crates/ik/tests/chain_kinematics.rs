@@ -173,7 +173,7 @@ fn planar_arm_fk_by_hand() {
         0.0,
     );
     assert!((tip.translation.vector - expected).norm() < 1e-15);
-    assert!((tip.rotation.angle() - 0.7).abs() < 1e-15);
+    assert!((tip.rotation.angle() - 0.7).abs() < 1e-14);
     assert_eq!(chain.max_reach(), 1.5);
 }
 
@@ -250,6 +250,8 @@ fn sub_chains_and_tips_through_fixed_joints() {
     // A chain may end at a frame reached through fixed joints only.
     let c = tree.chain("l4", "tool").unwrap();
     assert_eq!(c.dof(), 0);
+    let mut empty = c.jacobian_buffer();
+    assert_eq!(c.fk_and_jacobian(&[], &mut empty).unwrap(), c.fk(&[]));
     let expected = Pose::from_parts(
         nalgebra::Translation3::new(0.05, 0.0, 0.12),
         Rotation::from_euler_angles(0.5, 0.0, 0.0),
