@@ -59,14 +59,10 @@ pub struct RunArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Project each object's fetch and deliver before executing it.
-    #[arg(long)]
-    pub projection: bool,
-    /// Rollouts per projection.
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
-    pub rollouts: u32,
-    /// Cost function that ranks successful rollouts.
-    #[arg(long, value_enum, default_value_t = CostArg::Distance)]
-    pub cost: CostArg,
+    #[arg(long = "projection")]
+    pub project: bool,
+    #[command(flatten)]
+    pub projection: ProjectionArgs,
     /// Do not print the task tree.
     #[arg(long)]
     pub no_tree: bool,
@@ -80,12 +76,11 @@ pub struct ProjectArgs {
     /// Object (its name in the scene) whose fetch and deliver is projected.
     #[arg(long, default_value = "milk")]
     pub object: String,
-    /// Number of rollouts.
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
-    pub rollouts: u32,
-    /// Cost function that ranks successful rollouts.
-    #[arg(long, value_enum, default_value_t = CostArg::Distance)]
-    pub cost: CostArg,
+    #[command(flatten)]
+    pub projection: ProjectionArgs,
+    /// Also print the task tree of this rollout.
+    #[arg(long, value_name = "INDEX")]
+    pub tree: Option<usize>,
 }
 
 /// `prospect experiment`.
@@ -96,12 +91,27 @@ pub struct ExperimentArgs {
     /// Scenario runs each way (without and with projection).
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     pub runs: u32,
-    /// Rollouts per projection.
+    #[command(flatten)]
+    pub projection: ProjectionArgs,
+}
+
+/// How projection runs.
+#[derive(Debug, Args)]
+pub struct ProjectionArgs {
+    /// Rollouts per projection batch (the paper: 4).
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub rollouts: u32,
+    /// While no rollout has succeeded, project further batches up to this
+    /// many rollouts in all (set it to --rollouts for the paper's single batch).
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub max_rollouts: u32,
     /// Cost function that ranks successful rollouts.
     #[arg(long, value_enum, default_value_t = CostArg::Distance)]
     pub cost: CostArg,
+    /// Re-project before grasping when re-perception moved the object by more
+    /// than this many metres (or flipped its axis); off by default (the paper's policy).
+    #[arg(long, value_name = "METRES")]
+    pub reproject: Option<f64>,
 }
 
 /// `prospect bench`.

@@ -7,9 +7,8 @@ use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
-use serde_json::json;
 
-use crate::args::{Cli, Command, CostArg, ProjectArgs, RunArgs, SceneArgs};
+use crate::args::{Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs};
 use crate::output::{Table, f, print_json};
 
 /// Runs the command of `cli`.
@@ -33,6 +32,15 @@ pub(crate) fn load_domain(args: &SceneArgs) -> Result<Arc<Domain>> {
     Ok(Domain::new(scene)?)
 }
 
+pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
+    ProjectionSettings {
+        rollouts: p.rollouts as usize,
+        max_rollouts: p.max_rollouts.max(p.rollouts) as usize,
+        cost: cost_of(p.cost),
+        reproject: p.reproject.map(|m| (m, 0.5)),
+    }
+}
+
 pub(crate) fn cost_of(c: CostArg) -> CostFunction {
     match c {
         CostArg::Distance => CostFunction::Distance,
@@ -42,11 +50,7 @@ pub(crate) fn cost_of(c: CostArg) -> CostFunction {
 
 fn run(a: RunArgs) -> Result<()> {
     let domain = load_domain(&a.scene)?;
-    let settings = a.projection.then(|| ProjectionSettings {
-        rollouts: a.rollouts as usize,
-        cost: cost_of(a.cost),
-        reproject: None,
-    });
+    let settings = a.project.then(|| settings_of(&a.projection));
     let r = run_scenario(&domain, a.scene.seed, settings)?;
     if a.scene.json {
         let mut v = serde_json::to_value(&r)?;
@@ -168,9 +172,6 @@ fn project(a: ProjectArgs) -> Result<()> {
     let scene = &domain.scene;
     let transport = scene.transport(&a.object)?;
     let object = scene.object(&a.object)?;
-    if a.rollouts == 0 {
-        bail!("--rollouts must be at least 1");
-    }
     // Projection from the belief a search would leave: the robot where the
     // scene puts it, the object where it truly is (projection-only runs have
     // no perception noise).
@@ -184,11 +185,7 @@ fn project(a: ProjectArgs) -> Result<()> {
     let target = d
         .get_designator("target")
         .context("transport designator has no target")?;
-    let settings = ProjectionSettings {
-        rollouts: a.rollouts as usize,
-        cost: cost_of(a.cost),
-        reproject: None,
-    };
+    let settings = settings_of(&a.projection);
     let record = prospect_fetch_deliver::projected::project(
         &domain,
         &belief,
@@ -263,12 +260,173 @@ fn project(a: ProjectArgs) -> Result<()> {
             "\nno rollout succeeded: execution would fall back to the plan's own failure handling"
         ),
     }
-    let _ = json!({});
+    if let Some(i) = a.tree {
+        let r = record
+            .rollouts
+            .get(i)
+            .with_context(|| format!("--tree {i}: there are {} rollouts", record.rollouts.len()))?;
+        match &r.tree {
+            Some(t) => println!("\nTask tree of rollout {i}:\n{}", t.to_text()),
+            None => println!(
+                "\nrollout {i} has no task tree ({})",
+                r.outcome.as_deref().unwrap_or("?")
+            ),
+        }
+    }
     Ok(())
 }
 
-pub(crate) fn experiment(_a: crate::args::ExperimentArgs) -> Result<()> {
-    bail!("experiment: not built yet")
+pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
+    use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
+    use std::io::IsTerminal;
+    let domain = load_domain(&a.scene)?;
+    let config = ExperimentConfig {
+        runs: a.runs as usize,
+        seed: a.scene.seed,
+        projection: settings_of(&a.projection),
+    };
+    let bar = if std::io::stderr().is_terminal() && !a.scene.json {
+        let bar = indicatif::ProgressBar::new(2 * config.runs as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar.set_message("experiment");
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let report = run_experiment(&domain, &config, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    if a.scene.json {
+        let mut v = serde_json::to_value(&report)?;
+        if let Some(o) = v.as_object_mut() {
+            o.remove("first_without");
+            o.remove("first_with");
+        }
+        return print_json(&v);
+    }
+    println!(
+        "The breakfast experiment: {} runs without projection and {} with ({} rollouts per batch, cost {}), seed {}, {:.1} s wall\n",
+        report.runs, report.runs, report.rollouts, report.cost, report.seed, report.wall_s
+    );
+    println!("== One scenario run without projection ==");
+    print_run(&report.first_without);
+    println!(
+        "\n== Averages over {} runs without projection ==",
+        report.runs
+    );
+    print_averages(&report.without_projection, report.runs);
+    println!("\n== One scenario run with projection ==");
+    print_run(&report.first_with);
+    println!("\n== Averages over {} runs with projection ==", report.runs);
+    print_averages(&report.with_projection, report.runs);
+    let (w, p) = (&report.without_projection, &report.with_projection);
+    let ci = |e: &prospect_fetch_deliver::stats::Estimate, scale: f64, d: usize| {
+        format!(
+            "{} [{}, {}]",
+            f(e.value * scale, d),
+            f(e.ci_low * scale, d),
+            f(e.ci_high * scale, d)
+        )
+    };
+    println!("\n== Figure 7: without vs with projection (95% confidence intervals) ==");
+    let mut t = Table::new(["", "without projection", "with projection", "ratio"]);
+    t.row([
+        "success rate [%]".to_string(),
+        ci(&w.success_rate, 100.0, 1),
+        ci(&p.success_rate, 100.0, 1),
+        String::new(),
+    ]);
+    let ratio = |a: f64, b: f64| {
+        if b > 0.0 {
+            format!("{:.1}x fewer", a / b)
+        } else if a > 0.0 {
+            "none with".to_string()
+        } else {
+            "-".to_string()
+        }
+    };
+    t.row([
+        "failures per run".to_string(),
+        ci(&w.failures_per_run, 1.0, 2),
+        ci(&p.failures_per_run, 1.0, 2),
+        ratio(w.failures_per_run.value, p.failures_per_run.value),
+    ]);
+    t.row([
+        "  collision".to_string(),
+        ci(&w.collision_failures_per_run, 1.0, 2),
+        ci(&p.collision_failures_per_run, 1.0, 2),
+        ratio(
+            w.collision_failures_per_run.value,
+            p.collision_failures_per_run.value,
+        ),
+    ]);
+    t.row([
+        "  reachability".to_string(),
+        ci(&w.reachability_failures_per_run, 1.0, 2),
+        ci(&p.reachability_failures_per_run, 1.0, 2),
+        ratio(
+            w.reachability_failures_per_run.value,
+            p.reachability_failures_per_run.value,
+        ),
+    ]);
+    t.row([
+        "runtime per run [s]".to_string(),
+        ci(&w.sim_runtime_per_run_s, 1.0, 1),
+        ci(&p.sim_runtime_per_run_s, 1.0, 1),
+        String::new(),
+    ]);
+    print!("{}", t.render());
+    println!("(the paper: 91% vs 96% success, 55.45 vs 9.82 failures per run)");
+    Ok(())
+}
+
+fn print_averages(s: &prospect_fetch_deliver::experiment::Summary, runs: usize) {
+    let objects: Vec<&String> = s.per_object.keys().collect();
+    let mut header = vec!["object".to_string()];
+    header.extend(objects.iter().map(|o| o.to_string()));
+    header.extend(["total".to_string(), "per obj.".to_string()]);
+    let mut t = Table::new(header);
+    let n = objects.len().max(1) as f64;
+    type Get = fn(&prospect_fetch_deliver::experiment::Summary) -> f64;
+    let rows: [(&str, Get); 3] = [
+        ("coll. fail.", |x| x.collision_failures_per_run.value),
+        ("reach. fail.", |x| x.reachability_failures_per_run.value),
+        ("total fail.", |x| x.failures_per_run.value),
+    ];
+    for (name, g) in rows {
+        let mut row = vec![name.to_string()];
+        row.extend(objects.iter().map(|o| f(g(&s.per_object[*o]), 2)));
+        row.push(f(g(s), 2));
+        row.push(f(g(s) / n, 2));
+        t.row(row);
+    }
+    let mut row = vec!["success rate".to_string()];
+    row.extend(
+        objects
+            .iter()
+            .map(|o| format!("{:.1}%", 100.0 * s.per_object[*o].success_rate.value)),
+    );
+    row.push(format!("{:.1}%", 100.0 * s.success_rate.value));
+    row.push(format!("{:.1}%", 100.0 * s.success_rate.value));
+    t.row(row);
+    if let Some(pw) = &s.projection_wall_ms_per_object {
+        let mut row = vec!["proj. time [ms]".to_string()];
+        row.extend(objects.iter().map(|o| {
+            s.per_object[*o]
+                .projection_wall_ms_per_object
+                .as_ref()
+                .map_or("-".into(), |e| f(e.value, 2))
+        }));
+        row.push(String::new());
+        row.push(f(pw.value, 2));
+        t.row(row);
+    }
+    print!("{}", t.render());
+    let _ = runs;
 }
 
 pub(crate) fn bench(_a: crate::args::BenchArgs) -> Result<()> {

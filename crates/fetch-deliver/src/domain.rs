@@ -47,8 +47,11 @@ impl Default for Retries {
 /// How `with_projected_task_tree` projects.
 #[derive(Clone)]
 pub struct ProjectionSettings {
-    /// Rollouts per projection (the paper: 4).
+    /// Rollouts per batch (the paper: 4, one batch).
     pub rollouts: usize,
+    /// While no rollout has succeeded, further batches run up to this many
+    /// rollouts in all; equal to `rollouts` for the paper's single batch.
+    pub max_rollouts: usize,
     /// Ranks the successful rollouts.
     pub cost: CostFunction,
     /// Re-project before grasping when re-perception moved the object by
@@ -61,6 +64,7 @@ impl std::fmt::Debug for ProjectionSettings {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ProjectionSettings")
             .field("rollouts", &self.rollouts)
+            .field("max_rollouts", &self.max_rollouts)
             .field("cost", &self.cost.name())
             .field("reproject", &self.reproject)
             .finish()
@@ -71,6 +75,7 @@ impl Default for ProjectionSettings {
     fn default() -> Self {
         ProjectionSettings {
             rollouts: 4,
+            max_rollouts: 16,
             cost: CostFunction::Distance,
             reproject: None,
         }
@@ -89,6 +94,8 @@ pub struct Domain {
     pub footprint: f64,
     /// Retry budgets of the plans.
     pub retries: Retries,
+    /// The torso joint's limits, if the robot has a torso.
+    pub torso_range: Option<(f64, f64)>,
     /// The plans and reasoning rules.
     pub program: Program<Agent>,
 }
@@ -128,12 +135,20 @@ impl Domain {
             .map_or(0.0, |b| b.footprint_radius);
         // The inscribed circle of a square base is 1/√2 of its corner radius.
         let footprint = radius * std::f64::consts::FRAC_1_SQRT_2;
+        let robot = scene.statics.robot();
+        let torso_range = robot
+            .description()
+            .torso
+            .as_ref()
+            .and_then(|t| robot.model().joint(&t.joint))
+            .and_then(|j| j.limits);
         Ok(Arc::new(Domain {
             scene,
             kinematics,
             floor_plan,
             footprint,
             retries,
+            torso_range,
             program: crate::plans::program(),
         }))
     }

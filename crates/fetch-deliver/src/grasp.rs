@@ -21,6 +21,10 @@ pub const APPROACH_DISTANCE: f64 = 0.10;
 /// Height of the lift after gripping and of the pre-place pose above the target (metres).
 pub const LIFT_HEIGHT: f64 = 0.10;
 
+/// A top grasp keeps the tool frame at least this high above the object's
+/// bottom, so the fingertips clear the surface it stands on (metres).
+pub const TOP_GRASP_FLOOR_CLEARANCE: f64 = 0.02;
+
 /// How the gripper takes an object, relative to the object's frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -76,14 +80,35 @@ impl Grasp {
             Grasp::Left => Isometry3::from_parts(Translation3::identity(), yaw(-FRAC_PI_2)),
             Grasp::Right => Isometry3::from_parts(Translation3::identity(), yaw(FRAC_PI_2)),
             Grasp::Top => {
-                // Fingertips a little below the top face, approach straight down.
-                let depth = (half_height - 0.03).max(0.0);
+                // Fingertips 3 cm below the top face, but never closer than
+                // TOP_GRASP_FLOOR_CLEARANCE to the object's bottom (the
+                // surface it stands on): thin objects are taken at their top.
+                let depth = (half_height - 0.03).max(TOP_GRASP_FLOOR_CLEARANCE - half_height);
                 Isometry3::from_parts(
                     Translation3::new(0.0, 0.0, depth),
                     UnitQuaternion::from_euler_angles(0.0, FRAC_PI_2, 0.0),
                 )
             }
         }
+    }
+}
+
+impl Grasp {
+    /// The width of an object of bounding-box `size` (x, y, z in its own
+    /// frame) between the fingers for this grasp: the fingers close along the
+    /// tool's y axis, which is the object's y for front, back and top grasps
+    /// and its x for side grasps.
+    pub fn width_across_fingers(self, size: [f64; 3]) -> f64 {
+        match self {
+            Grasp::Left | Grasp::Right => size[0],
+            Grasp::Front | Grasp::Back | Grasp::Top => size[1],
+        }
+    }
+
+    /// The `gripper_opening` knowledge precondition: the object's width
+    /// across the fingers plus `clearance`, at most `max_opening`.
+    pub fn gripper_opening(self, size: [f64; 3], clearance: f64, max_opening: f64) -> f64 {
+        (self.width_across_fingers(size) + clearance).min(max_opening)
     }
 }
 

@@ -8,6 +8,7 @@ pub mod cost;
 pub mod costmap;
 pub mod domain;
 pub mod error;
+pub mod experiment;
 pub mod grasp;
 pub mod noise;
 pub mod plans;

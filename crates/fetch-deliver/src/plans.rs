@@ -41,6 +41,7 @@ pub fn program() -> Program<Agent> {
     plans.register_motion("detecting", detecting_motion);
     plans.register_motion("moving-tcp", moving_tcp);
     plans.register_motion("opening-gripper", opening_gripper);
+    plans.register_motion("moving-torso", moving_torso);
     plans.register_motion("gripping", gripping);
     plans.register_motion("releasing", releasing);
     plans.register_action("reaching", arm_motion);
@@ -153,6 +154,23 @@ async fn moving_tcp(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     let poses = poses_of(&d, "poses")?;
     let touching = d.get_symbol("touching").map(str::to_owned);
     act(&ctx, |pm| pm.move_arm(&arm, &poses, touching.as_deref())).await?;
+    Ok(None)
+}
+
+/// Moves the torso to the grounded `torso-height`, if the action has one.
+async fn raise_torso(ctx: &Ctx<Agent>, d: &Designator) -> Result<(), Failure> {
+    if let Some(h) = d.get_number("torso-height") {
+        ctx.perform(Designator::motion("moving-torso").with("height", h))
+            .await?;
+    }
+    Ok(())
+}
+
+async fn moving_torso(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
+    let height = d
+        .get_number("height")
+        .ok_or_else(|| missing("height", &d))?;
+    act(&ctx, |pm| pm.move_torso(height)).await?;
     Ok(None)
 }
 
@@ -301,6 +319,7 @@ async fn picking_up(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .get_pose("pose")
         .ok_or_else(|| missing("object pose", &d))?;
     let opening = d.get_number("gripper-opening").unwrap_or(0.09);
+    raise_torso(&ctx, &d).await?;
     par([
         ctx.perform(Designator::action("looking").with("target", pose)),
         ctx.perform(
@@ -372,6 +391,7 @@ async fn placing(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             .with("poses", poses)
             .with("touching", name.as_str())
     };
+    raise_torso(&ctx, &d).await?;
     ctx.perform(
         Designator::action("reaching")
             .with("arm", arm.as_str())
@@ -570,35 +590,52 @@ async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     .await
 }
 
+/// What projection suggests to the body: any of the paper's four
+/// parameters. Suggestions are tried first; the plans' own reasoning follows.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Suggestion {
+    /// Where to stand to pick up.
+    pub pick_base: Option<prospect_designators::Pose>,
+    /// Which arm and grasp to pick up with.
+    pub arm_grasp: Option<(String, String)>,
+    /// Where to stand to place.
+    pub place_base: Option<prospect_designators::Pose>,
+}
+
+impl From<&crate::projected::Parameters> for Suggestion {
+    fn from(p: &crate::projected::Parameters) -> Self {
+        Suggestion {
+            pick_base: Some(p.pick_base),
+            arm_grasp: Some((p.arm.clone(), p.grasp.clone())),
+            place_base: Some(p.place_base),
+        }
+    }
+}
+
 /// The body that projection rolls out and reality executes: fetch, then
-/// deliver, with the parameters `params` suggested (or none).
+/// deliver, with `suggestion` given to the designators.
 pub async fn fetch_and_deliver(
     ctx: &Ctx<Agent>,
     object: &Designator,
     target: &Designator,
-    params: Option<&crate::projected::Parameters>,
+    suggestion: &Suggestion,
 ) -> PlanResult {
     let mut fetch = Designator::action("fetching").with("object", object.clone());
-    let mut deliver_location = None;
-    if let Some(p) = params {
-        fetch = fetch
-            .with(
-                "robot-location",
-                Designator::location()
-                    .with("reachable-for", "robot")
-                    .with("object", object.clone())
-                    .with("suggested-pose", p.pick_base),
-            )
-            .with(
-                "pick-up-action",
-                Designator::action("picking-up")
-                    .with("suggested-arm", p.arm.as_str())
-                    .with("suggested-grasp", p.grasp.as_str()),
-            );
-        deliver_location = Some(
+    if let Some(p) = suggestion.pick_base {
+        fetch = fetch.with(
+            "robot-location",
             Designator::location()
                 .with("reachable-for", "robot")
-                .with("suggested-pose", p.place_base),
+                .with("object", object.clone())
+                .with("suggested-pose", p),
+        );
+    }
+    if let Some((arm, grasp)) = &suggestion.arm_grasp {
+        fetch = fetch.with(
+            "pick-up-action",
+            Designator::action("picking-up")
+                .with("suggested-arm", arm.as_str())
+                .with("suggested-grasp", grasp.as_str()),
         );
     }
     let held = ctx.perform(fetch).await?;
@@ -608,8 +645,13 @@ pub async fn fetch_and_deliver(
     let mut deliver = Designator::action("delivering")
         .with("object", held)
         .with("target", target.clone());
-    if let Some(l) = deliver_location {
-        deliver = deliver.with("robot-location", l);
+    if let Some(p) = suggestion.place_base {
+        deliver = deliver.with(
+            "robot-location",
+            Designator::location()
+                .with("reachable-for", "robot")
+                .with("suggested-pose", p),
+        );
     }
     ctx.perform(deliver).await
 }
@@ -642,7 +684,7 @@ async fn transporting(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     if ctx.with(|a| a.projection.is_some()) {
         crate::projected::with_projected_task_tree(&ctx, &found, &target).await
     } else {
-        fetch_and_deliver(&ctx, &found, &target, None).await
+        fetch_and_deliver(&ctx, &found, &target, &Suggestion::default()).await
     }
 }
 

@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::domain::{Agent, Domain, ProjectionSettings};
-use crate::plans::fetch_and_deliver;
+use crate::plans::{Suggestion, fetch_and_deliver};
 use crate::pose::base_of;
 use crate::projection::Projection;
 use crate::seed::derive_seed;
@@ -138,6 +138,7 @@ fn run_rollout(
     belief: World,
     object: &Designator,
     target: &Designator,
+    first: Option<(String, String)>,
     index: usize,
     seed: u64,
 ) -> Rollout {
@@ -154,8 +155,12 @@ fn run_rollout(
         observer: None,
     };
     let run = catch_unwind(AssertUnwindSafe(|| {
+        let suggestion = Suggestion {
+            arm_grasp: first,
+            ..Suggestion::default()
+        };
         domain.program.run(agent, config, |ctx| async move {
-            fetch_and_deliver(&ctx, object, target, None).await
+            fetch_and_deliver(&ctx, object, target, &suggestion).await
         })
     }));
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -213,8 +218,14 @@ fn run_rollout(
 }
 
 /// Projects fetching and delivering `object` to `target` from the belief
-/// state `belief`: `settings.rollouts` rollouts, concurrently, ranked by
-/// `settings.cost` from the robot's current base pose.
+/// state `belief`, ranked by `settings.cost` from the robot's current base
+/// pose.
+///
+/// Rollouts run in batches of `settings.rollouts`, concurrently; another
+/// batch follows while none has succeeded, up to `settings.max_rollouts`.
+/// Each rollout tries a different arm and grasp first (stratified over the
+/// combinations the object allows, in a seeded order), then reasons as the
+/// plan would.
 pub fn project(
     domain: &Arc<Domain>,
     belief: &World,
@@ -225,19 +236,30 @@ pub fn project(
 ) -> ProjectionRecord {
     let start = Instant::now();
     let from = belief.state().base;
-    let mut rollouts: Vec<Rollout> = (0..settings.rollouts)
-        .into_par_iter()
-        .map(|i| {
-            run_rollout(
-                domain,
-                belief.fork(),
-                object,
-                target,
-                i,
-                derive_seed(seed, i as u64),
-            )
-        })
-        .collect();
+    let combos = first_choices(domain, object, seed);
+    let batch = settings.rollouts.max(1);
+    let limit = settings.max_rollouts.max(batch);
+    let mut rollouts: Vec<Rollout> = Vec::new();
+    while rollouts.len() < limit && (rollouts.is_empty() || !rollouts.iter().any(|r| r.success)) {
+        let first = rollouts.len();
+        let n = batch.min(limit - first);
+        let mut more: Vec<Rollout> = (first..first + n)
+            .into_par_iter()
+            .map(|i| {
+                let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
+                run_rollout(
+                    domain,
+                    belief.fork(),
+                    object,
+                    target,
+                    choice,
+                    i,
+                    derive_seed(seed, i as u64),
+                )
+            })
+            .collect();
+        rollouts.append(&mut more);
+    }
     let mut chosen: Option<(usize, f64)> = None;
     for r in &mut rollouts {
         if !r.success {
@@ -262,6 +284,27 @@ pub fn project(
     }
 }
 
+/// Every (arm, grasp) combination the object allows, in a seeded order: the
+/// first choice of each rollout.
+fn first_choices(domain: &Domain, object: &Designator, seed: u64) -> Vec<(String, String)> {
+    let name = object.get_symbol("name").unwrap_or_default();
+    let Some(o) = domain.scene.objects.iter().find(|o| o.name == name) else {
+        return Vec::new();
+    };
+    let mut combos: Vec<(String, String)> = domain
+        .kinematics
+        .arms
+        .iter()
+        .flat_map(|a| {
+            o.grasps
+                .iter()
+                .map(move |g| (a.name.clone(), g.as_str().to_owned()))
+        })
+        .collect();
+    crate::random::Rng::new(derive_seed(seed, u64::MAX)).shuffle(&mut combos);
+    combos
+}
+
 /// The paper's `with-projected-task-tree` around fetch and deliver: projects
 /// the segment from the current belief, then performs it for real with the
 /// chosen pick base location, arm, grasp and place base location suggested
@@ -281,7 +324,10 @@ pub async fn with_projected_task_tree(
         )
     });
     let record = project(&domain, &belief, object, target, &settings, seed);
-    let params = record.chosen_parameters().cloned();
+    let suggestion = record
+        .chosen_parameters()
+        .map(Suggestion::from)
+        .unwrap_or_default();
     ctx.with(|a| a.projections.push(record));
-    fetch_and_deliver(ctx, object, target, params.as_ref()).await
+    fetch_and_deliver(ctx, object, target, &suggestion).await
 }

@@ -243,7 +243,12 @@ impl ProcessModules for SimulatedReality {
         let off = (truth.translation.vector - believed.translation.vector)
             .xy()
             .norm();
-        let yaw_off = (truth.rotation.inverse() * believed.rotation).angle();
+        // Our objects are symmetric under a half turn about z: a flipped
+        // axis changes which side is called "front", not where the fingers go.
+        let yaw_off = {
+            let a = (truth.rotation.inverse() * believed.rotation).angle();
+            a.min((std::f64::consts::PI - a).abs())
+        };
         let slip = &self.noise.grasp;
         if off > slip.slip_threshold_m || yaw_off > slip.yaw_threshold_rad {
             g.open_to(&mut self.truth, 0.0)?;

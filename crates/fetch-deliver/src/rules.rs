@@ -17,6 +17,20 @@ use crate::domain::Agent;
 use crate::grasp::{Grasp, pick_key_poses, place_key_poses};
 use crate::pose::{base_to_desig, from_desig, to_desig};
 
+/// Room between the fingers and the object when the gripper opens (metres).
+pub const GRIPPER_CLEARANCE: f64 = 0.02;
+/// The widest a gripper is asked to open (metres).
+pub const MAX_GRIPPER_OPENING: f64 = 0.09;
+
+/// The torso height for a key pose at height `z`: high surfaces need the
+/// torso up, low ones less (a linear rule, clamped to the torso's range).
+pub fn torso_height(range: &Option<(f64, f64)>, z: f64) -> f64 {
+    match range {
+        Some((lo, hi)) => (z - 0.6).clamp(*lo, *hi),
+        None => 0.0,
+    }
+}
+
 /// Samples a costmap may reject before the stream ends.
 const COSTMAP_TRIES: usize = 200;
 
@@ -245,12 +259,17 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .without("suggested-arm")
         .without("suggested-grasp");
     let force = grasping_force(&object.object_type);
+    let torso = agent.domain.torso_range;
     Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {
         let k = pick_key_poses(&object_pose, grasp, object.half_height);
         base.clone()
             .with("arm", arm.as_str())
             .with("grasp", grasp.as_str())
-            .with("gripper-opening", 0.09)
+            .with(
+                "gripper-opening",
+                grasp.gripper_opening(object.size, GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING),
+            )
+            .with("torso-height", torso_height(&torso, k.grasp.translation.z))
             .with("grasping-force", force)
             .with("reach-poses", poses(&[k.pre_grasp, k.grasp]))
             .with("lift-poses", poses(&[k.lift]))
@@ -279,8 +298,10 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     // Let go a few millimetres above the surface.
     let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target);
     let k = place_key_poses(&t, grasp, object.half_height);
+    let torso = agent.domain.torso_range;
     Solutions::once(
         d.clone()
+            .with("torso-height", torso_height(&torso, k.place.translation.z))
             .with("arm", arm.as_str())
             .with("grasp", grasp.as_str())
             .with("reach-poses", poses(&[k.pre_place, k.place]))

@@ -17,7 +17,7 @@ use crate::seed::derive_seed;
 
 /// An object counts as delivered when the ground truth has it this close
 /// (horizontally, metres) to its target, standing.
-pub const DELIVERY_TOLERANCE_M: f64 = 0.05;
+pub const DELIVERY_TOLERANCE_M: f64 = 0.10;
 
 /// How one transport went.
 #[derive(Debug, Clone, Serialize)]

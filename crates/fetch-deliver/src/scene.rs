@@ -27,6 +27,8 @@ pub struct SceneObject {
     pub grasps: Vec<Grasp>,
     /// Half its height (metres): where a top grasp takes it.
     pub half_height: f64,
+    /// The extents of its bounding box in its own frame (x, y, z; metres).
+    pub size: [f64; 3],
 }
 
 /// One transport of a scene: search an object, fetch it, deliver it.
@@ -240,13 +242,21 @@ impl Scene {
                     "grasps: an object needs at least one grasp".into(),
                 ));
             }
-            models.push(ObjectModel::new(&o.name, &o.object_type, geometry)?);
+            let model = ObjectModel::new(&o.name, &o.object_type, geometry)?;
+            let extents = model.local_aabb.maxs - model.local_aabb.mins;
+            let size = [
+                f64::from(extents.x),
+                f64::from(extents.y),
+                f64::from(extents.z),
+            ];
+            models.push(model);
             poses.push(pose_of(o.pose.xyz, o.pose.rpy));
             objects.push(SceneObject {
                 name: o.name.clone(),
                 object_type: o.object_type.clone(),
                 grasps,
                 half_height,
+                size,
             });
         }
 

@@ -1,0 +1,179 @@
+//! The paper's breakfast experiment: N scenario runs without projection and
+//! N with it, on the same seeds (paired: run i meets the same noise both
+//! ways), summarised per run and per object with 95% confidence intervals.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::domain::{Domain, ProjectionSettings};
+use crate::error::FetchDeliverError;
+use crate::scenario::{ScenarioRun, run_scenario};
+use crate::seed::derive_seed;
+use crate::stats::Estimate;
+
+/// What an experiment runs.
+#[derive(Debug, Clone)]
+pub struct ExperimentConfig {
+    /// Scenario runs each way.
+    pub runs: usize,
+    /// The experiment's seed; run i uses `derive_seed(seed, i)` both ways.
+    pub seed: u64,
+    /// How the runs with projection project.
+    pub projection: ProjectionSettings,
+}
+
+/// Per-run averages of one way of running (or of one object in it).
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Share of transports that delivered their object.
+    pub success_rate: Estimate,
+    /// Collision plus reachability failures per run (the paper's "total failures").
+    pub failures_per_run: Estimate,
+    /// Collision failures per run.
+    pub collision_failures_per_run: Estimate,
+    /// Reachability failures per run.
+    pub reachability_failures_per_run: Estimate,
+    /// Every failure raised, per run (perception and grasp slips included).
+    pub all_failures_per_run: Estimate,
+    /// Simulated execution time per run (seconds).
+    pub sim_runtime_per_run_s: Estimate,
+    /// Projection wall time per projected transport (milliseconds), with projection only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub projection_wall_ms_per_object: Option<Estimate>,
+    /// Rollouts per projected transport, with projection only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rollouts_per_object: Option<Estimate>,
+    /// The same, per object.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub per_object: BTreeMap<String, Summary>,
+}
+
+/// The outcome of an experiment.
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentReport {
+    /// Scenario runs each way.
+    pub runs: usize,
+    /// The seed.
+    pub seed: u64,
+    /// Rollouts per projection batch.
+    pub rollouts: usize,
+    /// The cost function.
+    pub cost: String,
+    /// Runs without projection.
+    pub without_projection: Summary,
+    /// Runs with projection.
+    pub with_projection: Summary,
+    /// Wall time of the whole experiment (seconds).
+    pub wall_s: f64,
+    /// The first run without projection (the paper's "one scenario run" table).
+    pub first_without: ScenarioRun,
+    /// The first run with projection.
+    pub first_with: ScenarioRun,
+}
+
+fn summarise(runs: &[ScenarioRun], object: Option<&str>) -> Summary {
+    let pick = |r: &ScenarioRun| -> Vec<crate::scenario::TransportResult> {
+        r.transports
+            .iter()
+            .filter(|t| object.is_none_or(|o| o == t.object))
+            .cloned()
+            .collect()
+    };
+    let per_run = |f: &dyn Fn(&crate::scenario::TransportResult) -> f64| -> Estimate {
+        Estimate::mean(
+            &runs
+                .iter()
+                .map(|r| pick(r).iter().map(f).sum::<f64>())
+                .collect::<Vec<_>>(),
+        )
+    };
+    let transports: Vec<_> = runs.iter().flat_map(pick).collect();
+    let successes = transports.iter().filter(|t| t.success).count();
+    let projected: Vec<_> = transports
+        .iter()
+        .filter_map(|t| t.projection.as_ref())
+        .collect();
+    let mut per_object = BTreeMap::new();
+    if object.is_none()
+        && let Some(first) = runs.first()
+    {
+        for t in &first.transports {
+            per_object.insert(t.object.clone(), summarise(runs, Some(&t.object)));
+        }
+    }
+    Summary {
+        success_rate: Estimate::proportion(successes, transports.len()),
+        failures_per_run: per_run(&|t| (t.collision_failures + t.reachability_failures) as f64),
+        collision_failures_per_run: per_run(&|t| t.collision_failures as f64),
+        reachability_failures_per_run: per_run(&|t| t.reachability_failures as f64),
+        all_failures_per_run: per_run(&|t| t.all_failures as f64),
+        sim_runtime_per_run_s: per_run(&|t| t.sim_time_s),
+        projection_wall_ms_per_object: (!projected.is_empty())
+            .then(|| Estimate::mean(&projected.iter().map(|p| p.wall_ms).collect::<Vec<_>>())),
+        rollouts_per_object: (!projected.is_empty()).then(|| {
+            Estimate::mean(
+                &projected
+                    .iter()
+                    .map(|p| p.rollouts as f64)
+                    .collect::<Vec<_>>(),
+            )
+        }),
+        per_object,
+    }
+}
+
+/// Runs the experiment: `config.runs` runs each way, concurrently on rayon;
+/// `progress` is called once per finished run (from any thread).
+pub fn run_experiment(
+    domain: &Arc<Domain>,
+    config: &ExperimentConfig,
+    progress: &(dyn Fn() + Sync),
+) -> Result<ExperimentReport, FetchDeliverError> {
+    if config.runs == 0 {
+        return Err(FetchDeliverError::Invalid(
+            "an experiment needs at least one run".into(),
+        ));
+    }
+    let start = Instant::now();
+    let jobs: Vec<(usize, bool)> = (0..config.runs)
+        .flat_map(|i| [(i, false), (i, true)])
+        .collect();
+    let results: Result<Vec<ScenarioRun>, FetchDeliverError> = jobs
+        .par_iter()
+        .map(|&(i, projects)| {
+            let r = run_scenario(
+                domain,
+                derive_seed(config.seed, i as u64),
+                projects.then(|| config.projection.clone()),
+            );
+            progress();
+            r
+        })
+        .collect();
+    let results = results?;
+    let (with, without): (Vec<ScenarioRun>, Vec<ScenarioRun>) =
+        results.into_iter().partition(|r| r.projection);
+    let first_without = without
+        .first()
+        .cloned()
+        .ok_or_else(|| FetchDeliverError::Invalid("no run".into()))?;
+    let first_with = with
+        .first()
+        .cloned()
+        .ok_or_else(|| FetchDeliverError::Invalid("no run".into()))?;
+    Ok(ExperimentReport {
+        runs: config.runs,
+        seed: config.seed,
+        rollouts: config.projection.rollouts,
+        cost: config.projection.cost.name().to_owned(),
+        without_projection: summarise(&without, None),
+        with_projection: summarise(&with, None),
+        wall_s: start.elapsed().as_secs_f64(),
+        first_without,
+        first_with,
+    })
+}
