@@ -1,0 +1,112 @@
+//! Determinism (issue 7): the same seed gives byte-identical JSON, wall
+//! times aside, on a rayon pool of one thread and on a pool of two.
+
+use std::sync::Arc;
+
+use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
+use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario};
+use prospect_fetch_deliver::{Domain, ProjectionSettings};
+use serde_json::{Value, json};
+
+use crate::common::{self, without_wall_times};
+
+/// Runs `f` on a rayon pool of `threads` threads.
+fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+/// Everything a scenario run leaves, as JSON: the summary, the task tree,
+/// every projection with every rollout's task tree (wall times included).
+fn everything(run: &ScenarioRun) -> Value {
+    let projections: Vec<Value> = run
+        .projections
+        .iter()
+        .map(|p| {
+            let trees: Vec<Value> = p
+                .rollouts
+                .iter()
+                .map(|r| serde_json::to_value(&r.tree).unwrap())
+                .collect();
+            json!({ "record": p, "rollout_trees": trees })
+        })
+        .collect();
+    json!({
+        "run": run,
+        "tree": run.tree,
+        "projections": projections,
+    })
+}
+
+fn breakfast() -> Arc<Domain> {
+    Domain::new(common::breakfast()).unwrap()
+}
+
+/// Projection batches of 4 rollouts: with two threads they really run concurrently.
+fn settings() -> ProjectionSettings {
+    ProjectionSettings {
+        rollouts: 4,
+        max_rollouts: 8,
+        ..ProjectionSettings::default()
+    }
+}
+
+#[test]
+fn a_scenario_run_is_the_same_on_one_thread_and_on_two() {
+    let domain = breakfast();
+    for (seed, projection) in [(5, true), (6, false)] {
+        let json = |threads| {
+            let run = on_threads(threads, || {
+                run_scenario(&domain, seed, projection.then(settings)).unwrap()
+            });
+            let all = everything(&run);
+            // Wall times are there (and differ), until they are removed.
+            assert!(serde_json::to_string(&all).unwrap().contains("\"wall_ns\""));
+            serde_json::to_string(&without_wall_times(all)).unwrap()
+        };
+        let (one, two) = (json(1), json(2));
+        assert!(one.len() > 1000, "suspiciously little JSON: {one}");
+        assert!(!one.contains("\"wall_ns\"") && !one.contains("\"wall_ms\""));
+        if projection {
+            assert!(one.contains("rollout_trees"));
+        }
+        assert!(
+            one == two,
+            "seed {seed}: the JSON differs between 1 and 2 threads"
+        );
+    }
+}
+
+#[test]
+fn an_experiment_report_is_the_same_on_one_thread_and_on_two() {
+    let domain = breakfast();
+    let config = ExperimentConfig {
+        runs: 2,
+        seed: 11,
+        projection: settings(),
+    };
+    let json = |threads| {
+        let report = on_threads(threads, || {
+            run_experiment(&domain, &config, &|| {}).unwrap()
+        });
+        serde_json::to_string(&without_wall_times(serde_json::to_value(&report).unwrap())).unwrap()
+    };
+    let (one, two) = (json(1), json(2));
+    assert!(one.contains("with_projection") && one.contains("per_object"));
+    assert!(
+        one == two,
+        "the experiment's JSON differs between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn different_seeds_give_different_runs() {
+    // Otherwise the tests above would pass on a run that ignores its seed.
+    let domain = breakfast();
+    let a = without_wall_times(everything(&run_scenario(&domain, 5, None).unwrap()));
+    let b = without_wall_times(everything(&run_scenario(&domain, 7, None).unwrap()));
+    assert_ne!(a, b);
+}

@@ -1,0 +1,254 @@
+//! The recovery paths of the plans (issue 4), each on a small scene of its
+//! own (tests/scenes/): a blocked base location leads to relocation, an
+//! unreachable grasp to another grasp or arm, an undeliverable object raises
+//! object-undeliverable, an object that is nowhere raises
+//! object-nowhere-to-be-found. Every check reads the task tree through the
+//! introspection predicates and the query language.
+
+use prospect_fetch_deliver::ProjectionSettings;
+use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario};
+use prospect_introspect::{action_of, task_outcome};
+use prospect_plan_core::{FailureClass, Status};
+
+use crate::common::{self, designator_of, failure_of, get, rows, task_of, tasks};
+
+const SEEDS: [u64; 3] = [1, 2, 3];
+
+/// A small projection, so that the with-projection runs stay quick.
+fn small_projection() -> ProjectionSettings {
+    ProjectionSettings {
+        rollouts: 4,
+        max_rollouts: 4,
+        ..ProjectionSettings::default()
+    }
+}
+
+fn run(scene: &str, seed: u64, projection: bool) -> ScenarioRun {
+    let domain = common::domain(scene);
+    run_scenario(&domain, seed, projection.then(small_projection)).unwrap()
+}
+
+#[test]
+fn blocked_base_location_leads_to_relocation() {
+    let domain = common::domain("blocked_base");
+    let mut relocated = 0;
+    for seed in SEEDS {
+        let run = run_scenario(&domain, seed, None).unwrap();
+        let tree = &run.tree;
+        // Navigations of fetching whose goal collided ...
+        let blocked = rows(
+            tree,
+            "action_subtask(_, fetching, F), action_subtask(F, navigating, N), \
+             task_failure(N, E), failure_class(E, navigation-goal-in-collision)",
+        );
+        let mut seen_here = false;
+        for row in &blocked {
+            let (fetch, nav) = (task_of(tree, get(row, "F")), task_of(tree, get(row, "N")));
+            // ... are children of fetching (not of a search inside it) ...
+            assert_eq!(nav.parent, Some(fetch.id), "seed {seed}: {}", nav.path);
+            let f = failure_of(get(row, "E"));
+            assert!(f.is_a(FailureClass::NavigationGoalInCollision));
+            assert!(!f.details.colliding_links.is_empty(), "seed {seed}: {f}");
+            // ... and a later navigation of the same fetch succeeded: relocation.
+            let relocation = tree
+                .next_siblings(nav.id)
+                .filter(|s| action_of(s, Some("navigating")).is_some())
+                .find(|s| task_outcome(s) == Status::Succeeded);
+            if let Some(later) = relocation {
+                assert!(later.id > nav.id);
+                seen_here = true;
+            }
+        }
+        // The crates block the base, not the counter or the walls: some
+        // collision names a crate.
+        let crates = blocked.iter().any(|row| {
+            failure_of(get(row, "E"))
+                .details
+                .colliding_links
+                .iter()
+                .any(|(a, b)| a.starts_with("crate") || b.starts_with("crate"))
+        });
+        if seen_here {
+            assert!(crates, "seed {seed}: no collision named a crate");
+            relocated += 1;
+        }
+        // Relocation ends in a successful fetch: fetching succeeded.
+        let fetched = tasks(
+            tree,
+            "action_subtask(_, fetching, F), task_outcome(F, succeeded)",
+            "F",
+        );
+        assert_eq!(fetched.len(), 1, "seed {seed}:\n{tree}");
+        assert!(
+            run.transports[0].success,
+            "seed {seed}: {:?}",
+            run.transports[0]
+        );
+    }
+    assert!(
+        relocated >= 2,
+        "only {relocated} of {} runs relocated after a blocked base location",
+        SEEDS.len()
+    );
+}
+
+#[test]
+fn unreachable_grasp_leads_to_another_grasp_or_arm() {
+    let domain = common::domain("unreachable_grasp");
+    let mut regrasped = 0;
+    for seed in SEEDS {
+        let run = run_scenario(&domain, seed, None).unwrap();
+        let tree = &run.tree;
+        // A pick-up that failed for a manipulation reason, followed at the
+        // same base location (the same navigating before both) by the next
+        // pick-up, which succeeded.
+        let found = rows(
+            tree,
+            "action_subtask(_, fetching, F), action_subtask(F, picking-up, P1, A1), \
+             task_failure(P1, E), failure_class(E, manipulation-failure), \
+             action_task_next_sibling(F, P1, picking-up, P2), task_outcome(P2, succeeded), \
+             action_subtask(F, picking-up, P2, A2), \
+             action_task_previous_sibling(F, P1, navigating, N), \
+             action_task_previous_sibling(F, P2, navigating, N)",
+        );
+        for row in &found {
+            let f = failure_of(get(row, "E"));
+            // A slipped grasp is retried the same way; that is not this path.
+            assert!(
+                !f.is_a(FailureClass::GripperClosedCompletely),
+                "seed {seed}: {f}"
+            );
+            let (a1, a2) = (designator_of(get(row, "A1")), designator_of(get(row, "A2")));
+            let choice = |a: &prospect_designators::Designator| {
+                (
+                    a.get_symbol("arm").map(str::to_owned),
+                    a.get_symbol("grasp").map(str::to_owned),
+                )
+            };
+            assert_ne!(
+                choice(a1),
+                choice(a2),
+                "seed {seed}: the same arm and grasp again"
+            );
+        }
+        if !found.is_empty() {
+            regrasped += 1;
+        }
+        // The board over the milk: no top grasp ever succeeds, and those tried collide.
+        let top = rows(
+            tree,
+            "action_subtask(_, picking-up, P, A), desig_value(A, grasp, top), task_outcome(P, O)",
+        );
+        for row in &top {
+            assert_eq!(
+                get(row, "O").as_atom(),
+                Some("failed"),
+                "seed {seed}: a top grasp succeeded"
+            );
+        }
+        assert!(
+            run.transports[0].success,
+            "seed {seed}: {:?}\n{tree}",
+            run.transports[0]
+        );
+    }
+    assert!(
+        regrasped >= 2,
+        "only {regrasped} of {} runs took another grasp or arm after an unreachable one",
+        SEEDS.len()
+    );
+}
+
+/// Scenes whose transport must fail, and with which failure, at which task.
+struct Hopeless {
+    scene: &'static str,
+    task: &'static str,
+    failure: &'static str,
+}
+
+const HOPELESS: &[Hopeless] = &[
+    // A target in the far corner of a table against two walls.
+    Hopeless {
+        scene: "undeliverable_corner",
+        task: "delivering",
+        failure: "object-undeliverable",
+    },
+    // The milk is in the closed fridge; the counter is searched.
+    Hopeless {
+        scene: "nowhere_fridge",
+        task: "searching",
+        failure: "object-nowhere-to-be-found",
+    },
+    // The milk is on the table, behind the robot's back; the counter is searched.
+    Hopeless {
+        scene: "nowhere_table",
+        task: "searching",
+        failure: "object-nowhere-to-be-found",
+    },
+];
+
+#[test]
+fn hopeless_transports_raise_their_high_level_failure() {
+    for case in HOPELESS {
+        for projection in [false, true] {
+            let r = run(case.scene, 1, projection);
+            let tree = &r.tree;
+            let what = format!("{} (projection: {projection})", case.scene);
+            let t = &r.transports[0];
+            assert!(!t.success, "{what}: delivered");
+            assert_eq!(t.failure.as_deref(), Some(case.failure), "{what}");
+            // The task raised it (by is-a), and the transport failed with it.
+            let raised = tasks(
+                tree,
+                &format!(
+                    "action_subtask(_, {}, T), task_failure(T, E), failure_class(E, {})",
+                    case.task, case.failure
+                ),
+                "T",
+            );
+            assert_eq!(raised.len(), 1, "{what}:\n{tree}");
+            let failed = tasks(
+                tree,
+                &format!(
+                    "action_subtask(_, transporting, T), task_failure(T, E), failure_class(E, {})",
+                    case.failure
+                ),
+                "T",
+            );
+            assert_eq!(failed.len(), 1, "{what}");
+            match case.task {
+                "delivering" => {
+                    // Fetching worked; nothing was ever placed.
+                    let fetched = tasks(
+                        tree,
+                        "action_subtask(_, fetching, F), task_outcome(F, succeeded)",
+                        "F",
+                    );
+                    assert_eq!(fetched.len(), 1, "{what}");
+                    let placed = tasks(
+                        tree,
+                        "action_subtask(_, placing, P), task_outcome(P, succeeded)",
+                        "P",
+                    );
+                    assert!(placed.is_empty(), "{what}");
+                }
+                "searching" => {
+                    // Every look failed, and nothing after the search started.
+                    let seen = tasks(
+                        tree,
+                        "action_subtask(_, searching, S), action_subtask(S, detecting, D), \
+                         task_outcome(D, succeeded)",
+                        "D",
+                    );
+                    assert!(seen.is_empty(), "{what}");
+                    let looked = tasks(tree, "action_subtask(_, detecting, D)", "D");
+                    assert!(!looked.is_empty(), "{what}: never looked");
+                    let fetched = tasks(tree, "action_subtask(_, fetching, F)", "F");
+                    assert!(fetched.is_empty(), "{what}");
+                    assert!(r.projections.is_empty(), "{what}: projected");
+                }
+                other => unreachable!("{other}"),
+            }
+        }
+    }
+}
