@@ -44,7 +44,14 @@ fn every_object_is_attempted_in_order_both_ways() {
                 if t.success {
                     assert!(t.arm.is_some() && t.grasp.is_some(), "{what}: {t:?}");
                 }
-                assert_eq!(t.projection.is_some(), projects, "{what}: {t:?}");
+                // Projection follows the search: a transport whose object was
+                // not found was not projected.
+                let searched = t.failure.as_deref() != Some("object-nowhere-to-be-found");
+                assert_eq!(
+                    t.projection.is_some(),
+                    projects && searched,
+                    "{what}: {t:?}"
+                );
                 if let Some(p) = &t.projection {
                     assert!(p.rollouts >= 1 && p.successful_rollouts <= p.rollouts);
                     assert_eq!(

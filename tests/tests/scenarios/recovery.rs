@@ -23,8 +23,15 @@ fn small_projection() -> ProjectionSettings {
     }
 }
 
-fn run(scene: &str, seed: u64, projection: bool) -> ScenarioRun {
-    let domain = common::domain(scene);
+fn run(case: &Hopeless, seed: u64, projection: bool) -> ScenarioRun {
+    let mut scene = common::scene(case.scene);
+    if let Some([x, y, z]) = case.moved_to {
+        scene
+            .initial
+            .set_object_pose("milk", nalgebra::Isometry3::translation(x, y, z))
+            .unwrap();
+    }
+    let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
     run_scenario(&domain, seed, projection.then(small_projection)).unwrap()
 }
 
@@ -162,6 +169,8 @@ fn unreachable_grasp_leads_to_another_grasp_or_arm() {
 /// Scenes whose transport must fail, and with which failure, at which task.
 struct Hopeless {
     scene: &'static str,
+    /// Where the object truly is when the run starts, if not where the scene put it.
+    moved_to: Option<[f64; 3]>,
     task: &'static str,
     failure: &'static str,
 }
@@ -170,18 +179,21 @@ const HOPELESS: &[Hopeless] = &[
     // A target in the far corner of a table against two walls.
     Hopeless {
         scene: "undeliverable_corner",
+        moved_to: None,
         task: "delivering",
         failure: "object-undeliverable",
     },
-    // The milk is in the closed fridge; the counter is searched.
+    // The milk is on the shelf of the closed fridge, which is searched from outside.
     Hopeless {
         scene: "nowhere_fridge",
+        moved_to: None,
         task: "searching",
         failure: "object-nowhere-to-be-found",
     },
-    // The milk is on the table, behind the robot's back; the counter is searched.
+    // The milk was taken to the table, behind the robot's back; the counter is searched.
     Hopeless {
-        scene: "nowhere_table",
+        scene: "moved_away",
+        moved_to: Some([-1.0, -0.8, 0.84]),
         task: "searching",
         failure: "object-nowhere-to-be-found",
     },
@@ -191,7 +203,7 @@ const HOPELESS: &[Hopeless] = &[
 fn hopeless_transports_raise_their_high_level_failure() {
     for case in HOPELESS {
         for projection in [false, true] {
-            let r = run(case.scene, 1, projection);
+            let r = run(case, 1, projection);
             let tree = &r.tree;
             let what = format!("{} (projection: {projection})", case.scene);
             let t = &r.transports[0];
@@ -250,5 +262,43 @@ fn hopeless_transports_raise_their_high_level_failure() {
                 other => unreachable!("{other}"),
             }
         }
+    }
+}
+
+#[test]
+#[ignore = "bug: navigation teleports through walls: a free base goal outside the room, with no path to it, succeeds instead of navigation-pose-unreachable (costmaps offer such goals, e.g. behind the counter's wall)"]
+fn a_base_goal_behind_a_wall_is_unreachable() {
+    use prospect_fetch_deliver::process_module::ProcessModules;
+    use prospect_fetch_deliver::projection::Projection;
+    use prospect_fetch_deliver::reality::SimulatedReality;
+    use prospect_world::BasePose;
+
+    // The plain room; behind its east wall (x 1.83 .. 1.98) the floor is
+    // free, but no path leads there from inside.
+    let scene = common::scene("moved_away");
+    let domain = prospect_fetch_deliver::Domain::new(scene.clone()).unwrap();
+    let outside = BasePose {
+        x: 2.6,
+        y: 0.1,
+        yaw: std::f64::consts::PI,
+    };
+    let mut projection = Projection::new(
+        scene.initial.fork(),
+        domain.kinematics.clone(),
+        scene.timing.clone(),
+        1,
+    );
+    let mut reality = SimulatedReality::new(
+        scene.initial.fork(),
+        domain.kinematics.clone(),
+        scene.noise.clone(),
+        scene.timing.clone(),
+        1,
+    );
+    let backends: [&mut dyn ProcessModules; 2] = [&mut projection, &mut reality];
+    for pm in backends {
+        let r = pm.navigate(outside);
+        let f = r.expect_err("drove through the wall");
+        assert!(f.is_a(FailureClass::NavigationPoseUnreachable), "{f}");
     }
 }
