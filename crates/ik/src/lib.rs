@@ -14,6 +14,7 @@ mod residual;
 pub mod rng;
 mod sincos;
 mod solver;
+mod subset;
 mod tree;
 
 pub use chain::Chain;
@@ -22,4 +23,5 @@ pub use joint::{JointKind, JointLimits, JointSpec, MimicSpec};
 pub use math::{Jacobian, Pose, Real, Rotation, Translation, UnitVector3, Vector3};
 pub use residual::pose_error;
 pub use solver::{IkConfig, IkSolution, IkWorkspace, solve, solve_with};
+pub use subset::FkSubset;
 pub use tree::{KinematicTree, LinkSpec, Variable};

@@ -66,12 +66,12 @@ pub(crate) struct Drive {
 
 /// The compiled joint of a non-root link, for [`KinematicTree::fk_all`].
 #[derive(Debug, Clone, PartialEq)]
-struct TreeJoint {
-    origin: Pose,
-    origin_is_identity: bool,
-    kind: JointKind,
-    axis: UnitVector3,
-    drive: Option<Drive>,
+pub(crate) struct TreeJoint {
+    pub(crate) origin: Pose,
+    pub(crate) origin_is_identity: bool,
+    pub(crate) kind: JointKind,
+    pub(crate) axis: UnitVector3,
+    pub(crate) drive: Option<Drive>,
 }
 
 /// Every link of a robot and the joints between them, immutable after
@@ -111,7 +111,7 @@ pub struct KinematicTree {
     parent: Vec<Option<usize>>,
     /// The spec of the joint into each link (`None` for the root).
     specs: Vec<Option<JointSpec>>,
-    joints: Vec<Option<TreeJoint>>,
+    pub(crate) joints: Vec<Option<TreeJoint>>,
     joint_index: HashMap<String, usize>,
     variables: Vec<Variable>,
     variable_index: HashMap<String, usize>,
@@ -446,20 +446,33 @@ fn fk_all_body<const F: bool>(tree: &KinematicTree, q: &[Real], root: &Pose, out
             out[*p] * j.origin
         };
         if let Some(d) = j.drive {
-            let value = d.scale * q[d.var] + d.offset;
-            match j.kind {
-                JointKind::Prismatic => {
-                    pose.translation.vector += pose.rotation * (j.axis.into_inner() * value);
-                }
-                JointKind::Revolute | JointKind::Continuous => {
-                    let (s, c) = sin_cos::<F>(0.5 * value);
-                    let a = &j.axis;
-                    let qj = Rotation::new_unchecked(Quaternion::new(c, s * a.x, s * a.y, s * a.z));
-                    pose.rotation *= qj;
-                }
-                JointKind::Fixed => {}
-            }
+            apply_motion::<F>(&mut pose, j.kind, &j.axis, d, q);
         }
         out[link] = pose;
+    }
+}
+
+/// Moves `pose` (the joint's frame after its origin) by the joint's motion
+/// for the value its drive takes from `q`.
+#[inline(always)]
+pub(crate) fn apply_motion<const F: bool>(
+    pose: &mut Pose,
+    kind: JointKind,
+    axis: &UnitVector3,
+    d: Drive,
+    q: &[Real],
+) {
+    let value = d.scale * q[d.var] + d.offset;
+    match kind {
+        JointKind::Prismatic => {
+            pose.translation.vector += pose.rotation * (axis.into_inner() * value);
+        }
+        JointKind::Revolute | JointKind::Continuous => {
+            let (s, c) = sin_cos::<F>(0.5 * value);
+            let qj =
+                Rotation::new_unchecked(Quaternion::new(c, s * axis.x, s * axis.y, s * axis.z));
+            pose.rotation *= qj;
+        }
+        JointKind::Fixed => {}
     }
 }

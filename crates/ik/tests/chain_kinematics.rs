@@ -338,3 +338,83 @@ fn chains_and_trees_are_send_and_sync() {
         }
     });
 }
+
+/// The subset FK writes the same poses as `fk_all` for the chosen links and
+/// their movable ancestors (fixed joints folded into offsets), and nothing
+/// else; the PR2 arm's tool and wrist need the arm's 7 joints and 2 frames.
+#[test]
+fn fk_subset_agrees_with_fk_all() {
+    let root = Pose::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.1, 0.2, 0.3));
+    for tree in [odd_tree(), crate::pr2_fixture::right_arm_tree()] {
+        let n = tree.link_count();
+        let movable: Vec<usize> = (0..n)
+            .filter(|&l| tree.joint(l).is_some_and(|j| j.kind.is_movable()))
+            .collect();
+        let mut rng = SplitMix64::new(11);
+        for pick in [vec![n - 1], vec![0], (0..n).collect(), vec![1, n - 2]] {
+            let subset = tree.fk_subset(&pick).unwrap();
+            for l in 0..n {
+                let expected = pick.contains(&l)
+                    || (movable.contains(&l) && pick.iter().any(|&p| is_ancestor(&tree, l, p)));
+                assert_eq!(subset.computes(l), expected, "link {l} of {pick:?}");
+            }
+            let (mut all, mut sub) = (vec![Pose::identity(); n], vec![Pose::identity(); n]);
+            let sentinel = Pose::translation(9.0, 9.0, 9.0);
+            for _ in 0..100 {
+                let q: Vec<f64> = tree
+                    .variables()
+                    .iter()
+                    .map(|v| {
+                        v.limits
+                            .map_or(rng.uniform(-3.0, 3.0), |l| rng.uniform(l.lower, l.upper))
+                    })
+                    .collect();
+                sub.fill(sentinel);
+                tree.fk_all(&q, &root, &mut all).unwrap();
+                subset.fk(&q, &root, &mut sub).unwrap();
+                for l in 0..n {
+                    if subset.computes(l) {
+                        let d = (all[l].to_homogeneous() - sub[l].to_homogeneous())
+                            .abs()
+                            .max();
+                        assert!(d < 1e-13, "link {l}: {d:e}");
+                    } else {
+                        assert_eq!(sub[l], sentinel, "link {l} written");
+                    }
+                }
+            }
+        }
+    }
+    let tree = crate::pr2_fixture::right_arm_tree();
+    let q = vec![0.0; tree.variables().len()];
+    let mut out = vec![Pose::identity(); tree.link_count()];
+    assert!(matches!(
+        tree.fk_subset(&[tree.link_count()]),
+        Err(IkError::UnknownLink(_))
+    ));
+    let subset = tree.fk_subset(&[1]).unwrap();
+    assert!(matches!(
+        subset.fk(&q[1..], &root, &mut out),
+        Err(IkError::DimensionMismatch { .. })
+    ));
+    assert!(matches!(
+        subset.fk(&q, &root, &mut out[1..]),
+        Err(IkError::DimensionMismatch { .. })
+    ));
+    let mut bad = q.clone();
+    bad[0] = f64::NAN;
+    assert!(matches!(
+        subset.fk(&bad, &root, &mut out),
+        Err(IkError::NonFinite { .. })
+    ));
+}
+
+fn is_ancestor(tree: &KinematicTree, a: usize, mut l: usize) -> bool {
+    while let Some(p) = tree.parent(l) {
+        if p == a {
+            return true;
+        }
+        l = p;
+    }
+    false
+}

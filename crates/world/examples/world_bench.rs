@@ -38,6 +38,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         tree.link_count(),
         t.elapsed().as_secs_f64() * 1e6 / 20000.0
     );
+    let fk = r.query_fk();
+    let t = Instant::now();
+    for _ in 0..20 {
+        for q in &configs {
+            fk.fk(q, &Isometry3::identity(), &mut poses)?;
+            std::hint::black_box(&poses);
+        }
+    }
+    println!(
+        "query_fk ({} poses: links with shapes, tool and camera frames, movable joints above them): {:.3} µs",
+        fk.step_count(),
+        t.elapsed().as_secs_f64() * 1e6 / 20000.0
+    );
     for (name, q) in [
         ("robot vs environment", CollisionQuery::robot_environment()),
         ("robot vs env + self", CollisionQuery::robot()),

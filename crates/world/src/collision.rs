@@ -17,9 +17,11 @@
 //!
 //! # How it is fast
 //!
-//! [`CollisionScratch::update`] computes the world pose of every link (FK of
-//! the whole tree) and, for each link that has shapes, its world bounding box
-//! from the link's precomputed local box (no hull points are touched). The
+//! [`CollisionScratch::update`] computes the world pose of every link that
+//! has shapes ([`Robot::query_fk`]: only the movable joints above those
+//! links, fixed joints folded into constant offsets) and, for each of them,
+//! its world bounding box from the link's precomputed local box (no hull
+//! points are touched). The
 //! environment's BVH is queried once with the box around the whole robot;
 //! each link then tests its box against that short candidate list before any
 //! narrow-phase test. All buffers live in the scratch and are reused.
@@ -178,14 +180,25 @@ impl CollisionScratch {
             *self = CollisionScratch::new(robot, objects.len());
         }
         let root = iso_from_planar(state.base.x, state.base.y, state.base.yaw);
-        robot
-            .model()
-            .tree()
-            .fk_all(&state.q, &root, &mut self.link_poses)
-            .map_err(|e| WorldError::Kinematics {
-                file: robot.model().file().to_path_buf(),
-                message: e.to_string(),
-            })?;
+        let fk = robot.query_fk();
+        // An object held by a link the subset does not compute needs the
+        // whole tree.
+        let all = state
+            .objects
+            .iter()
+            .any(|o| o.attached.is_some_and(|a| !fk.computes(a.link)));
+        let done = if all {
+            robot
+                .model()
+                .tree()
+                .fk_all(&state.q, &root, &mut self.link_poses)
+        } else {
+            fk.fk(&state.q, &root, &mut self.link_poses)
+        };
+        done.map_err(|e| WorldError::Kinematics {
+            file: robot.model().file().to_path_buf(),
+            message: e.to_string(),
+        })?;
         let mut all = Aabb::new_invalid();
         for (b, body) in robot.bodies().iter().enumerate() {
             let lp = &self.link_poses[body.link];
@@ -219,7 +232,12 @@ impl CollisionScratch {
         Ok(())
     }
 
-    /// World poses of every robot link after the last [`update`](Self::update).
+    /// World poses of the robot links after the last [`update`](Self::update),
+    /// indexed by link index: exact for the links of [`Robot::query_fk`]
+    /// (links with shapes, each arm's root, tool frame and gripper links, the
+    /// camera frame, the movable joints above them) and for links objects
+    /// are attached to; other entries are not kept up to date (use
+    /// [`World::link_pose`](crate::World::link_pose) for those).
     pub fn link_poses(&self) -> &[Isometry3<f64>] {
         &self.link_poses
     }

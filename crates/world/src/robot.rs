@@ -78,6 +78,8 @@ pub struct Robot {
     /// For each link, the arm whose gripper it belongs to (gripper links and
     /// the tool link).
     gripper_of: Vec<Option<u16>>,
+    /// FK of the links collision queries read (see [`Robot::query_fk`]).
+    query_fk: prospect_ik::FkSubset,
 }
 
 impl std::fmt::Debug for Robot {
@@ -271,7 +273,20 @@ impl Robot {
                 gripper_of[l] = Some(k as u16);
             }
         }
+        let mut query_links: Vec<usize> = bodies.iter().map(|b| b.link).collect();
+        for arm in &arms {
+            query_links.extend([arm.root_link, arm.tool_link]);
+            query_links.extend(&arm.gripper_links);
+        }
+        query_links.extend(camera.as_ref().map(|c| c.link));
+        let query_fk = tree
+            .fk_subset(&query_links)
+            .map_err(|e| WorldError::Kinematics {
+                file: model.file().to_path_buf(),
+                message: e.to_string(),
+            })?;
         Ok(Robot {
+            query_fk,
             gripper_of,
             model,
             description,
@@ -345,6 +360,14 @@ impl Robot {
             (Some(Some(a)), Some(Some(b))) => a == b,
             _ => false,
         }
+    }
+
+    /// The forward kinematics that [`CollisionScratch::update`](crate::CollisionScratch::update)
+    /// runs: the links with collision shapes, each arm's root, tool frame and
+    /// gripper links, the camera frame, and the movable joints above them,
+    /// with fixed joints folded into constant offsets.
+    pub fn query_fk(&self) -> &prospect_ik::FkSubset {
+        &self.query_fk
     }
 
     /// The arms.
