@@ -34,7 +34,7 @@ pub struct Retries {
 impl Default for Retries {
     fn default() -> Self {
         Retries {
-            search_poses: 10,
+            search_poses: 20,
             base_locations: 50,
             grasps: 5,
             regrasps: 2,
@@ -169,6 +169,10 @@ pub struct Agent {
     pub seed: u64,
     /// What each projection of this run did.
     pub projections: Vec<crate::projected::ProjectionRecord>,
+    /// What the current transport was projected from (for re-projection).
+    pub projected_from: Option<crate::projected::ProjectedFrom>,
+    /// A place base chosen by a re-projection while fetching, for delivering.
+    pub pending_place_base: Option<prospect_designators::Pose>,
 }
 
 impl std::fmt::Debug for Agent {
@@ -190,6 +194,8 @@ impl Agent {
             projection: None,
             seed,
             projections: Vec::new(),
+            projected_from: None,
+            pending_place_base: None,
         }
     }
 }

@@ -32,6 +32,10 @@ use crate::pose::{base_of, from_desig, to_desig};
 use crate::process_module::ProcessModules;
 use crate::rules::pose_of;
 
+/// For how many base locations fetching keeps to the suggested arms and
+/// grasps before it considers every combination again.
+pub const SUGGESTION_BASE_LOCATIONS: u32 = 3;
+
 /// The program of the domain: its plans and reasoning rules.
 pub fn program() -> Program<Agent> {
     let mut plans = Plans::default();
@@ -435,9 +439,19 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .reference(&location)
         .map_err(|f| f.escalate(FailureClass::ObjectUnfetchable, "no base location"))?;
     let mut relocations = RetryCounter::new(retries.base_locations);
+    let attempts = std::cell::Cell::new(0u32);
     with_failure_handling(
         &mut loc,
         async |loc: &mut Designator| {
+            // Suggested arms and grasps hold for the first few base
+            // locations; after that the plan reasons on its own.
+            let attempt = attempts.get();
+            attempts.set(attempt + 1);
+            let pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
+                pick_up.clone()
+            } else {
+                pick_up.clone().without("suggested-grasps")
+            };
             ctx.perform(Designator::action("navigating").with("location", loc.clone()))
                 .await?;
             let believed = object
@@ -452,6 +466,12 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             let mut seen = seen
                 .and_then(|v| v.as_designator().cloned())
                 .unwrap_or_else(|| object.clone());
+            // Beyond the paper: if re-perception moved the object too much,
+            // project again from here and prefer what that projection found.
+            let mut pick_up = pick_up.clone();
+            if let Some(s) = crate::projected::reproject_if_moved(&ctx, &seen) {
+                pick_up = pick_up.with("suggested-grasps", grasps_value(&s.arm_grasps));
+            }
             let mut action = ctx.reference(&pick_up.clone().with("object", seen.clone()))?;
             let mut grasps = RetryCounter::new(retries.grasps);
             let mut regrasps = RetryCounter::new(retries.regrasps);
@@ -597,7 +617,7 @@ pub struct Suggestion {
     /// Where to stand to pick up.
     pub pick_base: Option<prospect_designators::Pose>,
     /// Which arm and grasp to pick up with.
-    pub arm_grasp: Option<(String, String)>,
+    pub arm_grasps: Vec<(String, String)>,
     /// Where to stand to place.
     pub place_base: Option<prospect_designators::Pose>,
 }
@@ -606,10 +626,20 @@ impl From<&crate::projected::Parameters> for Suggestion {
     fn from(p: &crate::projected::Parameters) -> Self {
         Suggestion {
             pick_base: Some(p.pick_base),
-            arm_grasp: Some((p.arm.clone(), p.grasp.clone())),
+            arm_grasps: vec![(p.arm.clone(), p.grasp.clone())],
             place_base: Some(p.place_base),
         }
     }
+}
+
+/// `[[arm grasp] ...]`, as `suggested-grasps` holds them.
+pub fn grasps_value(pairs: &[(String, String)]) -> Value {
+    Value::List(
+        pairs
+            .iter()
+            .map(|(a, g)| Value::List(vec![Value::symbol(a), Value::symbol(g)]))
+            .collect(),
+    )
 }
 
 /// The body that projection rolls out and reality executes: fetch, then
@@ -630,12 +660,11 @@ pub async fn fetch_and_deliver(
                 .with("suggested-pose", p),
         );
     }
-    if let Some((arm, grasp)) = &suggestion.arm_grasp {
+    if !suggestion.arm_grasps.is_empty() {
         fetch = fetch.with(
             "pick-up-action",
             Designator::action("picking-up")
-                .with("suggested-arm", arm.as_str())
-                .with("suggested-grasp", grasp.as_str()),
+                .with("suggested-grasps", grasps_value(&suggestion.arm_grasps)),
         );
     }
     let held = ctx.perform(fetch).await?;
@@ -645,7 +674,11 @@ pub async fn fetch_and_deliver(
     let mut deliver = Designator::action("delivering")
         .with("object", held)
         .with("target", target.clone());
-    if let Some(p) = suggestion.place_base {
+    // A re-projection while fetching may have chosen a new place base.
+    let place_base = ctx
+        .with(|a| a.pending_place_base.take())
+        .or(suggestion.place_base);
+    if let Some(p) = place_base {
         deliver = deliver.with(
             "robot-location",
             Designator::location()

@@ -156,7 +156,7 @@ fn run_rollout(
     };
     let run = catch_unwind(AssertUnwindSafe(|| {
         let suggestion = Suggestion {
-            arm_grasp: first,
+            arm_grasps: first.into_iter().collect(),
             ..Suggestion::default()
         };
         domain.program.run(agent, config, |ctx| async move {
@@ -305,6 +305,81 @@ fn first_choices(domain: &Domain, object: &Designator, seed: u64) -> Vec<(String
     combos
 }
 
+/// Where the object was believed to be when the current transport was
+/// projected, and what it was projected for.
+#[derive(Debug, Clone)]
+pub struct ProjectedFrom {
+    /// The object designator (with the believed pose) projection used.
+    pub object: Designator,
+    /// The target designator.
+    pub target: Designator,
+}
+
+/// The re-projection policy (beyond the paper): when the object re-perceived
+/// before grasping (`seen`) is farther than the threshold from where it was
+/// when the transport was projected, or its axis turned by more than the
+/// angle threshold (the paper's flipped axes), project again from the current
+/// belief, with the robot where it stands, and return what it suggests (the
+/// place base is left for delivering in `Agent::pending_place_base`).
+/// `None` when the policy is off, nothing moved, or nothing was projected.
+pub fn reproject_if_moved(ctx: &Ctx<Agent>, seen: &Designator) -> Option<Suggestion> {
+    let (domain, belief, settings, from, seed) = ctx.with(|a| {
+        let settings = a.projection.clone()?;
+        settings.reproject?;
+        let from = a.projected_from.clone()?;
+        Some((
+            a.domain.clone(),
+            a.pm.belief().fork(),
+            settings,
+            from,
+            derive_seed(a.seed, 2_000 + a.projections.len() as u64),
+        ))
+    })?;
+    let (max_move, max_turn) = settings.reproject?;
+    let before = crate::pose::from_desig(from.object.get_pose("pose")?);
+    let now = crate::pose::from_desig(seen.get_pose("pose")?);
+    let moved = (before.translation.vector - now.translation.vector).norm();
+    let turned = before.rotation.angle_to(&now.rotation);
+    if moved <= max_move && turned <= max_turn {
+        return None;
+    }
+    let record = project(&domain, &belief, seen, &from.target, &settings, seed);
+    let ranked = ranked_suggestion(&record);
+    ctx.with(|a| {
+        a.pending_place_base = ranked.place_base;
+        a.projections.push(record);
+    });
+    Some(ranked)
+}
+
+/// The chosen rollout's parameters, with the arm and grasp of every other
+/// successful rollout after it (by cost) as fallbacks.
+pub fn ranked_suggestion(record: &ProjectionRecord) -> Suggestion {
+    let Some(best) = record.chosen_parameters() else {
+        return Suggestion::default();
+    };
+    let mut s = Suggestion::from(best);
+    let mut others: Vec<&Rollout> = record
+        .rollouts
+        .iter()
+        .filter(|r| r.cost.is_some() && Some(r.index) != record.chosen)
+        .collect();
+    others.sort_by(|a, b| {
+        a.cost
+            .unwrap_or(f64::INFINITY)
+            .total_cmp(&b.cost.unwrap_or(f64::INFINITY))
+    });
+    for r in others {
+        if let Some(p) = &r.parameters {
+            let pair = (p.arm.clone(), p.grasp.clone());
+            if !s.arm_grasps.contains(&pair) {
+                s.arm_grasps.push(pair);
+            }
+        }
+    }
+    s
+}
+
 /// The paper's `with-projected-task-tree` around fetch and deliver: projects
 /// the segment from the current belief, then performs it for real with the
 /// chosen pick base location, arm, grasp and place base location suggested
@@ -324,10 +399,13 @@ pub async fn with_projected_task_tree(
         )
     });
     let record = project(&domain, &belief, object, target, &settings, seed);
-    let suggestion = record
-        .chosen_parameters()
-        .map(Suggestion::from)
-        .unwrap_or_default();
-    ctx.with(|a| a.projections.push(record));
+    let suggestion = ranked_suggestion(&record);
+    ctx.with(|a| {
+        a.projections.push(record);
+        a.projected_from = Some(ProjectedFrom {
+            object: object.clone(),
+            target: target.clone(),
+        });
+    });
     fetch_and_deliver(ctx, object, target, &suggestion).await
 }

@@ -4,8 +4,8 @@
 //! `reaching_trajectory`, `grasping_force`, `lifting_trajectory`), as lazy
 //! streams of groundings. Each retry of a plan asks for the next solution.
 //!
-//! A designator may carry *suggestions* (`suggested-pose`, `suggested-arm`,
-//! `suggested-grasp`): the parameters projection chose. They come first; the
+//! A designator may carry *suggestions* (`suggested-pose`,
+//! `suggested-grasps`): the parameters projection chose. They come first; the
 //! rest of the stream follows, so that when a suggestion fails in reality
 //! the plan's own failure handling goes on as without projection.
 
@@ -37,7 +37,7 @@ const COSTMAP_TRIES: usize = 200;
 /// Where the robot stands to pick an object up: 0.45–0.85 m from it.
 pub const PICK_RING: (f64, f64) = (0.45, 0.85);
 /// Where it stands to look at a point of a search surface.
-pub const SEARCH_RING: (f64, f64) = (0.75, 1.2);
+pub const SEARCH_RING: (f64, f64) = (0.9, 1.6);
 /// Where it stands to place an object.
 pub const PLACE_RING: (f64, f64) = (0.45, 0.85);
 
@@ -237,15 +237,29 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .flat_map(|a| object.grasps.iter().map(move |g| (a.clone(), *g)))
         .collect();
     agent.rng.shuffle(&mut combos);
-    let (sa, sg) = (
-        d.get_symbol("suggested-arm").map(str::to_owned),
-        d.get_symbol("suggested-grasp").map(str::to_owned),
-    );
-    if let (Some(sa), Some(sg)) = (&sa, &sg)
-        && let Some(i) = combos.iter().position(|(a, g)| a == sa && g.as_str() == sg)
-    {
-        let c = combos.remove(i);
-        combos.insert(0, c);
+    // Suggestions first, in their order: `(suggested-grasps [[arm grasp] ...])`.
+    let suggested: Vec<(String, String)> = d
+        .get("suggested-grasps")
+        .and_then(Value::as_list)
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|pair| match pair.as_list()? {
+            [a, g] => Some((a.as_symbol()?.to_owned(), g.as_symbol()?.to_owned())),
+            _ => None,
+        })
+        .collect();
+    if !suggested.is_empty() {
+        // Only the suggestions, in their order (fetching drops them when
+        // they keep failing).
+        combos = suggested
+            .iter()
+            .filter_map(|(sa, sg)| {
+                combos
+                    .iter()
+                    .find(|(a, g)| a == sa && g.as_str() == sg)
+                    .cloned()
+            })
+            .collect();
     }
     let given_arm = d.get_symbol("arm").map(str::to_owned);
     let given_grasp = d.get_symbol("grasp").map(str::to_owned);
@@ -254,10 +268,7 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
             && given_grasp.as_ref().is_none_or(|x| x == g.as_str())
     });
     let object_pose = from_desig(&pose);
-    let base = d
-        .clone()
-        .without("suggested-arm")
-        .without("suggested-grasp");
+    let base = d.clone().without("suggested-grasps");
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
     Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {

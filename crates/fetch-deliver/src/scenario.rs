@@ -157,7 +157,8 @@ pub fn run_scenario(
         .cloned()
         .collect();
     let mut transports = Vec::new();
-    let mut projections = agent.projections.iter();
+    // The first projection of each transport (re-projections follow it).
+    let first_projection = |object: &str| agent.projections.iter().find(|p| p.object == object);
     for (i, t) in scene.transports.iter().enumerate() {
         let task = transport_tasks.get(i);
         let stats = task
@@ -193,7 +194,7 @@ pub fn run_scenario(
                 .and_then(|m| m.designator().cloned())
         });
         let projection = if projects && task.is_some() {
-            projections.next().map(ProjectionSummary::from)
+            first_projection(&t.object).map(ProjectionSummary::from)
         } else {
             None
         };
