@@ -221,8 +221,14 @@ impl RobotDescription {
         if let Some(torso) = &self.torso {
             joint(&|| "[torso]".to_string(), "joint", &torso.joint)?;
         }
-        for arm in &self.arms {
+        for (k, arm) in self.arms.iter().enumerate() {
             let t = || format!("[[arms]] \"{}\"", arm.name);
+            if self.arms[..k].iter().any(|a| a.name == arm.name) {
+                return Err(err(
+                    t(),
+                    "two arms have this name (plans choose an arm by its name)".into(),
+                ));
+            }
             link(&t, "root", &arm.root)?;
             link(&t, "tool_frame", &arm.tool_frame)?;
             for j in &arm.joints {
@@ -308,5 +314,39 @@ impl RobotDescription {
             link(&t, "ignore_links", l)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use super::*;
+    use crate::loader::{LoadConfig, load_robot_model, read_description};
+
+    fn data(name: &str) -> PathBuf {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data")
+            .join(name)
+    }
+
+    #[test]
+    fn two_arms_with_one_name_are_refused() {
+        let config = LoadConfig {
+            package_paths: vec![data("")],
+            ..LoadConfig::default()
+        };
+        let model = load_robot_model(&data("arm.urdf"), &config).unwrap();
+        let mut desc = read_description(&data("arm.toml")).unwrap();
+        desc.validate(Path::new("arm.toml"), &model).unwrap();
+        desc.arms.push(desc.arms[0].clone());
+        let e = desc
+            .validate(Path::new("arm.toml"), &model)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("arm.toml: [[arms]] \"main\": two arms have this name"),
+            "{e}"
+        );
     }
 }

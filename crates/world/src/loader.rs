@@ -208,8 +208,23 @@ pub fn read_description(path: &Path) -> Result<RobotDescription, WorldError> {
     let text = std::fs::read_to_string(path).map_err(|e| WorldError::io(path, e))?;
     toml::from_str(&text).map_err(|e| WorldError::MalformedDescription {
         file: path.to_path_buf(),
-        message: e.to_string().trim_end().replace('\n', " "),
+        message: one_line_toml_error(&text, &e),
     })
+}
+
+/// toml's own messages quote the file over several lines; errors are one
+/// line: `line L, column C: message`.
+fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+    let message = e.message().trim().replace('\n', " ");
+    match e.span() {
+        Some(span) => {
+            let before = text.get(..span.start).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
+    }
 }
 
 /// Loads a robot from its description file: the description, the URDF it
@@ -543,6 +558,27 @@ mod tests {
         assert_eq!(
             mesh_candidates("m/a.stl", Path::new("/x/r.urdf"), &[]),
             vec![PathBuf::from("/x/m/a.stl")]
+        );
+    }
+
+    #[test]
+    fn description_errors_are_one_line_with_the_position() {
+        let dir = std::env::temp_dir().join(format!("prospect-desc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("robot.toml");
+        std::fs::write(
+            &file,
+            "name = \"r\"\nurdf = \"r.urdf\"\n\n[base]\nlnk = \"x\"\n",
+        )
+        .unwrap();
+        let e = read_description(&file).unwrap_err().to_string();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(!e.contains('\n'), "{e}");
+        assert!(
+            e.contains(
+                "robot.toml: malformed robot description: line 5, column 1: unknown field `lnk`"
+            ),
+            "{e}"
         );
     }
 
