@@ -429,8 +429,8 @@ fn print_averages(s: &prospect_fetch_deliver::experiment::Summary, runs: usize) 
     let _ = runs;
 }
 
-pub(crate) fn bench(_a: crate::args::BenchArgs) -> Result<()> {
-    bail!("bench: not built yet")
+pub(crate) fn bench(a: crate::args::BenchArgs) -> Result<()> {
+    crate::bench::bench(a)
 }
 
 pub(crate) fn robot(_c: crate::args::RobotCommand) -> Result<()> {

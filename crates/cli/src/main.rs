@@ -4,6 +4,7 @@
 //! 1 for anything else.
 
 mod args;
+mod bench;
 mod commands;
 mod output;
 

@@ -1,0 +1,441 @@
+//! `prospect bench`: the headline speed figures of issues 2 and 4, measured
+//! in one run on prospect's own PR2 and breakfast scene.
+//!
+//! - IK, FK and Jacobian of the PR2's right arm on seeded random reachable
+//!   targets (the tool pose of a random configuration within the limits),
+//!   each solve seeded with the arm's park pose;
+//! - the collision check of the robot (FK of every link that has shapes
+//!   included) against the 12-box kitchen, and against the full breakfast
+//!   scene (kitchen, five objects, itself);
+//! - a fork of the breakfast world;
+//! - transport rollouts (fetch and deliver of one object, with their
+//!   retries) on one core, the projection of 4 rollouts on the default
+//!   thread pool, and its parallel efficiency: the single-thread times of
+//!   the very same rollouts (same seeds, same first choices) over
+//!   `cores_used ×` the parallel wall time;
+//! - scenario runs without and with projection.
+//!
+//! Every figure is a median of repeated measurements.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use prospect_fetch_deliver::projected::{ProjectionRecord, project};
+use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
+use prospect_ik::IkConfig;
+use prospect_world::{CollisionQuery, StaticWorld, World, bench as wb, loader};
+use serde_json::{Value, json};
+
+use crate::args::BenchArgs;
+use crate::output::{Table, f, print_json};
+
+fn assets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
+}
+
+/// The median of `v` (0 when empty).
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn load_average() -> Option<[f64; 3]> {
+    let s = std::fs::read_to_string("/proc/loadavg").ok()?;
+    let mut it = s.split_whitespace().map(str::parse::<f64>);
+    Some([it.next()?.ok()?, it.next()?.ok()?, it.next()?.ok()?])
+}
+
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, m)| m.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string())
+}
+
+/// The variables of both arms and the torso: what the collision benches
+/// vary (the rest keeps the robot's defaults).
+fn arm_variables(robot: &prospect_world::Robot) -> Vec<usize> {
+    let mut v: Vec<usize> = robot
+        .arms()
+        .iter()
+        .flat_map(|a| a.chain.tree_variables().to_vec())
+        .collect();
+    if let Some(t) = &robot.description().torso {
+        v.extend(robot.variable(&t.joint).ok());
+    }
+    v
+}
+
+/// The projection inputs of one transport of the scene, as `prospect
+/// project` builds them: the belief is the scene's initial state, the
+/// object where it is.
+struct Transport {
+    object: prospect_designators::Designator,
+    target: prospect_designators::Designator,
+}
+
+fn transports(domain: &Domain) -> Result<Vec<(String, Transport)>> {
+    let scene = &domain.scene;
+    let mut out = Vec::new();
+    for t in &scene.transports {
+        let o = scene.object(&t.object)?;
+        let d = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
+        let obj = d
+            .get_designator("object")
+            .context("transport designator has no object")?;
+        let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(&t.object)?);
+        let target = d
+            .get_designator("target")
+            .context("transport designator has no target")?
+            .clone();
+        out.push((
+            t.object.clone(),
+            Transport {
+                object: obj.clone().with("pose", pose),
+                target,
+            },
+        ));
+    }
+    Ok(out)
+}
+
+fn settings(rollouts: usize) -> ProjectionSettings {
+    ProjectionSettings {
+        rollouts,
+        max_rollouts: rollouts,
+        ..ProjectionSettings::default()
+    }
+}
+
+fn outcomes(r: &ProjectionRecord) -> Vec<(bool, Option<String>, usize)> {
+    r.rollouts
+        .iter()
+        .map(|x| (x.success, x.outcome.clone(), x.failures))
+        .collect()
+}
+
+/// The IK figures: per-target medians of three solves.
+struct IkFigures {
+    count: usize,
+    success_rate: f64,
+    median_us: f64,
+    mean_us: f64,
+    p99_us: f64,
+    max_us: f64,
+    mean_iterations: f64,
+    mean_restarts: f64,
+}
+
+/// Runs `prospect bench`.
+pub(crate) fn bench(a: BenchArgs) -> Result<()> {
+    let load_start = load_average();
+    let started = Instant::now();
+    let assets = assets();
+    let robot_file = assets.join("robots/pr2/pr2.toml");
+
+    // ---- IK, FK, Jacobian: the PR2's right arm ----
+    let robot = loader::load_robot(&robot_file)?;
+    let arm = robot
+        .arm("right")
+        .context("the PR2 description has no arm \"right\"")?;
+    let chain = arm.chain.clone();
+    let park = arm.description.park.clone();
+    let targets = prospect_ik::bench::random_targets(&chain, a.targets as usize, a.seed);
+    let config = IkConfig::default();
+    // A warm-up pass, then each target solved three times: its time is the
+    // median of the three (a preempted solve does not count), its success
+    // that of the first.
+    prospect_ik::bench::ik_suite(&chain, &targets[..targets.len().min(100)], &park, &config)?;
+    let mut ik_times = Vec::with_capacity(targets.len());
+    let (mut ik_ok, mut ik_iterations, mut ik_restarts) = (0usize, 0.0, 0.0);
+    for t in targets.chunks(1) {
+        let runs = (0..3)
+            .map(|_| prospect_ik::bench::ik_suite(&chain, t, &park, &config))
+            .collect::<Result<Vec<_>, _>>()?;
+        ik_ok += runs.first().map_or(0, |r| r.successes);
+        ik_iterations += runs.first().map_or(0.0, |r| r.mean_iterations);
+        ik_restarts += runs.first().map_or(0.0, |r| r.mean_restarts);
+        ik_times.push(median(runs.iter().map(|r| r.median_us).collect()));
+    }
+    ik_times.sort_by(f64::total_cmp);
+    let n_ik = ik_times.len().max(1) as f64;
+    let ik = IkFigures {
+        count: ik_times.len(),
+        success_rate: ik_ok as f64 / n_ik,
+        median_us: median(ik_times.clone()),
+        mean_us: ik_times.iter().sum::<f64>() / n_ik,
+        p99_us: ik_times
+            .get(((0.99 * n_ik).ceil() as usize).clamp(1, ik_times.len().max(1)) - 1)
+            .copied()
+            .unwrap_or(0.0),
+        max_us: ik_times.last().copied().unwrap_or(0.0),
+        mean_iterations: ik_iterations / n_ik,
+        mean_restarts: ik_restarts / n_ik,
+    };
+    // Many short passes over the configurations; the median pass.
+    let configs: Vec<Vec<f64>> = targets.iter().take(1000).map(|t| t.q.clone()).collect();
+    let fk_tool_us = median(
+        (0..101)
+            .map(|_| prospect_ik::bench::fk_us(&chain, &configs, 1))
+            .collect(),
+    );
+    let jacobian_us = median(
+        (0..101)
+            .map(|_| prospect_ik::bench::jacobian_us(&chain, &configs, 1))
+            .collect::<Result<_, _>>()?,
+    );
+
+    // ---- Collision: robot vs the 12-box kitchen ----
+    let env = loader::load_environment(&assets.join("kitchen/boxes12.urdf"), &Default::default())?;
+    let boxes = World::new(Arc::new(StaticWorld::new(robot, env, vec![])?));
+    let vary = arm_variables(boxes.statics().robot());
+    let qs = wb::random_configurations(boxes.statics().robot(), 1000, a.seed, &vary);
+    let (collision, collision_hits) =
+        wb::time_collision(&boxes, &qs, &CollisionQuery::robot_environment(), 20)?;
+
+    // ---- The breakfast scene: full check, fork ----
+    let scene_file = assets.join("scenes/breakfast.toml");
+    let domain = Domain::new(Scene::load(&scene_file)?)?;
+    let breakfast = &domain.scene.initial;
+    let vary = arm_variables(breakfast.statics().robot());
+    let qs = wb::random_configurations(breakfast.statics().robot(), 1000, a.seed, &vary);
+    let (scene_check, scene_hits) =
+        wb::time_collision(breakfast, &qs, &CollisionQuery::robot(), 20)?;
+    let fork = wb::time_fork(breakfast, 200, 1000);
+
+    // ---- Rollouts and the projection of 4 ----
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .context("cannot build a one-thread pool")?;
+    let threads = rayon::current_num_threads();
+    let cores_used = threads.min(4);
+    let transports = transports(&domain)?;
+    let four = settings(4);
+    // Warm-up: one projection of each object both ways.
+    for (_, t) in &transports {
+        one_thread.install(|| project(&domain, breakfast, &t.object, &t.target, &four, 0));
+        project(&domain, breakfast, &t.object, &t.target, &four, 0);
+    }
+    let seeds_per_object = 8u64;
+    let mut rollout_ms = Vec::new();
+    let mut per_object: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut parallel_ms = Vec::new();
+    let mut efficiency = Vec::new();
+    let mut efficiency_bound = Vec::new();
+    let mut deterministic = true;
+    let mut successes = 0usize;
+    let mut rollouts_run = 0usize;
+    for (name, t) in &transports {
+        let mut mine = Vec::new();
+        for k in 0..seeds_per_object {
+            let seed = a.seed.wrapping_mul(1_000).wrapping_add(k);
+            let single = one_thread
+                .install(|| project(&domain, breakfast, &t.object, &t.target, &four, seed));
+            let parallel = project(&domain, breakfast, &t.object, &t.target, &four, seed);
+            deterministic &= outcomes(&single) == outcomes(&parallel);
+            let times: Vec<f64> = single.rollouts.iter().map(|r| r.wall_ms).collect();
+            let sum: f64 = times.iter().sum();
+            successes += single.rollouts.iter().filter(|r| r.success).count();
+            rollouts_run += times.len();
+            mine.extend(&times);
+            parallel_ms.push(parallel.wall_ms);
+            efficiency.push(sum / (cores_used as f64 * parallel.wall_ms));
+            // The best any schedule of these rollouts could do: the longest
+            // one, or the work spread evenly, whichever is longer.
+            let longest = times.iter().copied().fold(0.0, f64::max);
+            let makespan = longest.max(sum / cores_used as f64);
+            efficiency_bound.push(sum / (cores_used as f64 * makespan));
+        }
+        rollout_ms.extend(&mine);
+        per_object.push((name.clone(), mine));
+    }
+
+    // ---- Scenario runs ----
+    let runs = 5u64;
+    let scenario_ms = median(
+        (0..runs)
+            .map(|s| run_scenario(&domain, a.seed + s, None).map(|r| r.wall_ms))
+            .collect::<Result<_, _>>()?,
+    );
+    let scenario_projection_ms = median(
+        (0..runs)
+            .map(|s| {
+                run_scenario(&domain, a.seed + s, Some(ProjectionSettings::default()))
+                    .map(|r| r.wall_ms)
+            })
+            .collect::<Result<_, _>>()?,
+    );
+
+    let rollout_median_ms = median(rollout_ms.clone());
+    let parallel_median_ms = median(parallel_ms);
+    let parallel_efficiency = median(efficiency);
+    let load_end = load_average();
+    let figures = json!({
+        "fk_tool_us": fk_tool_us,
+        "jacobian_us": jacobian_us,
+        "ik_success_rate": ik.success_rate,
+        "ik_median_us": ik.median_us,
+        "ik_mean_us": ik.mean_us,
+        "ik_p99_us": ik.p99_us,
+        "ik_max_us": ik.max_us,
+        "ik_targets": ik.count,
+        "ik_mean_iterations": ik.mean_iterations,
+        "ik_mean_restarts": ik.mean_restarts,
+        "collision_us": collision.median_us,
+        "collision_mean_us": collision.mean_us,
+        "collision_p99_us": collision.p99_us,
+        "collision_colliding_fraction": collision_hits,
+        "collision_scene_us": scene_check.median_us,
+        "collision_scene_mean_us": scene_check.mean_us,
+        "collision_scene_colliding_fraction": scene_hits,
+        "fork_us": fork.median_us,
+        "rollout_median_ms": rollout_median_ms,
+        "rollout_mean_ms": rollout_ms.iter().sum::<f64>() / rollout_ms.len().max(1) as f64,
+        "rollout_median_ms_per_object": per_object
+            .iter()
+            .map(|(n, v)| (n.clone(), json!(median(v.clone()))))
+            .collect::<serde_json::Map<String, Value>>(),
+        "rollout_success_rate": successes as f64 / rollouts_run.max(1) as f64,
+        "rollouts_measured": rollouts_run,
+        "projected_task_tree_4_wall_ms": parallel_median_ms,
+        "parallel_efficiency": parallel_efficiency,
+        "parallel_efficiency_bound": median(efficiency_bound),
+        "parallel_cores_used": cores_used,
+        "parallel_same_outcomes": deterministic,
+        "scenario_run_ms": scenario_ms,
+        "scenario_run_projection_ms": scenario_projection_ms,
+        "machine": {
+            "cpu": cpu_model(),
+            "logical_cores": std::thread::available_parallelism().map_or(0, usize::from),
+            "rayon_threads": threads,
+            "load_average_start": load_start,
+            "load_average_end": load_end,
+        },
+        "seed": a.seed,
+        "bench_wall_s": started.elapsed().as_secs_f64(),
+    });
+    let goals: [(&str, &str, f64, bool); 10] = [
+        (
+            "ik_success_rate",
+            "= 1",
+            ik.success_rate,
+            ik.success_rate >= 1.0,
+        ),
+        ("ik_median_us", "<= 4", ik.median_us, ik.median_us <= 4.0),
+        ("ik_mean_us", "<= 12", ik.mean_us, ik.mean_us <= 12.0),
+        ("ik_p99_us", "<= 100", ik.p99_us, ik.p99_us <= 100.0),
+        ("fk_tool_us", "<= 0.1", fk_tool_us, fk_tool_us <= 0.1),
+        ("jacobian_us", "<= 0.15", jacobian_us, jacobian_us <= 0.15),
+        (
+            "collision_us",
+            "<= 2",
+            collision.median_us,
+            collision.median_us <= 2.0,
+        ),
+        ("fork_us", "<= 0.2", fork.median_us, fork.median_us <= 0.2),
+        (
+            "rollout_median_ms",
+            "<= 1",
+            rollout_median_ms,
+            rollout_median_ms <= 1.0,
+        ),
+        (
+            "parallel_efficiency",
+            ">= 0.85",
+            parallel_efficiency,
+            parallel_efficiency >= 0.85,
+        ),
+    ];
+    if a.json {
+        let mut v = figures;
+        v["targets"] = goals
+            .iter()
+            .map(|(k, goal, _, met)| (k.to_string(), json!({ "goal": goal, "met": met })))
+            .collect::<serde_json::Map<String, Value>>()
+            .into();
+        return print_json(&v);
+    }
+    let load = |l: Option<[f64; 3]>| {
+        l.map_or("?".into(), |l| {
+            format!("{:.2} {:.2} {:.2}", l[0], l[1], l[2])
+        })
+    };
+    println!(
+        "prospect bench: {} ({} logical cores, {} rayon threads), load average {} at start, {} at end\n",
+        cpu_model(),
+        std::thread::available_parallelism().map_or(0, usize::from),
+        threads,
+        load(load_start),
+        load(load_end)
+    );
+    let mut t = Table::new(["figure", "value", "target", "met"]);
+    let goal_of = |k: &str| goals.iter().find(|g| g.0 == k);
+    let mut row = |name: &str, value: String| {
+        let (goal, met) = goal_of(name).map_or((String::new(), String::new()), |g| {
+            (
+                g.1.to_string(),
+                if g.3 { "yes".into() } else { "NO".into() },
+            )
+        });
+        t.row([name.to_string(), value, goal, met]);
+    };
+    row("fk_tool_us", f(fk_tool_us, 3));
+    row("jacobian_us", f(jacobian_us, 3));
+    row(
+        "ik_success_rate",
+        format!("{:.1}% of {}", 100.0 * ik.success_rate, ik.count),
+    );
+    row("ik_median_us", f(ik.median_us, 2));
+    row("ik_mean_us", f(ik.mean_us, 2));
+    row("ik_p99_us", f(ik.p99_us, 1));
+    row(
+        "collision_us",
+        format!(
+            "{} ({:.0}% collide)",
+            f(collision.median_us, 3),
+            100.0 * collision_hits
+        ),
+    );
+    row(
+        "collision_scene_us",
+        format!(
+            "{} ({:.0}% collide)",
+            f(scene_check.median_us, 3),
+            100.0 * scene_hits
+        ),
+    );
+    row("fork_us", f(fork.median_us, 3));
+    row(
+        "rollout_median_ms",
+        format!("{} (of {rollouts_run})", f(rollout_median_ms, 3)),
+    );
+    row("projected_task_tree_4_wall_ms", f(parallel_median_ms, 3));
+    row(
+        "parallel_efficiency",
+        format!("{} on {cores_used} cores", f(parallel_efficiency, 2)),
+    );
+    row("scenario_run_ms", f(scenario_ms, 2));
+    row("scenario_run_projection_ms", f(scenario_projection_ms, 2));
+    print!("{}", t.render());
+    if !deterministic {
+        println!("\nwarning: the rollouts had different outcomes on one thread and on the pool");
+    }
+    Ok(())
+}

@@ -1,0 +1,103 @@
+//! Projection speed in the breakfast scene (divan):
+//! `cargo bench -p prospect-fetch-deliver --bench rollout`.
+//!
+//! - `rollout`: one transport rollout (fetch and deliver of one object with
+//!   their internal retries) on one core, per object, over cycling seeds;
+//! - `projection_4`: the projection of 4 rollouts (one batch) on the default
+//!   rayon pool, per object;
+//! - `scenario_run`: one scenario run in simulated reality (all five
+//!   transports), without and with projection.
+//!
+//! `prospect bench --json` reports the same figures as medians in one run,
+//! with the parallel efficiency.
+//!
+//! A bench that cannot load its assets has nothing to measure: it unwraps.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::sync::{Arc, OnceLock};
+
+use prospect_designators::Designator;
+use prospect_fetch_deliver::projected::project;
+use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
+
+const OBJECTS: [&str; 5] = ["milk", "cup", "breakfast_cereal", "bowl", "spoon"];
+
+fn main() {
+    divan::main();
+}
+
+fn domain() -> &'static Arc<Domain> {
+    static DOMAIN: OnceLock<Arc<Domain>> = OnceLock::new();
+    DOMAIN.get_or_init(|| {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../assets/scenes/breakfast.toml");
+        Domain::new(Scene::load(&path).unwrap()).unwrap()
+    })
+}
+
+/// The projection inputs of transporting `name`, as `prospect project`
+/// builds them: the object where the scene puts it.
+fn inputs(name: &str) -> (Designator, Designator) {
+    let scene = &domain().scene;
+    let t = scene.transport(name).unwrap();
+    let o = scene.object(name).unwrap();
+    let d = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
+    let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(name).unwrap());
+    let object = d
+        .get_designator("object")
+        .unwrap()
+        .clone()
+        .with("pose", pose);
+    (object, d.get_designator("target").unwrap().clone())
+}
+
+fn settings(rollouts: usize) -> ProjectionSettings {
+    ProjectionSettings {
+        rollouts,
+        max_rollouts: rollouts,
+        ..ProjectionSettings::default()
+    }
+}
+
+/// One transport rollout on one core (a rayon pool of one thread).
+#[divan::bench(args = OBJECTS, sample_count = 50, sample_size = 1)]
+fn rollout(bencher: divan::Bencher, name: &str) {
+    let domain = domain();
+    let (object, target) = inputs(name);
+    let one = settings(1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut seed = 0u64;
+    bencher.bench_local(|| {
+        seed += 1;
+        pool.install(|| project(domain, &domain.scene.initial, &object, &target, &one, seed))
+    });
+}
+
+/// The projection of 4 rollouts on the default pool.
+#[divan::bench(args = OBJECTS, sample_count = 30, sample_size = 1)]
+fn projection_4(bencher: divan::Bencher, name: &str) {
+    let domain = domain();
+    let (object, target) = inputs(name);
+    let four = settings(4);
+    let mut seed = 0u64;
+    bencher.bench_local(|| {
+        seed += 1;
+        project(domain, &domain.scene.initial, &object, &target, &four, seed)
+    });
+}
+
+/// One scenario run (five transports in simulated reality).
+#[divan::bench(args = [false, true], sample_count = 10, sample_size = 1)]
+fn scenario_run(bencher: divan::Bencher, projection: bool) {
+    let domain = domain();
+    let mut seed = 0u64;
+    bencher.bench_local(|| {
+        seed += 1;
+        run_scenario(domain, seed, projection.then(ProjectionSettings::default)).unwrap()
+    });
+}
