@@ -125,7 +125,6 @@ impl Domain {
                 "the robot has no arm: fetch and deliver need one",
             ));
         }
-        let floor_plan = FloorPlan::new(&scene.statics);
         let radius = scene
             .statics
             .robot()
@@ -135,6 +134,9 @@ impl Domain {
             .map_or(0.0, |b| b.footprint_radius);
         // The inscribed circle of a square base is 1/√2 of its corner radius.
         let footprint = radius * std::f64::consts::FRAC_1_SQRT_2;
+        let start = scene.initial.state().base;
+        let floor_plan =
+            FloorPlan::new(&scene.statics).with_reachable_from(start.x, start.y, footprint);
         let robot = scene.statics.robot();
         let torso_range = robot
             .description()
