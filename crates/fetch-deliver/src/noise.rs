@@ -151,13 +151,19 @@ impl Default for Timing {
 }
 
 impl NoiseModel {
-    /// Checks that every number is finite and every probability in [0, 1];
-    /// the message names the offending key.
+    /// Checks that every sigma and threshold is in [0, [`MAX_NOISE`]], the
+    /// reference distance in (0, [`MAX_NOISE`]] and every probability in
+    /// [0, 1]; the message names the offending key.
     pub fn validate(&self) -> Result<(), String> {
         let p = &self.perception;
+        let d = p.reference_distance_m;
+        if !(d.is_finite() && d > 0.0 && d <= MAX_NOISE) {
+            return Err(format!(
+                "noise.perception.reference_distance_m = {d:?}: must be a number > 0 and <= {MAX_NOISE}"
+            ));
+        }
         let nonneg = [
             ("perception.position_sigma_m", p.position_sigma_m),
-            ("perception.reference_distance_m", p.reference_distance_m),
             ("perception.min_position_sigma_m", p.min_position_sigma_m),
             ("perception.yaw_sigma_rad", p.yaw_sigma_rad),
             ("base.position_sigma_m", self.base.position_sigma_m),
@@ -166,8 +172,10 @@ impl NoiseModel {
             ("grasp.yaw_threshold_rad", self.grasp.yaw_threshold_rad),
         ];
         for (key, v) in nonneg {
-            if !v.is_finite() || v < 0.0 {
-                return Err(format!("noise.{key} = {v}: must be a finite number >= 0"));
+            if !(v.is_finite() && (0.0..=MAX_NOISE).contains(&v)) {
+                return Err(format!(
+                    "noise.{key} = {v:?}: must be a number >= 0 and <= {MAX_NOISE}"
+                ));
             }
         }
         for (key, v) in [
@@ -184,8 +192,17 @@ impl NoiseModel {
     }
 }
 
+/// The largest sigma or threshold of the noise model (metres or radians):
+/// larger ones put the belief, or the robot, kilometres away.
+pub const MAX_NOISE: f64 = 100.0;
+
+/// Every speed and duration of [`Timing`] is in [1/`TIMING_RANGE`,
+/// `TIMING_RANGE`] (SI units), so that no simulated duration overflows.
+pub const TIMING_RANGE: f64 = 1e6;
+
 impl Timing {
-    /// Checks that every duration and speed is finite and positive.
+    /// Checks that every duration and speed is in [1/[`TIMING_RANGE`],
+    /// [`TIMING_RANGE`]].
     pub fn validate(&self) -> Result<(), String> {
         let all = [
             ("drive_speed_mps", self.drive_speed_mps),
@@ -197,10 +214,62 @@ impl Timing {
             ("head_s", self.head_s),
         ];
         for (key, v) in all {
-            if !v.is_finite() || v <= 0.0 {
-                return Err(format!("timing.{key} = {v}: must be a finite number > 0"));
+            if !(v.is_finite() && (1.0 / TIMING_RANGE..=TIMING_RANGE).contains(&v)) {
+                return Err(format!(
+                    "timing.{key} = {v:?}: must be a number in [{:?}, {TIMING_RANGE:?}]",
+                    1.0 / TIMING_RANGE
+                ));
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_are_valid() {
+        NoiseModel::default().validate().unwrap();
+        Timing::default().validate().unwrap();
+    }
+
+    #[test]
+    fn huge_or_tiny_numbers_are_refused() {
+        // Each of these once made a scenario run panic: a simulated duration
+        // beyond what `Duration` holds.
+        let t = Timing {
+            drive_speed_mps: 1e-300,
+            ..Timing::default()
+        };
+        assert!(t.validate().unwrap_err().contains("timing.drive_speed_mps"));
+        let t = Timing {
+            arm_key_pose_s: 1e300,
+            ..Timing::default()
+        };
+        assert!(
+            t.validate()
+                .unwrap_err()
+                .contains("timing.arm_key_pose_s = 1e300")
+        );
+        let n = NoiseModel {
+            base: BaseNoise {
+                position_sigma_m: 1e300,
+                ..BaseNoise::default()
+            },
+            ..NoiseModel::default()
+        };
+        let e = n.validate().unwrap_err();
+        assert!(e.contains("noise.base.position_sigma_m = 1e300"), "{e}");
+        let n = NoiseModel {
+            perception: PerceptionNoise {
+                reference_distance_m: 0.0,
+                ..PerceptionNoise::default()
+            },
+            ..NoiseModel::default()
+        };
+        let e = n.validate().unwrap_err();
+        assert!(e.contains("noise.perception.reference_distance_m"), "{e}");
     }
 }

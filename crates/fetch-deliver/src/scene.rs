@@ -9,7 +9,9 @@ use std::sync::Arc;
 
 use nalgebra::Isometry3;
 use prospect_world::loader::{LoadConfig, load_environment, load_robot, read_urdf};
-use prospect_world::{Geometry, ObjectModel, StaticWorld, World};
+use prospect_world::{
+    Body, CollisionQuery, Geometry, ObjectModel, StaticWorld, SupportSurface, World,
+};
 use serde::Deserialize;
 
 use crate::error::FetchDeliverError;
@@ -177,6 +179,12 @@ impl Scene {
                     format!("{} is a directory, not a file", full.display()),
                 ));
             }
+            if !full.exists() {
+                return Err(bad(
+                    what.into(),
+                    format!("{} does not exist", full.display()),
+                ));
+            }
             Ok(full)
         };
 
@@ -184,12 +192,21 @@ impl Scene {
             &resolve(&file.environment, "environment")?,
             &LoadConfig::default(),
         )?;
+        let known_surfaces = || {
+            let names: Vec<&str> = environment
+                .surfaces()
+                .iter()
+                .map(|s| s.name.as_str())
+                .collect();
+            names.join(", ")
+        };
         for s in &file.surfaces {
             if environment.surface_region(s).is_err() {
                 return Err(bad(
                     "surfaces".into(),
                     format!(
-                        "\"{s}\" is not a support surface of the environment (a link with a flat top)"
+                        "\"{s}\" is not a support surface of the environment (a link with a flat top; it has: {})",
+                        known_surfaces()
                     ),
                 ));
             }
@@ -207,6 +224,12 @@ impl Scene {
         let mut poses = Vec::new();
         for o in &file.objects {
             let element = format!("[[objects]] \"{}\"", o.name);
+            if o.name.trim().is_empty() {
+                return Err(bad(element, "name must not be empty".into()));
+            }
+            if o.object_type.trim().is_empty() {
+                return Err(bad(element, "type must not be empty".into()));
+            }
             if objects.iter().any(|x: &SceneObject| x.name == o.name) {
                 return Err(bad(element, "two objects have this name".into()));
             }
@@ -242,7 +265,8 @@ impl Scene {
                     "grasps: an object needs at least one grasp".into(),
                 ));
             }
-            let model = ObjectModel::new(&o.name, &o.object_type, geometry)?;
+            let model = ObjectModel::new(&o.name, &o.object_type, geometry)
+                .map_err(|e| bad(element.clone(), format!("model {}: {e}", o.model.display())))?;
             let extents = model.local_aabb.maxs - model.local_aabb.mins;
             let size = [
                 f64::from(extents.x),
@@ -269,11 +293,17 @@ impl Scene {
                     format!("no object named \"{}\" in [[objects]]", t.object),
                 ));
             }
-            for s in [&t.search_surface, &t.target.surface] {
+            for (key, s) in [
+                ("search_surface", &t.search_surface),
+                ("target surface", &t.target.surface),
+            ] {
                 let region = environment.surface_region(s).map_err(|_| {
                     bad(
                         element.clone(),
-                        format!("\"{s}\" is not a support surface of the environment"),
+                        format!(
+                            "{key} \"{s}\" is not a support surface of the environment (it has: {})",
+                            known_surfaces()
+                        ),
                     )
                 })?;
                 if region.area() <= 0.0 {
@@ -303,6 +333,7 @@ impl Scene {
         for (o, pose) in objects.iter().zip(&poses) {
             initial.set_object_pose(&o.name, *pose)?;
         }
+        check_poses(path, &initial, &transports)?;
         Ok(Scene {
             name: file.name,
             file: path.to_path_buf(),
@@ -342,6 +373,206 @@ impl Scene {
     }
 }
 
+/// How far (metres) the robot's base may be outside the bounding box of the
+/// environment's shapes.
+const BASE_MARGIN: f64 = 5.0;
+
+/// How far (metres) above its surface an object's lowest point may be and
+/// still count as resting on it.
+const REST_TOLERANCE: f64 = 0.02;
+
+/// Checks where things are in the initial state `world`: the robot's base
+/// near the environment and clear of it and of the objects, every object
+/// clear of the environment and of the others, resting on the search
+/// surface of its transport within some arm's reach, and every target
+/// resting on its surface, clear of the environment, within reach.
+fn check_poses(
+    path: &Path,
+    world: &World,
+    transports: &[Transport],
+) -> Result<(), FetchDeliverError> {
+    let bad = |element: String, message: String| FetchDeliverError::invalid(path, element, message);
+    let statics = world.statics();
+    let env = statics.environment();
+    let b = world.state().base;
+    if let Some([x0, y0, x1, y1]) = env.shapes().iter().fold(None, |acc: Option<[f64; 4]>, s| {
+        let (lo, hi) = (s.aabb.mins, s.aabb.maxs);
+        let [a, b, c, d] = acc.unwrap_or([
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ]);
+        Some([
+            a.min(f64::from(lo.x)),
+            b.min(f64::from(lo.y)),
+            c.max(f64::from(hi.x)),
+            d.max(f64::from(hi.y)),
+        ])
+    }) {
+        let m = BASE_MARGIN;
+        if !(x0 - m <= b.x && b.x <= x1 + m && y0 - m <= b.y && b.y <= y1 + m) {
+            return Err(bad(
+                "[robot] base".into(),
+                format!(
+                    "{:?} is far outside the environment (its shapes span x {x0:.2} .. {x1:.2}, y {y0:.2} .. {y1:.2})",
+                    [b.x, b.y, b.yaw]
+                ),
+            ));
+        }
+    }
+    let mut scratch = statics.scratch();
+    let only = |environment: bool, objects: bool, objects_environment: bool| CollisionQuery {
+        environment,
+        objects,
+        self_collision: false,
+        objects_environment,
+        ..CollisionQuery::default()
+    };
+    if world.check(&mut scratch, &only(true, true, false))?
+        && let Some(p) = world.named_pairs(&scratch).first()
+    {
+        return Err(bad(
+            "[robot] base".into(),
+            format!(
+                "the robot at {:?} collides: link \"{}\" with {} \"{}\"",
+                [b.x, b.y, b.yaw],
+                p.a.1,
+                body_kind(p.b.0),
+                p.b.1
+            ),
+        ));
+    }
+    if world.check(&mut scratch, &only(false, false, true))?
+        && let Some(p) = world.named_pairs(&scratch).first()
+    {
+        return Err(bad(
+            format!("[[objects]] \"{}\"", p.a.1),
+            format!("pose: it is inside {} \"{}\"", body_kind(p.b.0), p.b.1),
+        ));
+    }
+    let reach = tool_heights(world);
+    for t in transports {
+        let i = statics.object_index(&t.object)?;
+        let model = &statics.objects()[i];
+        let surface = world.surface_region(&t.search_surface)?;
+        let pose = world.object_pose(&t.object)?;
+        let element = format!("[[objects]] \"{}\"", t.object);
+        rests_on(model, &pose, surface, reach).map_err(|m| {
+            bad(
+                element,
+                format!("pose: {m} (its [[transport]] searches it there)"),
+            )
+        })?;
+        let element = format!("[[transport]] \"{}\"", t.object);
+        let target = world.surface_region(&t.target_surface)?;
+        rests_on(model, &t.target, target, reach)
+            .map_err(|m| bad(element.clone(), format!("target: {m}")))?;
+        let mut at_target = world.fork();
+        at_target.set_object_pose(&t.object, t.target)?;
+        at_target.check(&mut scratch, &only(false, false, true))?;
+        let hit = scratch.pairs().iter().find_map(|p| match (p.a, p.b) {
+            (Body::Object(o), Body::Environment(_)) if o == i => Some(statics.body_name(p.b)),
+            _ => None,
+        });
+        if let Some(link) = hit {
+            return Err(bad(
+                element,
+                format!("target: the object there is inside environment link \"{link}\""),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `environment link` or `object`: what a [`prospect_world::NamedPair`]'s
+/// kind is, in a message.
+fn body_kind(kind: &str) -> &str {
+    if kind == "environment" {
+        "environment link"
+    } else {
+        kind
+    }
+}
+
+/// Whether `model` at `pose` rests on `surface` (its centre above it, its
+/// lowest point no more than [`REST_TOLERANCE`] above it) and some part of
+/// it is within the heights `reach` that a tool frame can reach; the
+/// message says what is wrong.
+fn rests_on(
+    model: &ObjectModel,
+    pose: &Isometry3<f64>,
+    surface: &SupportSurface,
+    reach: Option<(f64, f64)>,
+) -> Result<(), String> {
+    let (x, y) = (pose.translation.x, pose.translation.y);
+    let (lo, hi) = z_range(model, pose);
+    let name = &surface.name;
+    if !surface.contains(x, y, 0.0) {
+        return Err(format!(
+            "its centre ({x:.3}, {y:.3}) is not on surface \"{name}\""
+        ));
+    }
+    if lo - surface.z > REST_TOLERANCE {
+        return Err(format!(
+            "it floats {:.3} m above surface \"{name}\" (its lowest point at z {lo:.3} m, the surface at {:.3} m)",
+            lo - surface.z,
+            surface.z
+        ));
+    }
+    if let Some((low, high)) = reach
+        && (hi < low || lo > high)
+    {
+        return Err(format!(
+            "at z {lo:.2} .. {hi:.2} m it is out of every arm's reach (tool frames reach z {low:.2} .. {high:.2} m at most)"
+        ));
+    }
+    Ok(())
+}
+
+/// The lowest and highest z of the bounding box of `model` at `pose` (a
+/// bound: the box's corners, not the shape's points).
+fn z_range(model: &ObjectModel, pose: &Isometry3<f64>) -> (f64, f64) {
+    let (a, b) = (model.local_aabb.mins, model.local_aabb.maxs);
+    let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..8 {
+        let corner = nalgebra::Point3::new(
+            f64::from(if k & 1 == 0 { a.x } else { b.x }),
+            f64::from(if k & 2 == 0 { a.y } else { b.y }),
+            f64::from(if k & 4 == 0 { a.z } else { b.z }),
+        );
+        let z = (pose * corner).z;
+        range = (range.0.min(z), range.1.max(z));
+    }
+    range
+}
+
+/// The lowest and highest z that any tool frame of the robot can reach over
+/// the torso's range (a bound: each arm's reach sphere around its first
+/// joint); `None` when the robot has no arm.
+fn tool_heights(world: &World) -> Option<(f64, f64)> {
+    let robot = world.statics().robot();
+    let mut w = world.fork();
+    let torso = robot.description().torso.as_ref().and_then(|t| {
+        let (lo, hi) = robot.model().joint(&t.joint)?.limits?;
+        Some((t.joint.as_str(), [lo, hi]))
+    });
+    let mut range: Option<(f64, f64)> = None;
+    for value in torso.map_or(vec![None], |(_, v)| v.map(Some).to_vec()) {
+        if let (Some((joint, _)), Some(v)) = (torso, value) {
+            w.set_joint(joint, v).ok()?;
+        }
+        for arm in robot.arms() {
+            let root = w.link_pose(robot.link_name(arm.root_link)).ok()?;
+            let centre = root * nalgebra::Point3::from(arm.chain.reach_center());
+            let r = arm.chain.max_reach();
+            let (lo, hi) = range.unwrap_or((f64::INFINITY, f64::NEG_INFINITY));
+            range = Some((lo.min(centre.z - r), hi.max(centre.z + r)));
+        }
+    }
+    range
+}
+
 fn half_height_of(geometry: &Geometry) -> f64 {
     match geometry {
         Geometry::Box { size } => size[2] / 2.0,
@@ -371,5 +602,123 @@ fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
             format!("line {line}, column {column}: {message}")
         }
         None => message,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A one-object scene on the repository's assets, with `edits` applied
+    /// (`(old, new)`: `old` must occur).
+    fn load_edited(name: &str, edits: &[(&str, &str)]) -> Result<Scene, FetchDeliverError> {
+        let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+        let text = format!(
+            r#"name = "t"
+environment = "{a}/kitchen/kitchen.urdf"
+[robot]
+description = "{a}/robots/pr2/pr2.toml"
+base = [0.3, 0.5, 0.0]
+[[objects]]
+name = "milk"
+type = "milk"
+model = "{a}/objects/milk.urdf"
+pose = {{ xyz = [1.32, 0.10, 0.95] }}
+grasps = ["front"]
+[[transport]]
+object = "milk"
+search_surface = "sink_area_surface"
+target = {{ surface = "dining_table_surface", xyz = [-0.86, -0.95, 0.84] }}
+"#,
+            a = assets.display()
+        );
+        let mut text = text;
+        for (old, new) in edits {
+            assert!(text.contains(old), "{old}");
+            text = text.replacen(old, new, 1);
+        }
+        let dir =
+            std::env::temp_dir().join(format!("prospect-scene-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("scene.toml");
+        std::fs::write(&file, text).unwrap();
+        let scene = Scene::load(&file);
+        std::fs::remove_dir_all(&dir).unwrap();
+        scene
+    }
+
+    #[test]
+    fn where_things_are_is_checked() {
+        load_edited("ok", &[]).unwrap();
+        let pose = "xyz = [1.32, 0.10, 0.95]";
+        let target = "xyz = [-0.86, -0.95, 0.84]";
+        let base = "base = [0.3, 0.5, 0.0]";
+        for (name, edits, expected) in [
+            (
+                "wall",
+                &[(pose, "xyz = [1.82, 0.10, 0.95]")][..],
+                "[[objects]] \"milk\": pose: it is inside environment link \"wall_east\"",
+            ),
+            (
+                "floats",
+                &[(pose, "xyz = [1.32, 0.10, 3.95]")][..],
+                "[[objects]] \"milk\": pose: it floats 3.000 m above surface \"sink_area_surface\"",
+            ),
+            (
+                "off",
+                &[(pose, "xyz = [40.0, 30.0, 0.95]")][..],
+                "is not on surface \"sink_area_surface\"",
+            ),
+            (
+                "reach",
+                &[
+                    (pose, "xyz = [1.905, 0.5, 2.6]"),
+                    (
+                        "search_surface = \"sink_area_surface\"",
+                        "search_surface = \"wall_east\"",
+                    ),
+                ][..],
+                "out of every arm's reach",
+            ),
+            (
+                "target",
+                &[(target, "xyz = [-0.86, -0.95, 0.80]")][..],
+                "[[transport]] \"milk\": target: the object there is inside environment link",
+            ),
+            (
+                "robot",
+                &[(base, "base = [-1.0, 0.9, 0.0]")][..],
+                "[robot] base: the robot at [-1.0, 0.9, 0.0] collides: link \"base_link\" with environment link \"kitchen_island\"",
+            ),
+            (
+                "far",
+                &[(base, "base = [1e300, 0.5, 0.0]")][..],
+                "[robot] base: [1e300, 0.5, 0.0] is far outside the environment",
+            ),
+            (
+                "type",
+                &[("type = \"milk\"", "type = \" \"")][..],
+                "[[objects]] \"milk\": type must not be empty",
+            ),
+            (
+                "missing",
+                &[("objects/milk.urdf", "objects/milk-not-there.urdf")][..],
+                "milk-not-there.urdf does not exist",
+            ),
+            (
+                "surface",
+                &[(
+                    "search_surface = \"sink_area_surface\"",
+                    "search_surface = \"\"",
+                )][..],
+                "search_surface \"\" is not a support surface of the environment (it has: ",
+            ),
+        ] {
+            let e = match load_edited(name, edits) {
+                Ok(_) => panic!("{name}: loaded"),
+                Err(e) => e.to_string(),
+            };
+            assert!(e.contains(expected), "{name}: {e}");
+        }
     }
 }
