@@ -98,20 +98,33 @@ pub struct ExperimentArgs {
 /// How projection runs.
 #[derive(Debug, Args)]
 pub struct ProjectionArgs {
-    /// Rollouts per projection batch (the paper: 4).
-    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    /// Rollouts per projection batch (the paper: 4; at most 1000).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=1_000))]
     pub rollouts: u32,
     /// While no rollout has succeeded, project further batches up to this
-    /// many rollouts in all (set it to --rollouts for the paper's single batch).
-    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    /// many rollouts in all (set it to --rollouts for the paper's single
+    /// batch; at most 10000).
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub max_rollouts: u32,
     /// Cost function that ranks successful rollouts.
     #[arg(long, value_enum, default_value_t = CostArg::Distance)]
     pub cost: CostArg,
     /// Re-project before grasping when re-perception moved the object by more
     /// than this many metres (or flipped its axis); off by default (the paper's policy).
-    #[arg(long, value_name = "METRES")]
+    #[arg(long, value_name = "METRES", value_parser = metres)]
     pub reproject: Option<f64>,
+}
+
+/// Parses a distance: a finite number of metres, not negative.
+fn metres(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|e| format!("{e}"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{v} is not a distance (a finite number of metres >= 0)"
+        ))
+    }
 }
 
 /// `prospect bench`.

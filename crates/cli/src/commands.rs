@@ -194,6 +194,16 @@ fn project(a: ProjectArgs) -> Result<()> {
         &settings,
         a.scene.seed,
     );
+    // Before anything is printed: bad input leaves stdout empty.
+    if let Some(i) = a.tree
+        && i >= record.rollouts.len()
+    {
+        bail!(
+            "--tree {i}: there are only {} rollouts (0 .. {})",
+            record.rollouts.len(),
+            record.rollouts.len().saturating_sub(1)
+        );
+    }
     if a.scene.json {
         return print_json(&serde_json::to_value(&record)?);
     }
