@@ -117,7 +117,7 @@ impl Domain {
 
     /// The domain of `scene` with `retries`.
     pub fn with_retries(scene: Scene, retries: Retries) -> Result<Arc<Domain>, FetchDeliverError> {
-        let kinematics = Arc::new(Kinematics::new(&scene.statics)?);
+        let mut kinematics = Kinematics::new(&scene.statics)?;
         if kinematics.arms.is_empty() {
             return Err(FetchDeliverError::invalid(
                 &scene.file,
@@ -137,6 +137,8 @@ impl Domain {
         let start = scene.initial.state().base;
         let floor_plan =
             FloorPlan::new(&scene.statics).with_reachable_from(start.x, start.y, footprint);
+        kinematics.floor_plan = Some(Arc::new(floor_plan.clone()));
+        let kinematics = Arc::new(kinematics);
         let robot = scene.statics.robot();
         let torso_range = robot
             .description()

@@ -123,6 +123,15 @@ impl ProjectionRecord {
     }
 }
 
+/// The message of a caught panic.
+fn panic_message(cause: &(dyn std::any::Any + Send)) -> String {
+    cause
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| cause.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
 /// Counts of collision and reachability failures as the paper tables them.
 pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
     let collision = stats.count_is_a(FailureClass::ManipulationGoalInCollision)
@@ -181,14 +190,7 @@ fn run_rollout(
     let report = match run {
         Ok(Ok(r)) => r,
         Ok(Err(e)) => return failed(format!("authoring-error: {e}")),
-        Err(cause) => {
-            let why = cause
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| cause.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            return failed(format!("panic: {why}"));
-        }
+        Err(cause) => return failed(format!("panic: {}", panic_message(&*cause))),
     };
     let stats = FailureStats::from_trees([&report.tree]);
     let (collision, reach) = paper_counts(&stats);
@@ -265,11 +267,22 @@ pub fn project(
         if !r.success {
             continue;
         }
-        let c = catch_unwind(AssertUnwindSafe(|| settings.cost.cost(r, from))).unwrap_or(f64::NAN);
-        if c.is_nan() {
-            r.outcome = Some("cost function failed".into());
-            continue;
-        }
+        let c = match catch_unwind(AssertUnwindSafe(|| settings.cost.cost(r, from))) {
+            Ok(c) if !c.is_nan() => c,
+            Ok(_) => {
+                r.success = false;
+                r.outcome = Some("cost function failed: it returned NaN".into());
+                continue;
+            }
+            Err(cause) => {
+                r.success = false;
+                r.outcome = Some(format!(
+                    "cost function failed: panic: {}",
+                    panic_message(&*cause)
+                ));
+                continue;
+            }
+        };
         r.cost = Some(c);
         if chosen.is_none_or(|(_, best)| c < best) {
             chosen = Some((r.index, c));

@@ -35,11 +35,16 @@ pub fn drive_duration(timing: &Timing, from: BasePose, to: BasePose) -> Duration
     } else {
         wrap_angle(to.yaw - from.yaw).abs()
     };
-    Duration::from_secs_f64(distance / timing.drive_speed_mps + turning / timing.turn_speed_radps)
+    secs(distance / timing.drive_speed_mps + turning / timing.turn_speed_radps)
 }
 
 pub(crate) fn secs(s: f64) -> Duration {
-    Duration::from_secs_f64(s.max(0.0))
+    // Saturating: a NaN or negative time is zero, a huge one the largest duration.
+    Duration::try_from_secs_f64(s.max(0.0)).unwrap_or(if s > 0.0 {
+        Duration::MAX
+    } else {
+        Duration::ZERO
+    })
 }
 
 impl Projection {
@@ -69,10 +74,9 @@ impl ProcessModules for Projection {
         let from = self.world.state().base;
         self.teleporter
             .place_base(&mut self.world, goal.x, goal.y, goal.yaw)
-            .map_err(|f| {
+            .inspect_err(|_| {
                 // leave the robot where it was: the navigation stack refuses goals in collision
                 let _ = self.world.set_base(from.x, from.y, from.yaw);
-                f
             })?;
         Ok(drive_duration(&self.timing, from, goal))
     }

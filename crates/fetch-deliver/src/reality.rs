@@ -114,9 +114,8 @@ impl ProcessModules for SimulatedReality {
         // The navigation stack refuses goals in collision, as projection does.
         self.teleporter
             .place_base(&mut self.truth, goal.x, goal.y, goal.yaw)
-            .map_err(|f| {
+            .inspect_err(|_| {
                 let _ = self.truth.set_base(from.x, from.y, from.yaw);
-                f
             })?;
         // It then stops a little off the goal; if that spot collides it
         // stays at the goal.

@@ -185,12 +185,12 @@ pub fn run_scenario(
         let pick = task.and_then(|n| {
             tree.nodes()
                 .iter()
-                .filter(|m| {
+                .rev()
+                .find(|m| {
                     m.path.is_within(&n.path)
                         && m.name == "picking-up"
                         && m.status == Status::Succeeded
                 })
-                .last()
                 .and_then(|m| m.designator().cloned())
         });
         let projection = if projects && task.is_some() {

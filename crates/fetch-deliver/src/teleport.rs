@@ -40,6 +40,9 @@ pub struct Kinematics {
     pub arms: Vec<ArmKinematics>,
     /// The tree variable of the torso joint, if the robot has one.
     pub torso: Option<usize>,
+    /// Where the base can drive (set by the domain); goals outside it are
+    /// `navigation-pose-unreachable`.
+    pub floor_plan: Option<Arc<crate::costmap::FloorPlan>>,
 }
 
 impl Kinematics {
@@ -82,7 +85,11 @@ impl Kinematics {
             .torso
             .as_ref()
             .and_then(|t| robot.variable(&t.joint).ok());
-        Ok(Kinematics { arms, torso })
+        Ok(Kinematics {
+            arms,
+            torso,
+            floor_plan: None,
+        })
     }
 
     /// The arm called `name`.
@@ -168,6 +175,14 @@ impl Teleporter {
         y: f64,
         yaw: f64,
     ) -> Result<(), Failure> {
+        if let Some(plan) = &self.kinematics.floor_plan
+            && !plan.is_reachable(x, y)
+        {
+            return Err(Failure::new(
+                FailureClass::NavigationPoseUnreachable,
+                format!("no path to the base goal ({x:.2}, {y:.2})"),
+            ));
+        }
         world.set_base(x, y, yaw).map_err(|e| {
             Failure::new(
                 FailureClass::NavigationPoseUnreachable,

@@ -207,7 +207,6 @@ fn a_cost_function_that_panics_does_not_take_the_projection_down() {
 }
 
 #[test]
-#[ignore = "bug: a rollout whose cost function panicked stays success = true and its outcome says only \"cost function failed\", without the panic's message"]
 fn a_cost_function_that_panics_is_recorded_with_its_cause() {
     let record = record_with_rollout_1_ranked();
     let one = &record.rollouts[1];

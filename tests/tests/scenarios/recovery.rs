@@ -266,7 +266,6 @@ fn hopeless_transports_raise_their_high_level_failure() {
 }
 
 #[test]
-#[ignore = "bug: navigation teleports through walls: a free base goal outside the room, with no path to it, succeeds instead of navigation-pose-unreachable (costmaps offer such goals, e.g. behind the counter's wall)"]
 fn a_base_goal_behind_a_wall_is_unreachable() {
     use prospect_fetch_deliver::process_module::ProcessModules;
     use prospect_fetch_deliver::projection::Projection;
