@@ -34,9 +34,6 @@ pub enum Command {
     Experiment(ExperimentArgs),
     /// Measure the headline figures (kinematics, collision, forks, rollouts).
     Bench(BenchArgs),
-    /// Robot descriptions.
-    #[command(subcommand)]
-    Robot(RobotCommand),
 }
 
 /// Options every scenario command shares.
@@ -139,20 +136,6 @@ pub struct BenchArgs {
     /// Seed of the generated inputs.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-}
-
-/// `prospect robot ...`.
-#[derive(Debug, Subcommand)]
-pub enum RobotCommand {
-    /// Load a robot description and its URDF and report chains, tool frames,
-    /// limits, collision shapes and self-collisions in the park pose.
-    Check {
-        /// The robot description file (TOML, see docs/robot-description.md).
-        file: PathBuf,
-        /// Print JSON for scripts instead of text.
-        #[arg(long)]
-        json: bool,
-    },
 }
 
 /// The cost functions the CLI offers (Rust and Python users can pass any).

@@ -18,7 +18,6 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Project(a) => project(a),
         Command::Experiment(a) => crate::commands::experiment(a),
         Command::Bench(a) => crate::commands::bench(a),
-        Command::Robot(c) => crate::commands::robot(c),
     }
 }
 
@@ -443,6 +442,3 @@ pub(crate) fn bench(a: crate::args::BenchArgs) -> Result<()> {
     crate::bench::bench(a)
 }
 
-pub(crate) fn robot(_c: crate::args::RobotCommand) -> Result<()> {
-    bail!("robot check: not built yet")
-}
