@@ -441,4 +441,3 @@ fn print_averages(s: &prospect_fetch_deliver::experiment::Summary, runs: usize) 
 pub(crate) fn bench(a: crate::args::BenchArgs) -> Result<()> {
     crate::bench::bench(a)
 }
-
