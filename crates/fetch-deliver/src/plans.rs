@@ -34,7 +34,7 @@ use crate::rules::pose_of;
 
 /// For how many base locations fetching keeps to the suggested arms and
 /// grasps before it considers every combination again.
-pub const SUGGESTION_BASE_LOCATIONS: u32 = 3;
+pub const SUGGESTION_BASE_LOCATIONS: u32 = 8;
 
 /// The program of the domain: its plans and reasoning rules.
 pub fn program() -> Program<Agent> {
