@@ -91,20 +91,8 @@ impl ProcessModules for Projection {
     }
 
     fn move_torso(&mut self, height: f64) -> Result<Duration, Failure> {
-        let Some(v) = self.teleporter.kinematics().torso else {
-            return Ok(Duration::ZERO);
-        };
-        let current = self.world.state().q[v];
-        let name = self.world.statics().robot().model().tree().variables()[v]
-            .name
-            .clone();
-        self.world.set_joint(&name, height).map_err(|e| {
-            Failure::new(
-                FailureClass::ManipulationGoalNotReached,
-                format!("torso: {e}"),
-            )
-        })?;
-        Ok(secs((height - current).abs() / self.timing.torso_speed_mps))
+        let moved = self.teleporter.move_torso(&mut self.world, height)?;
+        Ok(secs(moved / self.timing.torso_speed_mps))
     }
 
     fn look_at(&mut self, point: Point3<f64>) -> Result<Duration, Failure> {
@@ -113,37 +101,17 @@ impl ProcessModules for Projection {
     }
 
     fn detect(&mut self, object_type: &str) -> Result<(Vec<Detection>, Duration), Failure> {
-        let mut found = Vec::new();
-        let objects: Vec<(String, String)> = self
-            .world
-            .statics()
-            .objects()
-            .iter()
-            .filter(|o| o.kind == object_type)
-            .map(|o| (o.name.clone(), o.kind.clone()))
+        let found = self
+            .teleporter
+            .visible_objects(&self.world, object_type)?
+            .into_iter()
+            .map(|(object, pose, _)| Detection {
+                object,
+                object_type: object_type.to_string(),
+                pose,
+            })
             .collect();
-        for (name, kind) in objects {
-            let (seen, _) = self.teleporter.sees(&self.world, &name)?;
-            if seen {
-                let pose = self
-                    .world
-                    .object_pose(&name)
-                    .map_err(|e| Failure::new(FailureClass::Simple, e.to_string()))?;
-                found.push(Detection {
-                    object: name,
-                    object_type: kind,
-                    pose,
-                });
-            }
-        }
-        let took = secs(self.timing.perception_s);
-        if found.is_empty() {
-            return Err(Failure::new(
-                FailureClass::PerceptionObjectNotFound,
-                format!("no {object_type} in view"),
-            ));
-        }
-        Ok((found, took))
+        detections(found, object_type, &self.timing)
     }
 
     fn move_arm(
@@ -179,6 +147,22 @@ impl ProcessModules for Projection {
         g.open_to(&mut self.world, g.max_opening())?;
         Ok(secs(self.timing.gripper_s))
     }
+}
+
+/// What a perception call returns: the detections and the time it took, or
+/// `perception-object-not-found` when there are none.
+pub(crate) fn detections(
+    found: Vec<Detection>,
+    object_type: &str,
+    timing: &Timing,
+) -> Result<(Vec<Detection>, Duration), Failure> {
+    if found.is_empty() {
+        return Err(Failure::new(
+            FailureClass::PerceptionObjectNotFound,
+            format!("no {object_type} in view"),
+        ));
+    }
+    Ok((found, secs(timing.perception_s)))
 }
 
 /// Detaches whatever is attached to link `tool` in `world`.

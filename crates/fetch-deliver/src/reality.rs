@@ -20,7 +20,7 @@ use prospect_world::{BasePose, World};
 
 use crate::noise::{NoiseModel, Timing};
 use crate::process_module::{Detection, ProcessModules};
-use crate::projection::{drive_duration, release_from, secs};
+use crate::projection::{detections, drive_duration, release_from, secs};
 use crate::random::Rng;
 use crate::teleport::{Kinematics, Teleporter};
 
@@ -147,21 +147,9 @@ impl ProcessModules for SimulatedReality {
     }
 
     fn move_torso(&mut self, height: f64) -> Result<Duration, Failure> {
-        let Some(v) = self.teleporter.kinematics().torso else {
-            return Ok(Duration::ZERO);
-        };
-        let current = self.truth.state().q[v];
-        let name = self.truth.statics().robot().model().tree().variables()[v]
-            .name
-            .clone();
-        self.truth.set_joint(&name, height).map_err(|e| {
-            Failure::new(
-                FailureClass::ManipulationGoalNotReached,
-                format!("torso: {e}"),
-            )
-        })?;
+        let moved = self.teleporter.move_torso(&mut self.truth, height)?;
         self.sync_robot()?;
-        Ok(secs((height - current).abs() / self.timing.torso_speed_mps))
+        Ok(secs(moved / self.timing.torso_speed_mps))
     }
 
     fn look_at(&mut self, point: Point3<f64>) -> Result<Duration, Failure> {
@@ -171,24 +159,11 @@ impl ProcessModules for SimulatedReality {
     }
 
     fn detect(&mut self, object_type: &str) -> Result<(Vec<Detection>, Duration), Failure> {
-        let names: Vec<String> = self
-            .truth
-            .statics()
-            .objects()
-            .iter()
-            .filter(|o| o.kind == object_type)
-            .map(|o| o.name.clone())
-            .collect();
         let mut found = Vec::new();
-        for name in names {
-            let (seen, distance) = self.teleporter.sees(&self.truth, &name)?;
-            if !seen || self.rng.chance(self.noise.perception.miss_probability) {
+        for (name, truth, distance) in self.teleporter.visible_objects(&self.truth, object_type)? {
+            if self.rng.chance(self.noise.perception.miss_probability) {
                 continue;
             }
-            let truth = self
-                .truth
-                .object_pose(&name)
-                .map_err(|e| Failure::new(FailureClass::Simple, e.to_string()))?;
             let pose = self.perceived_pose(&truth, distance);
             self.belief
                 .set_object_pose(&name, pose)
@@ -199,14 +174,7 @@ impl ProcessModules for SimulatedReality {
                 pose,
             });
         }
-        let took = secs(self.timing.perception_s);
-        if found.is_empty() {
-            return Err(Failure::new(
-                FailureClass::PerceptionObjectNotFound,
-                format!("no {object_type} in view"),
-            ));
-        }
-        Ok((found, took))
+        detections(found, object_type, &self.timing)
     }
 
     fn move_arm(

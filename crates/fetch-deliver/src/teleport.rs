@@ -423,6 +423,50 @@ impl Teleporter {
         Ok(moved)
     }
 
+    /// Moves the torso of the robot in `world` to `height`; how far it moved
+    /// (0 for a robot without a torso).
+    pub fn move_torso(&self, world: &mut World, height: f64) -> Result<f64, Failure> {
+        let Some(v) = self.kinematics.torso else {
+            return Ok(0.0);
+        };
+        let current = world.state().q[v];
+        let name = self.statics.robot().model().tree().variables()[v]
+            .name
+            .clone();
+        world.set_joint(&name, height).map_err(|e| {
+            Failure::new(
+                FailureClass::ManipulationGoalNotReached,
+                format!("torso: {e}"),
+            )
+        })?;
+        Ok((height - current).abs())
+    }
+
+    /// The objects of `object_type` that the robot's camera sees in `world`:
+    /// name, pose in `world` and distance from the camera.
+    pub fn visible_objects(
+        &mut self,
+        world: &World,
+        object_type: &str,
+    ) -> Result<Vec<(String, Isometry3<f64>, f64)>, Failure> {
+        let names: Vec<String> = self
+            .statics
+            .objects()
+            .iter()
+            .filter(|o| o.kind == object_type)
+            .map(|o| o.name.clone())
+            .collect();
+        let mut seen = Vec::new();
+        for name in names {
+            let (visible, distance) = self.sees(world, &name)?;
+            if visible {
+                let pose = world.object_pose(&name).map_err(world_failure)?;
+                seen.push((name, pose, distance));
+            }
+        }
+        Ok(seen)
+    }
+
     /// The gripper of `arm`.
     pub fn gripper(&self, arm: &str) -> Result<GripperHandle, Failure> {
         let robot = self.statics.robot();
