@@ -90,6 +90,11 @@ pub struct ExperimentArgs {
     pub runs: u32,
     #[command(flatten)]
     pub projection: ProjectionArgs,
+    /// Also run the same seeds with projection and the re-projection policy
+    /// (threshold --reproject, else 0.02 m) and report them as a third way,
+    /// beside the paper's policy.
+    #[arg(long)]
+    pub with_reprojection: bool,
 }
 
 /// How projection runs.
@@ -110,6 +115,11 @@ pub struct ProjectionArgs {
     /// than this many metres (or flipped its axis); off by default (the paper's policy).
     #[arg(long, value_name = "METRES", value_parser = metres)]
     pub reproject: Option<f64>,
+    /// Rollouts accept a key pose only if it stays reachable with the target
+    /// moved this many metres in each horizontal direction (the expected error
+    /// of perception and base placement); 0 accepts any reachable pose (the paper).
+    #[arg(long, value_name = "METRES", default_value_t = 0.05, value_parser = metres)]
+    pub pose_margin: f64,
 }
 
 /// Parses a distance: a finite number of metres, not negative.

@@ -37,6 +37,7 @@ pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
         max_rollouts: p.max_rollouts.max(p.rollouts) as usize,
         cost: cost_of(p.cost),
         reproject: p.reproject.map(|m| (m, 0.5)),
+        pose_margin_m: p.pose_margin,
     }
 }
 
@@ -292,10 +293,18 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
     let config = ExperimentConfig {
         runs: a.runs as usize,
         seed: a.scene.seed,
-        projection: settings_of(&a.projection),
+        projection: ProjectionSettings {
+            // The column "with projection" is the paper's policy; re-projection is the third way.
+            reproject: None,
+            ..settings_of(&a.projection)
+        },
+        reprojection: a
+            .with_reprojection
+            .then(|| (a.projection.reproject.unwrap_or(0.02), 0.5)),
     };
+    let ways = if config.reprojection.is_some() { 3 } else { 2 };
     let bar = if std::io::stderr().is_terminal() && !a.scene.json {
-        let bar = indicatif::ProgressBar::new(2 * config.runs as u64);
+        let bar = indicatif::ProgressBar::new(ways * config.runs as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{spinner} {msg} [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
@@ -390,6 +399,49 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
     ]);
     print!("{}", t.render());
     println!("(the paper: 91% vs 96% success, 55.45 vs 9.82 failures per run)");
+    if let (Some(r), Some((metres, _))) =
+        (&report.with_reprojection, report.reprojection_thresholds)
+    {
+        println!(
+            "\n== Re-projection policy: re-project when re-perception moved the object > {metres} m =="
+        );
+        let mut t = Table::new([
+            "",
+            "paper's policy",
+            "with re-projection",
+            "ratio to without",
+        ]);
+        t.row([
+            "success rate [%]".to_string(),
+            ci(&p.success_rate, 100.0, 1),
+            ci(&r.success_rate, 100.0, 1),
+            String::new(),
+        ]);
+        t.row([
+            "failures per run".to_string(),
+            ci(&p.failures_per_run, 1.0, 2),
+            ci(&r.failures_per_run, 1.0, 2),
+            ratio(w.failures_per_run.value, r.failures_per_run.value),
+        ]);
+        t.row([
+            "runtime per run [s]".to_string(),
+            ci(&p.sim_runtime_per_run_s, 1.0, 1),
+            ci(&r.sim_runtime_per_run_s, 1.0, 1),
+            String::new(),
+        ]);
+        if let (Some(a), Some(b)) = (
+            &p.projection_wall_ms_per_object,
+            &r.projection_wall_ms_per_object,
+        ) {
+            t.row([
+                "projection per object [ms]".to_string(),
+                ci(a, 1.0, 1),
+                ci(b, 1.0, 1),
+                String::new(),
+            ]);
+        }
+        print!("{}", t.render());
+    }
     Ok(())
 }
 

@@ -18,6 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for projects in [false, true] {
         let mut why: BTreeMap<String, usize> = BTreeMap::new();
         let mut stats = FailureStats::default();
+        let mut phases: BTreeMap<String, usize> = BTreeMap::new();
         for seed in 0..n {
             let reproject = std::env::var("REPROJECT")
                 .ok()
@@ -29,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             };
             let run = run_scenario(&domain, seed, projects.then(|| settings.clone()))?;
             stats.add_tree(&run.tree);
+            count_by_phase(&run.tree, &mut phases);
             for t in &run.transports {
                 if !t.success {
                     let chosen = t.projection.as_ref().map_or("", |p| {
@@ -58,6 +60,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .map(|(a, k)| format!("{a} {:.2}", **k as f64 / n as f64))
                 .collect::<Vec<_>>()
         );
+        let mut by_phase: Vec<_> = phases.iter().collect();
+        by_phase.sort_by_key(|(_, k)| std::cmp::Reverse(**k));
+        for (p, k) in by_phase.iter().take(25) {
+            println!("    {p}: {:.2}", **k as f64 / n as f64);
+        }
         for (object, classes) in &stats.by_object_class {
             let per_run: Vec<String> = classes
                 .iter()
@@ -67,4 +74,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     Ok(())
+}
+
+/// Counts each raised failure under "phase / action / class", where the phase
+/// is the nearest enclosing searching, fetching or delivering task.
+fn count_by_phase(tree: &prospect_plan_core::TaskTree, out: &mut BTreeMap<String, usize>) {
+    for node in tree.nodes() {
+        let Some(f) = node.raised_failure() else {
+            continue;
+        };
+        if f.class == prospect_plan_core::FailureClass::Composite {
+            continue;
+        }
+        let mut action = None;
+        let mut phase = "-".to_owned();
+        let mut n = Some(node);
+        while let Some(task) = n {
+            if task.is_action() && action.is_none() {
+                action = Some(task.name.clone());
+            }
+            if ["searching", "fetching", "delivering"].contains(&task.name.as_str()) {
+                phase = task.name.clone();
+                break;
+            }
+            n = task.parent.and_then(|p| tree.get(p));
+        }
+        let key = format!(
+            "{phase} / {} / {}",
+            action.unwrap_or_default(),
+            f.class.name()
+        );
+        *out.entry(key).or_default() += 1;
+    }
 }

@@ -185,6 +185,20 @@ impl Ring {
         rng: &mut Rng,
         tries: usize,
     ) -> Option<BasePose> {
+        self.sample_where(plan, footprint, rng, tries, |_| true)
+    }
+
+    /// As [`sample`](Self::sample), keeping only base poses that `accept`
+    /// (e.g. a check of the robot's own shapes at the pose); a rejected pose
+    /// counts as one of the `tries`.
+    pub fn sample_where(
+        &self,
+        plan: &FloorPlan,
+        footprint: f64,
+        rng: &mut Rng,
+        tries: usize,
+        mut accept: impl FnMut(BasePose) -> bool,
+    ) -> Option<BasePose> {
         for _ in 0..tries {
             // Uniform over the ring's area.
             let r2 = rng.uniform(
@@ -197,7 +211,10 @@ impl Ring {
             if plan.is_free(x, y, footprint) && plan.is_reachable(x, y) {
                 let yaw =
                     (self.center[1] - y).atan2(self.center[0] - x) + rng.normal(self.yaw_sigma);
-                return Some(BasePose { x, y, yaw });
+                let pose = BasePose { x, y, yaw };
+                if accept(pose) {
+                    return Some(pose);
+                }
             }
         }
         None

@@ -58,6 +58,12 @@ pub struct ProjectionSettings {
     /// more than this (metres, radians); `None` keeps the projected choice
     /// (the paper's policy).
     pub reproject: Option<(f64, f64)>,
+    /// Rollouts accept a key pose only if it stays reachable with the target
+    /// moved this far (metres) in each horizontal direction: the robot's
+    /// expected error of perception and base placement, so that the chosen
+    /// parameters survive it in reality. 0 accepts any reachable pose (the
+    /// paper's projection).
+    pub pose_margin_m: f64,
 }
 
 impl std::fmt::Debug for ProjectionSettings {
@@ -67,6 +73,7 @@ impl std::fmt::Debug for ProjectionSettings {
             .field("max_rollouts", &self.max_rollouts)
             .field("cost", &self.cost.name())
             .field("reproject", &self.reproject)
+            .field("pose_margin_m", &self.pose_margin_m)
             .finish()
     }
 }
@@ -78,6 +85,7 @@ impl Default for ProjectionSettings {
             max_rollouts: 16,
             cost: CostFunction::Distance,
             reproject: None,
+            pose_margin_m: 0.05,
         }
     }
 }

@@ -24,6 +24,18 @@ pub struct ExperimentConfig {
     pub seed: u64,
     /// How the runs with projection project.
     pub projection: ProjectionSettings,
+    /// If set, a third way: the same runs again with projection and the
+    /// re-projection policy at these thresholds (metres, radians), whatever
+    /// `projection.reproject` says.
+    pub reprojection: Option<(f64, f64)>,
+}
+
+/// One way of running the scenarios.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Way {
+    Without,
+    With,
+    Reprojecting,
 }
 
 /// Per-run averages of one way of running (or of one object in it).
@@ -67,6 +79,13 @@ pub struct ExperimentReport {
     pub without_projection: Summary,
     /// Runs with projection.
     pub with_projection: Summary,
+    /// Runs with projection and re-projection, if the experiment had that
+    /// third way.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub with_reprojection: Option<Summary>,
+    /// The re-projection thresholds of that third way (metres, radians).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reprojection_thresholds: Option<(f64, f64)>,
     /// Wall time of the whole experiment (seconds).
     pub wall_s: f64,
     /// The first run without projection (the paper's "one scenario run" table).
@@ -126,8 +145,9 @@ fn summarise(runs: &[ScenarioRun], object: Option<&str>) -> Summary {
     }
 }
 
-/// Runs the experiment: `config.runs` runs each way, concurrently on rayon;
-/// `progress` is called once per finished run (from any thread).
+/// Runs the experiment: `config.runs` runs each way (two ways, or three
+/// with `config.reprojection`), concurrently on rayon; `progress` is called
+/// once per finished run (from any thread).
 pub fn run_experiment(
     domain: &Arc<Domain>,
     config: &ExperimentConfig,
@@ -139,24 +159,37 @@ pub fn run_experiment(
         ));
     }
     let start = Instant::now();
-    let jobs: Vec<(usize, bool)> = (0..config.runs)
-        .flat_map(|i| [(i, false), (i, true)])
+    let mut ways = vec![Way::Without, Way::With];
+    if config.reprojection.is_some() {
+        ways.push(Way::Reprojecting);
+    }
+    let jobs: Vec<(usize, Way)> = (0..config.runs)
+        .flat_map(|i| ways.iter().map(move |&w| (i, w)))
         .collect();
-    let results: Result<Vec<ScenarioRun>, FetchDeliverError> = jobs
+    let settings = |way: Way| match way {
+        Way::Without => None,
+        Way::With => Some(config.projection.clone()),
+        Way::Reprojecting => Some(ProjectionSettings {
+            reproject: config.reprojection,
+            ..config.projection.clone()
+        }),
+    };
+    let results: Result<Vec<(Way, ScenarioRun)>, FetchDeliverError> = jobs
         .par_iter()
-        .map(|&(i, projects)| {
-            let r = run_scenario(
-                domain,
-                derive_seed(config.seed, i as u64),
-                projects.then(|| config.projection.clone()),
-            );
+        .map(|&(i, way)| {
+            let r = run_scenario(domain, derive_seed(config.seed, i as u64), settings(way));
             progress();
-            r
+            r.map(|r| (way, r))
         })
         .collect();
-    let results = results?;
-    let (with, without): (Vec<ScenarioRun>, Vec<ScenarioRun>) =
-        results.into_iter().partition(|r| r.projection);
+    let (mut without, mut with, mut reprojecting) = (Vec::new(), Vec::new(), Vec::new());
+    for (way, run) in results? {
+        match way {
+            Way::Without => without.push(run),
+            Way::With => with.push(run),
+            Way::Reprojecting => reprojecting.push(run),
+        }
+    }
     let first_without = without
         .first()
         .cloned()
@@ -172,6 +205,8 @@ pub fn run_experiment(
         cost: config.projection.cost.name().to_owned(),
         without_projection: summarise(&without, None),
         with_projection: summarise(&with, None),
+        with_reprojection: (!reprojecting.is_empty()).then(|| summarise(&reprojecting, None)),
+        reprojection_thresholds: config.reprojection,
         wall_s: start.elapsed().as_secs_f64(),
         first_without,
         first_with,

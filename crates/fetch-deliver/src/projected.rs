@@ -145,11 +145,11 @@ pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
 fn run_rollout(
     domain: &Arc<Domain>,
     belief: World,
-    object: &Designator,
-    target: &Designator,
+    (object, target): (&Designator, &Designator),
     first: Option<(String, String)>,
     index: usize,
     seed: u64,
+    pose_margin_m: f64,
 ) -> Rollout {
     let start = Instant::now();
     let pm = Projection::new(
@@ -157,7 +157,8 @@ fn run_rollout(
         domain.kinematics.clone(),
         domain.scene.timing.clone(),
         derive_seed(seed, 0),
-    );
+    )
+    .with_pose_margin(pose_margin_m);
     let agent = Agent::new(Box::new(pm), domain.clone(), derive_seed(seed, 1));
     let config = RunConfig {
         root_name: "projection".into(),
@@ -252,11 +253,11 @@ pub fn project(
                 run_rollout(
                     domain,
                     belief.fork(),
-                    object,
-                    target,
+                    (object, target),
                     choice,
                     i,
                     derive_seed(seed, i as u64),
+                    settings.pose_margin_m,
                 )
             })
             .collect();

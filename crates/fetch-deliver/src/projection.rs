@@ -59,6 +59,14 @@ impl Projection {
         }
     }
 
+    /// Accepts a key pose only if it stays reachable with the target moved
+    /// by `margin_m` in each horizontal direction (see
+    /// [`Teleporter::pose_margin_m`]); 0 turns the check off.
+    pub fn with_pose_margin(mut self, margin_m: f64) -> Projection {
+        self.teleporter.pose_margin_m = margin_m;
+        self
+    }
+
     /// The world as projection left it.
     pub fn into_world(self) -> World {
         self.world

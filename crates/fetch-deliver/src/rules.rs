@@ -77,14 +77,59 @@ fn ring_stream(
         }
         left -= 1;
         let domain = agent.domain.clone();
-        let b = ring.sample(
+        let mut footprint = ParkedFootprint::new(agent);
+        let b = ring.sample_where(
             &domain.floor_plan,
             domain.footprint,
             &mut agent.rng,
             COSTMAP_TRIES,
+            |b| footprint.is_free(b),
         )?;
         Some(d.clone().with("pose", base_to_desig(b)))
     })
+}
+
+/// The robot of the belief with its arms parked, as it drives: a costmap
+/// offers only base poses where these shapes touch neither the environment
+/// nor an object (the robot's footprint in the map, made exact).
+struct ParkedFootprint {
+    world: Option<prospect_world::World>,
+    scratch: prospect_world::CollisionScratch,
+}
+
+impl ParkedFootprint {
+    fn new(agent: &Agent) -> ParkedFootprint {
+        let mut world = agent.pm.belief().fork();
+        let mut state = world.state().clone();
+        for arm in &agent.domain.kinematics.arms {
+            for &(v, x) in &arm.park {
+                state.q[v] = x;
+            }
+        }
+        let world = world.set_state(state).ok().map(|()| world);
+        ParkedFootprint {
+            world,
+            scratch: agent.domain.scene.statics.scratch(),
+        }
+    }
+
+    /// Whether the parked robot at `b` is free; `true` when it cannot tell
+    /// (navigation checks again at the goal).
+    fn is_free(&mut self, b: BasePose) -> bool {
+        let Some(world) = &mut self.world else {
+            return true;
+        };
+        if world.set_base(b.x, b.y, b.yaw).is_err() {
+            return false;
+        }
+        let query = prospect_world::CollisionQuery {
+            self_collision: false,
+            objects_environment: false,
+            ..prospect_world::CollisionQuery::default()
+        }
+        .first_only();
+        world.check(&mut self.scratch, &query).is_ok_and(|hit| !hit)
+    }
 }
 
 /// Location designators:

@@ -30,7 +30,7 @@ pub struct ArmKinematics {
     /// Robot links of the arm's gripper (they may touch what the arm grasps).
     gripper_links: Vec<usize>,
     /// The park pose as (tree variable, value).
-    park: Vec<(usize, f64)>,
+    pub(crate) park: Vec<(usize, f64)>,
 }
 
 /// What teleporting needs to know about a robot, built once per scene.
@@ -109,6 +109,11 @@ pub struct Teleporter {
     arm_q: Vec<f64>,
     /// IK settings used for every key pose.
     pub ik_config: IkConfig,
+    /// If positive, a key pose counts as reachable only if it stays
+    /// reachable with the target moved this far (metres) in each horizontal
+    /// direction: the robot's expected error of perception and base
+    /// placement, so that projection prefers parameters that survive it.
+    pub pose_margin_m: f64,
 }
 
 impl std::fmt::Debug for Teleporter {
@@ -147,6 +152,7 @@ impl Teleporter {
             mount_q: Vec::new(),
             arm_q: Vec::new(),
             ik_config: planning_ik_config(),
+            pose_margin_m: 0.0,
         }
     }
 
@@ -287,6 +293,21 @@ impl Teleporter {
             config.seed = seed.wrapping_add(k as u64);
             match solve_with(chain, &local, &self.arm_q, &config, &mut self.ik) {
                 Ok(sol) => {
+                    if self.pose_margin_m > 0.0 {
+                        self.check_margin(chain, &mount, target, &sol.q, &config)
+                            .map_err(|residual| {
+                                Failure::new(
+                                    FailureClass::ManipulationPoseUnreachable,
+                                    format!(
+                                        "key pose {k} is not reachable {:.3} m around it",
+                                        self.pose_margin_m
+                                    ),
+                                )
+                                .with_ik_residual(residual)
+                                .with_detail("arm", arm)
+                                .with_detail("key-pose", k as f64)
+                            })?;
+                    }
                     let mut next = world.state().clone();
                     for (&v, &x) in arm_k.variables.iter().zip(&sol.q) {
                         next.q[v] = x;
@@ -329,6 +350,44 @@ impl Teleporter {
 }
 
 impl Teleporter {
+    /// Solves IK for `target` moved by the pose margin along +x, -x, +y and
+    /// -y of the world, each from the solution `q` of the target itself (so
+    /// a reachable neighbour converges in a few iterations): `Err` with the
+    /// residual of the first neighbour that is out of reach.
+    fn check_margin(
+        &mut self,
+        chain: &prospect_ik::Chain,
+        mount: &Isometry3<f64>,
+        target: &Isometry3<f64>,
+        q: &[f64],
+        config: &IkConfig,
+    ) -> Result<(), f64> {
+        let m = self.pose_margin_m;
+        let config = IkConfig {
+            max_restarts: 2,
+            ..config.clone()
+        };
+        for (dx, dy) in [(m, 0.0), (-m, 0.0), (0.0, m), (0.0, -m)] {
+            let mut moved = *target;
+            moved.translation.vector += nalgebra::Vector3::new(dx, dy, 0.0);
+            let local = mount.inv_mul(&moved);
+            if !chain.may_reach(&local) {
+                return Err(m);
+            }
+            if let Err(e) = solve_with(chain, &local, q, &config, &mut self.ik) {
+                return Err(match e {
+                    prospect_ik::IkError::NotConverged {
+                        position_error,
+                        orientation_error,
+                        ..
+                    } => position_error + orientation_error,
+                    _ => m,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Points the camera of the robot in `world` at `point` by setting its
     /// pan and tilt joints (as far as the description names them):
     /// `ptu-goal-unreachable` if the point is outside their limits.

@@ -82,6 +82,7 @@ fn projection_pays_in_a_small_experiment() {
         runs: 20,
         seed: 2019,
         projection: ProjectionSettings::default(),
+        reprojection: None,
     };
     let report = run_experiment(&domain, &config, &|| {}).unwrap();
     let (without, with) = (&report.without_projection, &report.with_projection);

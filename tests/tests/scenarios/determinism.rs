@@ -87,6 +87,7 @@ fn an_experiment_report_is_the_same_on_one_thread_and_on_two() {
         runs: 2,
         seed: 11,
         projection: settings(),
+        reprojection: Some((0.01, 0.5)),
     };
     let json = |threads| {
         let report = on_threads(threads, || {
@@ -96,6 +97,10 @@ fn an_experiment_report_is_the_same_on_one_thread_and_on_two() {
     };
     let (one, two) = (json(1), json(2));
     assert!(one.contains("with_projection") && one.contains("per_object"));
+    assert!(
+        one.contains("with_reprojection"),
+        "the third way is reported"
+    );
     assert!(
         one == two,
         "the experiment's JSON differs between 1 and 2 threads"

@@ -12,3 +12,4 @@ mod determinism;
 mod fault_isolation;
 mod ground_truth;
 mod recovery;
+mod robustness;
