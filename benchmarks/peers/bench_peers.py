@@ -106,6 +106,7 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3, help="alternating runs of the native program and `prospect bench`")
     ap.add_argument("--work", type=Path, default=Path("/tmp/bench-peers"))
     ap.add_argument("--out", type=Path, default=REPO / "BENCHMARKS.md")
+    ap.add_argument("--readme", type=Path, help="README whose bench-peers markers get the headline ratios")
     ap.add_argument("--command", default="./scripts/bench-peers", help="the command to print in BENCHMARKS.md")
     a = ap.parse_args()
     a.work.mkdir(parents=True, exist_ok=True)
@@ -194,10 +195,16 @@ def main() -> None:
     print("FK tool", fk_tool, flush=True)
 
     # ---- FK of all links
+    link_frames = [(n, pn.model.getFrameId(n, pin.BODY)) for n in robot.link_names]
     fk_all = interleaved(
         {
             "prospect": lambda i: robot.fk(whole_vec[i]),
             "pinocchio": lambda i: pin.framesForwardKinematics(pn.model, pn.data, whole_pin[i]),
+            # The same output as prospect's: a dict of link name to 4x4 numpy array.
+            "pinocchio, as numpy": lambda i: (
+                pin.framesForwardKinematics(pn.model, pn.data, whole_pin[i]),
+                {n: pn.data.oMf[f].homogeneous for n, f in link_frames},
+            ),
             "pybullet": lambda i: (
                 p_.resetJointStatesMultiDof(pb.robot, pb.movable, whole_bullet[i], physicsClientId=cl),
                 p_.getLinkStates(pb.robot, all_links_bullet, computeForwardKinematics=1, physicsClientId=cl),
@@ -255,12 +262,20 @@ def main() -> None:
     ik_t: dict[str, list[float]] = {k: [] for k in ik_solvers}
     ik_ok: dict[str, int] = {k: 0 for k in ik_solvers}
     names = list(ik_solvers)
+    # Each target solved three times by each solver, the solvers taking turns;
+    # its time is the median of the three (a preempted solve does not count,
+    # as in `prospect bench`), its success that of the first.
     for i in range(a.ik_targets):
-        for k in names[i % 3:] + names[: i % 3]:
-            t0 = time.perf_counter_ns()
-            q = ik_solvers[k](i)
-            ik_t[k].append((time.perf_counter_ns() - t0) / 1e3)
-            ik_ok[k] += solution_ok(q, targets[i])
+        three: dict[str, list[float]] = {k: [] for k in names}
+        for r in range(3):
+            for k in names[(i + r) % 3:] + names[: (i + r) % 3]:
+                t0 = time.perf_counter_ns()
+                q = ik_solvers[k](i)
+                three[k].append((time.perf_counter_ns() - t0) / 1e3)
+                if r == 0:
+                    ik_ok[k] += solution_ok(q, targets[i])
+        for k in names:
+            ik_t[k].append(float(np.median(three[k])))
     # prospect's batch entry point on one thread, same targets (its mean per target).
     batch = []
     for _ in range(5):
@@ -288,20 +303,26 @@ def main() -> None:
     col_t = interleaved(checks, a.collision_configs, max(3, a.passes // 3))
     colliding = float(answers["prospect"].mean())
     agreement = {k: float((v == answers["prospect"]).mean()) for k, v in answers.items()}
+    # Where a peer disagrees with prospect: how often prospect's answer is coal's.
+    disagreements = {
+        k: {"n": int((v != answers["prospect"]).sum()), "prospect_is_coal": int(((v != answers["prospect"]) & (answers["prospect"] == answers["pinocchio + coal"])).sum())}
+        for k, v in answers.items()
+    }
     print("collision", col_t, agreement, flush=True)
 
-    # ---- fork
-    saved: list[int] = []
+    # ---- fork (each copy dropped at once; at most 100 per pass, the peers' copies take milliseconds)
+    def bullet_fork(i: int) -> None:
+        p_.removeState(p_.saveState(physicsClientId=cl), physicsClientId=cl)
+
     fork = interleaved(
         {
             "prospect": lambda i: world.fork(),
             "pinocchio + coal": lambda i: (pn.planar_data.copy(), pn.geom_data.copy()),
-            "pybullet": lambda i: saved.append(p_.saveState(physicsClientId=cl)),
+            "pinocchio, kinematics only": lambda i: pn.planar_data.copy(),
+            "pybullet": bullet_fork,
         },
-        a.configs, a.passes,
+        min(a.configs, 100), max(3, a.passes // 3),
     )
-    for s in saved:
-        p_.removeState(s, physicsClientId=cl)
     print("fork", fork, flush=True)
 
     # ---- native: the C++ program against prospect's own `prospect bench`
@@ -336,7 +357,7 @@ def main() -> None:
         "n_robot_geometries": n_geoms, "n_links": len(robot.link_names), "n_boxes": len(boxes),
         "fk_err": fk_err,
         "fk_tool": fk_tool, "fk_all": fk_all, "jacobian": jac, "ik": ik, "ik_params": vars(prm), "prospect_max_restarts": prospect_restarts,
-        "collision": col_t, "collision_agreement": agreement, "colliding_fraction": colliding,
+        "collision": col_t, "collision_agreement": agreement, "collision_disagreements": disagreements, "colliding_fraction": colliding,
         "fork": fork, "native": native, "cli": cli, "wall_s": time.time() - started,
     }
     (a.work / "results.json").write_text(json.dumps(report, indent=1, default=float))
@@ -346,6 +367,23 @@ def main() -> None:
     a.out.write_text(text)
     print(text)
     print(f"wrote {a.out} and {a.work / 'results.json'}")
+    if a.readme is not None:
+        update_readme(a.readme, rep.headline(report))
+
+
+README_BEGIN, README_END = "<!-- bench-peers: written by scripts/bench-peers -->", "<!-- /bench-peers -->"
+
+
+def update_readme(path: Path, line: str) -> None:
+    """Replaces the text between the README's bench-peers markers."""
+    text = path.read_text()
+    if README_BEGIN not in text or README_END not in text:
+        print(f"{path}: no bench-peers markers, not updated")
+        return
+    head, rest = text.split(README_BEGIN, 1)
+    _, tail = rest.split(README_END, 1)
+    path.write_text(f"{head}{README_BEGIN}\n{line}\n{README_END}{tail}")
+    print(f"updated the headline ratios in {path}")
 
 
 def median_of(runs: list[dict[str, Any]]) -> dict[str, Any]:

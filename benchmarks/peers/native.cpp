@@ -266,11 +266,17 @@ int main(int argc, char** argv) {
       sink = sink + double(pin::computeCollisions(planar, planar_data, manager, x.planar_q[i], true));
     });
 
-    // ---- fork: a copy of the mutable state
-    const double fork = timed(P, na, [&](size_t) {
+    // ---- fork: a copy of the mutable state (kinematics and collision), and of
+    // the kinematic state alone; over at most 100 copies per pass.
+    const size_t nf = std::min<size_t>(na, 100);
+    const double fork = timed(P, nf, [&](size_t) {
       pin::Data d2(planar_data);
       pin::GeometryData g2(geom_data);
       sink = sink + d2.oMi[1].translation()[0] + double(g2.oMg.size());
+    });
+    const double fork_data = timed(P, nf, [&](size_t) {
+      pin::Data d2(planar_data);
+      sink = sink + d2.oMi[1].translation()[0];
     });
 
     // ---- JSON
@@ -289,7 +295,7 @@ int main(int argc, char** argv) {
       << ", \"ik_median_us\": " << median(ik_t) << ", \"ik_mean_us\": " << mean
       << ", \"ik_success_rate\": " << double(oks) / double(std::max<size_t>(1, ik_t.size()))
       << ", \"collision_us\": " << collision << ", \"collision_colliding_fraction\": " << double(hits) / double(std::max<size_t>(1, answers.size()))
-      << ", \"fork_us\": " << fork << ", \"robot_geometries\": " << n_robot << ", \"frames\": " << model.nframes;
+      << ", \"fork_us\": " << fork << ", \"fork_data_us\": " << fork_data << ", \"robot_geometries\": " << n_robot << ", \"frames\": " << model.nframes;
     o << ", \"collision_answers\": [";
     for (size_t i = 0; i < answers.size(); ++i) o << (i ? "," : "") << (answers[i] ? "true" : "false");
     o << "], \"ik_success\": [";

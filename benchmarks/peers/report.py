@@ -15,32 +15,41 @@ from typing import Any, Optional
 # Why prospect is behind a peer on a row, when it is (keyed by row id).
 BEHIND: dict[str, str] = {
     "fk_all/pinocchio": (
-        "prospect's `Robot.fk` returns a new dict of 82 link names to fresh 4x4 numpy arrays (82 array allocations "
-        "per call), while Pinocchio's `framesForwardKinematics` fills its preallocated `data.oMf` and returns nothing; "
-        "the kinematics themselves are faster in prospect (native table)"
+        "Pinocchio's call fills its preallocated `data.oMf` and returns nothing, while prospect's `Robot.fk` returns a "
+        "new dict of every link's pose as a new 4x4 numpy array; with the same output, see the next row"
     ),
-    "fork/pinocchio + coal": (
-        "the Pinocchio row copies two C++ structs inside one Python call; prospect's `World.fork` also creates a new "
-        "Python object around the forked world"
+    "fk_tool/pinocchio": (
+        "both figures are mostly one Python call into native code (prospect converts the numpy input and allocates "
+        "the output array); the computation itself is in the native table"
+    ),
+    "jacobian/pinocchio": (
+        "both figures are mostly one Python call into native code (prospect converts the numpy input and allocates "
+        "the output array); the computation itself is in the native table"
+    ),
+    "nfk_all": (
+        "prospect's figure is through Python (`prospect bench` has no all-links figure): a Python call that builds a "
+        "dict of numpy arrays, against Pinocchio in C++ filling `data.oMf`"
     ),
 }
 
 PY_ROWS = [
     ("fk_tool", "FK of the tool frame (right arm, 7 joints)", ["pinocchio", "pybullet"]),
-    ("fk_all", "FK of all links (whole robot)", ["pinocchio", "pybullet"]),
+    ("fk_all", "FK of all links (whole robot)", ["pinocchio", "pinocchio, as numpy", "pybullet"]),
     ("jacobian", "Jacobian of the right arm (6x7)", ["pinocchio", "pybullet"]),
-    ("fork", "world fork", ["pinocchio + coal", "pybullet"]),
+    ("fork", "world fork", ["pinocchio + coal", "pinocchio, kinematics only", "pybullet"]),
 ]
 
 PEER_API = {
     ("fk_tool", "pinocchio"): "`forwardKinematics` + `updateFramePlacement` on the reduced arm model",
     ("fk_tool", "pybullet"): "`resetJointStatesMultiDof` + `getLinkState(computeForwardKinematics=1)` on the arm body",
     ("fk_all", "pinocchio"): "`framesForwardKinematics` (every frame into `data.oMf`)",
+    ("fk_all", "pinocchio, as numpy"): "`framesForwardKinematics`, then `{name: data.oMf[id].homogeneous}` (prospect's output)",
     ("fk_all", "pybullet"): "`resetJointStatesMultiDof` + `getLinkStates(computeForwardKinematics=1)`",
     ("jacobian", "pinocchio"): "`computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)` on the reduced arm",
     ("jacobian", "pybullet"): "`calculateJacobian`",
     ("fork", "pinocchio + coal"): "`data.copy()` + `geometry_data.copy()` (Pinocchio's mutable state)",
-    ("fork", "pybullet"): "`saveState()` (in-memory snapshot)",
+    ("fork", "pinocchio, kinematics only"): "`data.copy()` (no collision state)",
+    ("fork", "pybullet"): "`saveState()` (in-memory snapshot; `removeState` in the same call, as prospect's fork is dropped)",
 }
 
 PROSPECT_API = {
@@ -137,7 +146,7 @@ def render(rep: dict[str, Any]) -> str:
     w(f"| prospect `Robot.ik` (one Python call per target) | {100 * ours['success']:.1f}% | {us(ours['median_us'])} | {us(ours['mean_us'])} | | | |")
     b = ik["prospect ik_batch"]
     w(f"| prospect `Robot.ik_batch(threads=1)` | {100 * b['success']:.1f}% | – | {us(b['mean_us'])} | | | mean = batch time / targets |")
-    labels = {"pinocchio": "Pinocchio: CLIK (log6, Jlog6, DLS, `integrate`) in Python", "pybullet": "pybullet: `calculateInverseKinematics` (null-space DLS)"}
+    labels = {"pinocchio": "Pinocchio: CLIK (log6, Jlog6, DLS, `integrate`) in Python", "pybullet": "pybullet: `calculateInverseKinematics` (DLS, `jointDamping` 1e-5)"}
     for p in ("pinocchio", "pybullet"):
         d = ik[p]
         tm, rm = ratio(d["median_us"], ours["median_us"])
@@ -163,7 +172,11 @@ def render(rep: dict[str, Any]) -> str:
     w(f"| prospect: `World.set_base` + `set_joints` + `in_collision` | {us(c['prospect'])} | | | |")
     for p in ("pinocchio + coal", "python-fcl", "pybullet"):
         txt, r = ratio(c[p], c["prospect"])
-        w(f"| {p}: {how[p]} | {us(c[p])} | {txt} | {100 * ag[p]:.1f}% | {note(f'collision/{p}', r, AGREE_NOTES.get(p, '') if ag[p] < 0.999 else '')} |")
+        dis = rep["collision_disagreements"][p]
+        extra = ""
+        if dis["n"]:
+            extra = f"differs from prospect on {dis['n']} configurations" + ("" if p == "pinocchio + coal" else f"; on {dis['prospect_is_coal']} of them prospect gives coal's answer")
+        w(f"| {p}: {how[p]} | {us(c[p])} | {txt} | {100 * ag[p]:.1f}% | {note(f'collision/{p}', r, extra)} |")
     w("")
 
     # ---- native
@@ -187,12 +200,19 @@ def render(rep: dict[str, Any]) -> str:
              f"not the same geometry: prospect's CLI uses the repository PR2's boxes and cylinders (bounding the meshes) at its own configurations "
              f"(colliding {100 * cli['collision_colliding_fraction']:.0f}%); C++ uses the real meshes' hulls on the configurations above (colliding {100 * nat['collision_colliding_fraction']:.0f}%, "
              f"agreement with prospect {100 * ag.get('coal (C++)', float('nan')):.1f}%)"),
-            ("world fork", cli["fork_us"], nat["fork_us"], "nfork", "prospect: a fork of the breakfast world; C++: `Data` + `GeometryData` copy"),
+            ("world fork", cli["fork_us"], nat["fork_us"], "nfork", "prospect: a fork of the breakfast world (`prospect bench`); C++: `Data` + `GeometryData` copy"),
+            ("world fork, kinematic state only", cli["fork_us"], nat["fork_data_us"], "nfork_data", "C++: a `Data` copy alone"),
         ]
         for title, ours_us, theirs_us, key, extra in nrows:
             txt, r = ratio(theirs_us, ours_us)
             w(f"| {title} | {us(ours_us)} | {us(theirs_us)} | {txt} | {note(key, r, extra)} |")
-        w(f"| FK of all links | – | {us(nat['fk_all_us'])} | – | `prospect bench` has no all-links figure (see the Python table) |")
+        for title, ours_us, theirs_us, key, extra in [
+            ("FK of all links: prospect through Python", rep["fk_all"]["prospect"], nat["fk_all_us"], "nfk_all", ""),
+            ("collision, real meshes, same configurations: prospect through Python", c["prospect"], nat["collision_us"], "ncollision_py",
+             "prospect's Python figure (three calls: `set_base`, `set_joints`, `in_collision`) bounds its native time from above"),
+        ]:
+            txt, r = ratio(theirs_us, ours_us)
+            w(f"| {title} | {us(ours_us)} | {us(theirs_us)} | {txt} | {note(key, r, extra)} |")
         w("")
         w("How much of each Python figure is the call: prospect's Python `Chain.fk` takes "
           f"{us(rep['fk_tool']['prospect'])} µs against {us(cli['fk_tool_us'])} µs in Rust; Pinocchio's "
@@ -200,6 +220,30 @@ def render(rep: dict[str, Any]) -> str:
     return "\n".join(out) + "\n"
 
 
-AGREE_NOTES = {
-    "pybullet": "pybullet keeps a contact margin around convex hulls and reports contacts found within it; it answers 'collide' for near misses",
-}
+def headline(rep: dict[str, Any]) -> str:
+    """The README's sentence of headline ratios (between its bench-peers markers)."""
+    nat, cli, ik, c = rep.get("native"), rep.get("cli"), rep["ik"], rep["collision"]
+    parts = []
+    if nat and cli:
+        parts.append(f"IK {ik_ratio(nat['ik_median_us'], cli['ik_median_us'])} faster (median) than a CLIK on Pinocchio in C++")
+        parts.append(f"FK of the tool frame {ik_ratio(nat['fk_tool_us'], cli['fk_tool_us'])} and the Jacobian {ik_ratio(nat['jacobian_us'], cli['jacobian_us'])} faster than Pinocchio in C++")
+        parts.append(f"a collision check of the real PR2's meshes against 12 boxes {ik_ratio(nat['collision_us'], c['prospect'])} faster than Pinocchio + coal's broad phase in C++ even when prospect is called from Python")
+        parts.append(f"a world fork {ik_ratio(nat['fork_data_us'], cli['fork_us'])} faster than copying Pinocchio's `Data` in C++")
+    parts.append(f"through Python, IK {ik_ratio(ik['pybullet']['median_us'], ik['prospect']['median_us'])} faster than pybullet's (median) with {100 * ik['prospect']['success']:.0f}% against {100 * ik['pybullet']['success']:.0f}% solved")
+    ag = rep["collision_agreement"]
+    behind = []
+    for key, _, peers in PY_ROWS:
+        for p in peers:
+            d = rep[key]
+            if d.get(p) is not None and d[p] < d["prospect"]:
+                behind.append(f"{key.replace('_', ' ')} vs {p} ({d['prospect'] / d[p]:.1f}× slower)")
+    tail = ("; behind on: " + ", ".join(behind) + " (the reasons are in BENCHMARKS.md)") if behind else ""
+    return (
+        f"Beside its peers ([BENCHMARKS.md](BENCHMARKS.md), `./scripts/bench-peers`, one run on the same seeded inputs, real PR2; "
+        f"load average {rep['machine']['load_start']} on 2 cores, so noisy): " + "; ".join(parts)
+        + f"; collision answers agree with coal on {100 * ag['pinocchio + coal']:.1f}% of configurations" + tail + "."
+    )
+
+
+def ik_ratio(peer: float, ours: float) -> str:
+    return f"{peer / ours:.0f}×" if peer / ours >= 10 else f"{peer / ours:.1f}×"
