@@ -4,11 +4,11 @@ the virtualenv, builds prospect's Python package, the prospect CLI and the
 native peer program (native.cpp); this file times everything and writes
 BENCHMARKS.md.
 
-Timing: every figure is the median over `--passes` passes; a pass times one
-implementation over all the inputs of a row and divides by their number;
-within a pass the implementations take turns (the order rotates), so the
-load of the shared machine falls on all of them alike. IK is timed per
-target, the solvers taking turns on each target. Ratios are peer / prospect:
+Timing: a pass runs over all the inputs of a row in chunks of 50 calls; on
+each chunk the implementations take turns (the order rotates), so the load
+of the shared machine falls on all of them alike; a figure is the median
+per-call time over the chunks of `--passes` passes. IK is timed per target
+(median of three solves), the solvers taking turns on chunks of 10 targets. Ratios are peer / prospect:
 above 1, prospect is faster."""
 
 from __future__ import annotations
@@ -77,17 +77,26 @@ def in_limits(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 # ---------------------------------------------------------------- timing
 
 
+CHUNK = 50  # calls timed together: short enough that most chunks run unpreempted
+
+
 def interleaved(impls: dict[str, Callable[[int], Any]], n: int, passes: int) -> dict[str, float]:
-    """Median µs per call of each implementation over `passes` passes of n calls."""
+    """Median µs per call of each implementation: `passes` passes over the n
+    inputs in chunks of CHUNK calls, the implementations taking turns on each
+    chunk (the order rotating); the median over all chunks."""
     names = list(impls)
     times: dict[str, list[float]] = {k: [] for k in names}
-    for r in range(passes):
-        for k in names[r % len(names):] + names[: r % len(names)]:
-            f = impls[k]
-            t = time.perf_counter_ns()
-            for i in range(n):
-                f(i)
-            times[k].append((time.perf_counter_ns() - t) / n / 1e3)
+    turn = 0
+    for _ in range(passes):
+        for s in range(0, n, CHUNK):
+            e = min(n, s + CHUNK)
+            turn += 1
+            for k in names[turn % len(names):] + names[: turn % len(names)]:
+                f = impls[k]
+                t = time.perf_counter_ns()
+                for i in range(s, e):
+                    f(i)
+                times[k].append((time.perf_counter_ns() - t) / (e - s) / 1e3)
     return {k: float(np.median(v)) for k, v in times.items()}
 
 
@@ -262,20 +271,23 @@ def main() -> None:
     ik_t: dict[str, list[float]] = {k: [] for k in ik_solvers}
     ik_ok: dict[str, int] = {k: 0 for k in ik_solvers}
     names = list(ik_solvers)
-    # Each target solved three times by each solver, the solvers taking turns;
-    # its time is the median of the three (a preempted solve does not count,
-    # as in `prospect bench`), its success that of the first.
-    for i in range(a.ik_targets):
-        three: dict[str, list[float]] = {k: [] for k in names}
-        for r in range(3):
-            for k in names[(i + r) % 3:] + names[: (i + r) % 3]:
-                t0 = time.perf_counter_ns()
-                q = ik_solvers[k](i)
-                three[k].append((time.perf_counter_ns() - t0) / 1e3)
-                if r == 0:
-                    ik_ok[k] += solution_ok(q, targets[i])
-        for k in names:
-            ik_t[k].append(float(np.median(three[k])))
+    # Each target solved three times by each solver: its time is the median
+    # of the three (a preempted solve does not count, as in `prospect bench`),
+    # its success that of the first. The solvers take turns on chunks of 10
+    # targets, so that each runs with its own data in the caches.
+    for c0 in range(0, a.ik_targets, 10):
+        chunk = range(c0, min(a.ik_targets, c0 + 10))
+        turn = c0 // 10
+        for k in names[turn % 3:] + names[: turn % 3]:
+            for i in chunk:
+                three = []
+                for r in range(3):
+                    t0 = time.perf_counter_ns()
+                    q = ik_solvers[k](i)
+                    three.append((time.perf_counter_ns() - t0) / 1e3)
+                    if r == 0:
+                        ik_ok[k] += solution_ok(q, targets[i])
+                ik_t[k].append(float(np.median(three)))
     # prospect's batch entry point on one thread, same targets (its mean per target).
     batch = []
     for _ in range(5):

@@ -4,7 +4,7 @@
 // bench_peers.py generated (the same ones every Python peer gets) and prints
 // one JSON object with its figures, to set beside `prospect bench --json`.
 //
-// Measured, each the median over `passes` passes of all inputs:
+// Measured, each the median over chunks of 50 calls in `passes` passes of all inputs:
 //   FK of the tool frame (reduced right-arm model), FK of every frame of the
 //   whole robot, the arm's 6x7 Jacobian, the collision check robot vs kitchen
 //   (FK, geometry placements, coal's dynamic AABB-tree broad phase and GJK,
@@ -138,14 +138,21 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Median over passes of the µs per call of f(i), i over n inputs.
+// The µs per call of f(i), i over n inputs: `passes` passes, each timed in
+// chunks of CHUNK calls; the median over all chunks (a chunk is short enough
+// that most run without being preempted on a loaded machine).
+constexpr size_t CHUNK = 50;
+
 template <class F>
 double timed(int passes, size_t n, F&& f) {
   std::vector<double> t;
   for (int r = 0; r < passes; ++r) {
-    auto a = Clock::now();
-    for (size_t i = 0; i < n; ++i) f(i);
-    t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count() / double(n));
+    for (size_t s = 0; s < n; s += CHUNK) {
+      const size_t e = std::min(n, s + CHUNK);
+      auto a = Clock::now();
+      for (size_t i = s; i < e; ++i) f(i);
+      t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count() / double(e - s));
+    }
   }
   return median(t);
 }

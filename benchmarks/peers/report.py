@@ -32,6 +32,19 @@ BEHIND: dict[str, str] = {
     ),
 }
 
+PIN_FORK = (
+    "Pinocchio has no world to fork: its mutable state is `Data` (+ `GeometryData`), and a copy of `Data` copies every "
+    "algorithm's buffers (dynamics and second-order derivative tensors included); a planner on Pinocchio would rather keep "
+    "one `Data` per thread and copy only q, which is not a fork of a world with objects and attachments"
+)
+
+# Context a row always shows, ahead or behind.
+ROW_NOTES: dict[tuple[str, str], str] = {
+    ("fork", "pinocchio + coal"): PIN_FORK,
+    ("fork", "pinocchio, kinematics only"): PIN_FORK,
+    ("fork", "pybullet"): "pybullet's one way to keep and return to a state",
+}
+
 PY_ROWS = [
     ("fk_tool", "FK of the tool frame (right arm, 7 joints)", ["pinocchio", "pybullet"]),
     ("fk_all", "FK of all links (whole robot)", ["pinocchio", "pinocchio, as numpy", "pybullet"]),
@@ -109,8 +122,13 @@ def render(rep: dict[str, Any]) -> str:
     w(f"This run: seed {args['seed']}, {args['configs']} configurations for FK, Jacobian and fork, "
       f"{args['collision_configs']} for collision, {args['ik_targets']} IK targets, {args['passes']} passes per row, "
       f"{args['rounds']} alternating rounds of the native program and `prospect bench --json`.\n")
+    w("How it times: a row's inputs are run in chunks of 50 calls, and on each chunk prospect and its peers take turns "
+      "(the order rotating), in the same process; a figure is the median per-call time over all chunks of all passes, so a chunk "
+      "preempted by another job on the machine does not move it. IK is timed per target, as the median of three solves, the solvers "
+      "taking turns on chunks of 10 targets. The native program and `prospect bench --json` run alternately, and each of their "
+      "figures is the median over the rounds.\n")
     w("## Inputs (one seeded set for everyone)\n")
-    w(f"- Robot: example-robot-data's real PR2 ({rep['n_links']} links; {rep['n_robot_geometries']} collision meshes, each taken as its convex hull by every library). "
+    w(f"- Robot: example-robot-data's real PR2 ({rep['n_links']} links; {rep['n_robot_geometries']} collision geometries, each mesh taken as its convex hull by every library). "
       "Arm: `torso_lift_link` → `r_gripper_tool_frame`, 7 joints.")
     w(f"- Kitchen: `assets/kitchen/boxes12.urdf` ({rep['n_boxes']} boxes).")
     w("- Arm configurations and whole-robot configurations uniform within the joint limits (continuous joints in [-π, π)); "
@@ -120,10 +138,12 @@ def render(rep: dict[str, Any]) -> str:
       f"must reach position ≤ {prm['position_tolerance']:g} m and orientation ≤ {prm['orientation_tolerance']:g} rad with every joint inside its limits, "
       f"and gets the same budget of {prm['iterations'] * prm['attempts']} iterations. The peers restart from the same "
       f"{prm['attempts'] - 1} seeded configurations after each {prm['iterations']} iterations; prospect restarts by its own rule "
-      f"(40 iterations per attempt, `max_restarts={rep['prospect_max_restarts']}`). Every answer is checked the same way, by Pinocchio's FK.")
+      f"(40 iterations per attempt, `max_restarts={rep['prospect_max_restarts']}`). Every answer is checked the same way, by Pinocchio's FK. "
+      "Pinocchio ships no IK solver: its row is the CLIK loop of Pinocchio's documentation (log6 error, Jlog6, damped least squares "
+      f"with λ² = {prm['damping']:g}, `integrate`), clamped to the limits, written out in `benchmarks/peers/peers.py` and, the same, in `native.cpp`.")
     e = rep["fk_err"]
     w(f"- The same robot in every library: the tool-frame FK of Pinocchio differs from prospect's by at most {e['pinocchio']:.1e} m, "
-      f"pybullet's by {e['pybullet']:.1e} (pybullet works in float32 where it stores link states).\n")
+      f"pybullet's by {e['pybullet']:.1e} m.\n")
 
     # ---- Python table
     w("## Through the Python APIs\n")
@@ -134,7 +154,7 @@ def render(rep: dict[str, Any]) -> str:
         d = rep[key]
         for p in peers:
             txt, r = ratio(d.get(p), d["prospect"])
-            w(f"| {title} | {PROSPECT_API[key]} | {us(d['prospect'])} | {p}: {PEER_API[(key, p)]} | {us(d.get(p))} | {txt} | {note(f'{key}/{p}', r)} |")
+            w(f"| {title} | {PROSPECT_API[key]} | {us(d['prospect'])} | {p}: {PEER_API[(key, p)]} | {us(d.get(p))} | {txt} | {note(f'{key}/{p}', r, ROW_NOTES.get((key, p), ''))} |")
     w("")
 
     # ---- IK
@@ -191,16 +211,18 @@ def render(rep: dict[str, Any]) -> str:
           "on different samples, except where the note says otherwise. Medians over the alternating rounds.\n")
         w("| row | prospect (Rust) µs | Pinocchio / coal (C++) µs | C++ / prospect | note |")
         w("|---|---:|---:|---:|---|")
+        ik_note = (f"prospect: {cli.get('ik_targets', 1000):.0f} targets of its own, its default budget; C++: the {args['ik_targets']} targets "
+                   "above, the same CLIK as in Python, the 1000-iteration budget")
         nrows = [
             ("FK of the tool frame", cli["fk_tool_us"], nat["fk_tool_us"], "nfk_tool", ""),
             ("Jacobian of the right arm", cli["jacobian_us"], nat["jacobian_us"], "njacobian", ""),
-            ("IK median (success: prospect {:.1f}%, C++ CLIK {:.1f}%)".format(100 * cli["ik_success_rate"], 100 * nat["ik_success_checked"]), cli["ik_median_us"], nat["ik_median_us"], "nik", "prospect's default budget (500 restarts), 1000 targets"),
-            ("IK mean", cli["ik_mean_us"], nat["ik_mean_us"], "nik_mean", "prospect's default budget (500 restarts), 1000 targets"),
+            ("IK median (success: prospect {:.1f}%, C++ CLIK {:.1f}%)".format(100 * cli["ik_success_rate"], 100 * nat["ik_success_checked"]), cli["ik_median_us"], nat["ik_median_us"], "nik", ik_note),
+            ("IK mean", cli["ik_mean_us"], nat["ik_mean_us"], "nik_mean", ik_note),
             ("collision check, robot vs 12 boxes", cli["collision_us"], nat["collision_us"], "ncollision",
              f"not the same geometry: prospect's CLI uses the repository PR2's boxes and cylinders (bounding the meshes) at its own configurations "
              f"(colliding {100 * cli['collision_colliding_fraction']:.0f}%); C++ uses the real meshes' hulls on the configurations above (colliding {100 * nat['collision_colliding_fraction']:.0f}%, "
              f"agreement with prospect {100 * ag.get('coal (C++)', float('nan')):.1f}%)"),
-            ("world fork", cli["fork_us"], nat["fork_us"], "nfork", "prospect: a fork of the breakfast world (`prospect bench`); C++: `Data` + `GeometryData` copy"),
+            ("world fork", cli["fork_us"], nat["fork_us"], "nfork", "prospect: a fork of the breakfast world (`prospect bench`); C++: `Data` + `GeometryData` copy; " + PIN_FORK),
             ("world fork, kinematic state only", cli["fork_us"], nat["fork_data_us"], "nfork_data", "C++: a `Data` copy alone"),
         ]
         for title, ours_us, theirs_us, key, extra in nrows:
@@ -228,7 +250,6 @@ def headline(rep: dict[str, Any]) -> str:
         parts.append(f"IK {ik_ratio(nat['ik_median_us'], cli['ik_median_us'])} faster (median) than a CLIK on Pinocchio in C++")
         parts.append(f"FK of the tool frame {ik_ratio(nat['fk_tool_us'], cli['fk_tool_us'])} and the Jacobian {ik_ratio(nat['jacobian_us'], cli['jacobian_us'])} faster than Pinocchio in C++")
         parts.append(f"a collision check of the real PR2's meshes against 12 boxes {ik_ratio(nat['collision_us'], c['prospect'])} faster than Pinocchio + coal's broad phase in C++ even when prospect is called from Python")
-        parts.append(f"a world fork {ik_ratio(nat['fork_data_us'], cli['fork_us'])} faster than copying Pinocchio's `Data` in C++")
     parts.append(f"through Python, IK {ik_ratio(ik['pybullet']['median_us'], ik['prospect']['median_us'])} faster than pybullet's (median) with {100 * ik['prospect']['success']:.0f}% against {100 * ik['pybullet']['success']:.0f}% solved")
     ag = rep["collision_agreement"]
     behind = []
@@ -236,13 +257,16 @@ def headline(rep: dict[str, Any]) -> str:
         for p in peers:
             d = rep[key]
             if d.get(p) is not None and d[p] < d["prospect"]:
-                behind.append(f"{key.replace('_', ' ')} vs {p} ({d['prospect'] / d[p]:.1f}× slower)")
-    tail = ("; behind on: " + ", ".join(behind) + " (the reasons are in BENCHMARKS.md)") if behind else ""
+                behind.append(f"{TITLES[key]} vs {p} from Python ({d['prospect'] / d[p]:.1f}× slower)")
+    tail = ("; behind on " + ", ".join(behind) + " (BENCHMARKS.md says why, row by row)") if behind else ""
     return (
         f"Beside its peers ([BENCHMARKS.md](BENCHMARKS.md), `./scripts/bench-peers`, one run on the same seeded inputs, real PR2; "
         f"load average {rep['machine']['load_start']} on 2 cores, so noisy): " + "; ".join(parts)
         + f"; collision answers agree with coal on {100 * ag['pinocchio + coal']:.1f}% of configurations" + tail + "."
     )
+
+
+TITLES = {"fk_tool": "FK of the tool frame", "fk_all": "FK of all links", "jacobian": "the Jacobian", "fork": "a world fork"}
 
 
 def ik_ratio(peer: float, ours: float) -> str:
