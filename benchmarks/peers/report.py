@@ -12,20 +12,19 @@ import datetime
 import math
 from typing import Any, Optional
 
+PYTHON_CALL = (
+    "both figures are mostly the cost of one Python call into native code (argument conversion, the output array); "
+    "the computation itself is compared in the native table"
+)
+
 # Why prospect is behind a peer on a row, when it is (keyed by row id).
 BEHIND: dict[str, str] = {
     "fk_all/pinocchio": (
         "Pinocchio's call fills its preallocated `data.oMf` and returns nothing, while prospect's `Robot.fk` returns a "
         "new dict of every link's pose as a new 4x4 numpy array; with the same output, see the next row"
     ),
-    "fk_tool/pinocchio": (
-        "both figures are mostly one Python call into native code (prospect converts the numpy input and allocates "
-        "the output array); the computation itself is in the native table"
-    ),
-    "jacobian/pinocchio": (
-        "both figures are mostly one Python call into native code (prospect converts the numpy input and allocates "
-        "the output array); the computation itself is in the native table"
-    ),
+    "fk_tool/pinocchio": PYTHON_CALL,
+    "jacobian/pinocchio": PYTHON_CALL,
     "nfk_all": (
         "prospect's figure is through Python (`prospect bench` has no all-links figure): a Python call that builds a "
         "dict of numpy arrays, against Pinocchio in C++ filling `data.oMf`"
@@ -43,6 +42,8 @@ ROW_NOTES: dict[tuple[str, str], str] = {
     ("fork", "pinocchio + coal"): PIN_FORK,
     ("fork", "pinocchio, kinematics only"): PIN_FORK,
     ("fork", "pybullet"): "pybullet's one way to keep and return to a state",
+    ("fk_tool", "pinocchio"): PYTHON_CALL,
+    ("jacobian", "pinocchio"): PYTHON_CALL,
 }
 
 PY_ROWS = [
@@ -89,14 +90,19 @@ def ratio(peer: Optional[float], ours: Optional[float]) -> tuple[str, Optional[f
     if peer is None or ours is None or not (math.isfinite(peer) and math.isfinite(ours)) or ours <= 0:
         return "–", None
     r = peer / ours
-    return (f"**{r:.1f}×**" if r >= 1 else f"{r:.2f}× (behind: {1 / r:.1f}× slower)"), r
+    if r >= 1.1:
+        return f"**{r:.1f}×**", r
+    if r >= 1:
+        return f"**{r:.2f}×**", r
+    return f"{r:.2f}× (behind: {1 / r:.2f}× slower)", r
 
 
 def note(key: str, r: Optional[float], extra: str = "") -> str:
     if r is None or r >= 1:
         return extra
     why = BEHIND.get(key, "cause not analysed yet")
-    return (extra + "; " if extra else "") + f"prospect behind by {1 / r:.1f}×: {why}"
+    behind = f"prospect behind by {1 / r:.2f}×: {why}"
+    return behind if why == extra else (extra + "; " if extra else "") + behind
 
 
 def render(rep: dict[str, Any]) -> str:
