@@ -388,6 +388,9 @@ README_BEGIN, README_END = "<!-- bench-peers: written by scripts/bench-peers -->
 
 def update_readme(path: Path, line: str) -> None:
     """Replaces the text between the README's bench-peers markers."""
+    if not path.is_file():
+        print(f"{path}: no such file, not updated")
+        return
     text = path.read_text()
     if README_BEGIN not in text or README_END not in text:
         print(f"{path}: no bench-peers markers, not updated")
