@@ -17,7 +17,6 @@
 //!
 //! Every figure is a median of repeated measurements.
 
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -31,10 +30,6 @@ use serde_json::{Value, json};
 
 use crate::args::BenchArgs;
 use crate::output::{Table, f, print_json};
-
-fn assets() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
-}
 
 /// The median of `v` (0 when empty).
 fn median(mut v: Vec<f64>) -> f64 {
@@ -146,7 +141,8 @@ struct IkFigures {
 pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let load_start = load_average();
     let started = Instant::now();
-    let assets = assets();
+    // The assets embedded in the binary (the bench runs without a checkout).
+    let assets = prospect_fetch_deliver::builtin::assets_dir()?;
     let robot_file = assets.join("robots/pr2/pr2.toml");
 
     // ---- IK, FK, Jacobian: the PR2's right arm ----

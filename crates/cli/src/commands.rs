@@ -1,6 +1,5 @@
 //! The subcommands.
 
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
@@ -21,13 +20,11 @@ pub fn dispatch(cli: Cli) -> Result<()> {
     }
 }
 
-fn builtin_scene() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml")
-}
-
 pub(crate) fn load_domain(args: &SceneArgs) -> Result<Arc<Domain>> {
-    let path = args.scene.clone().unwrap_or_else(builtin_scene);
-    let scene = Scene::load(&path)?;
+    let scene = match &args.scene {
+        Some(path) => Scene::load(path)?,
+        None => prospect_fetch_deliver::builtin::breakfast()?,
+    };
     Ok(Domain::new(scene)?)
 }
 

@@ -4,6 +4,7 @@
 //! scenes and the breakfast experiment. See ARCHITECTURE.md.
 #![warn(missing_docs)]
 
+pub mod builtin;
 pub mod cost;
 pub mod costmap;
 pub mod domain;
