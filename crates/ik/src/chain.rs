@@ -6,7 +6,7 @@ use crate::error::IkError;
 use crate::frame::{Frame, Place};
 use crate::joint::{JointLimits, JointSpec, Motion};
 use crate::math::{Pose, Real, Rotation, Translation, Vector3};
-use crate::sincos::sin_cos;
+use crate::sincos::{LANES, sin_cos, sin_cos_lanes};
 use crate::tree::{Drive, Variable};
 use nalgebra::Quaternion;
 
@@ -27,16 +27,10 @@ pub(crate) struct ChainJoint {
 }
 
 impl ChainJoint {
-    /// The joint's value at `q` and, for rotations, its sine and cosine.
+    /// The joint's value at `q`.
     #[inline(always)]
-    pub(crate) fn value_sin_cos<const F: bool>(&self, q: &[Real]) -> (Real, Real, Real) {
-        let value = madd::<F>(self.scale, q[self.var], self.offset);
-        let (s, c) = if self.motion.is_rotation() {
-            sin_cos::<F>(value)
-        } else {
-            (0.0, 1.0)
-        };
-        (value, s, c)
+    pub(crate) fn value<const F: bool>(&self, q: &[Real]) -> Real {
+        madd::<F>(self.scale, q[self.var], self.offset)
     }
 
     /// `f ← f · origin`.
@@ -80,6 +74,7 @@ pub struct Chain {
     /// Last movable joint frame → tip frame.
     pub(crate) tip_offset: Frame,
     tip_place: Place,
+    batch: Batch,
     /// The first joint's origin (the tip offset for a chain without joints),
     /// where the hot loops start instead of composing it onto the identity.
     pub(crate) start: Frame,
@@ -167,11 +162,13 @@ impl Chain {
             }
         };
         let start = joints.first().map_or(acc, |j| j.origin);
+        let batch = Batch::of(&joints);
         Chain {
             root: root.to_string(),
             tip: tip.to_string(),
             joints,
             tip_place: Place::of(&acc),
+            batch,
             start_unrotated: start.has_identity_rotation(),
             start,
             tip_offset: acc,
@@ -313,9 +310,10 @@ pub(crate) fn tip_frame_body<const F: bool>(chain: &Chain, q: &[Real]) -> Frame 
         // `start` is then the tip offset itself.
         return chain.start;
     }
+    let trig = chain.trig::<F>(q);
     let mut f = chain.start;
     for (k, j) in chain.joints.iter().enumerate() {
-        let (value, s, c) = j.value_sin_cos::<F>(q);
+        let (value, s, c) = trig.get::<F>(k, j, q);
         if k == 0 {
             chain.first_motion::<F>(&mut f, value, s, c);
         } else {
@@ -328,6 +326,30 @@ pub(crate) fn tip_frame_body<const F: bool>(chain: &Chain, q: &[Real]) -> Frame 
 }
 
 impl Chain {
+    /// The values, sines and cosines of the first [`Trig::BATCH`] joints at
+    /// `q`, computed [`LANES`] at a time before the pass over the joints
+    /// needs them (translations get a sine they do not use).
+    #[inline(always)]
+    pub(crate) fn trig<const F: bool>(&self, q: &[Real]) -> Trig {
+        let b = &self.batch;
+        let mut x = [0.0; Trig::BATCH];
+        for (i, x) in x.iter_mut().enumerate() {
+            // Padding lanes have scale 0 and read q[0].
+            let qi = q.get(b.var[i]).copied().unwrap_or(0.0);
+            *x = madd::<F>(b.scale[i], qi, b.offset[i]);
+        }
+        let mut s = [0.0; Trig::BATCH];
+        let mut c = [0.0; Trig::BATCH];
+        for n in 0..Trig::BATCH / LANES {
+            let mut lane = [0.0; LANES];
+            lane.copy_from_slice(&x[n * LANES..(n + 1) * LANES]);
+            let (ls, lc) = sin_cos_lanes::<F>(&lane);
+            s[n * LANES..(n + 1) * LANES].copy_from_slice(&ls);
+            c[n * LANES..(n + 1) * LANES].copy_from_slice(&lc);
+        }
+        Trig { x, s, c }
+    }
+
     /// `f ← f · motion(value)` for the first joint, `f` being [`Chain::start`].
     #[inline(always)]
     pub(crate) fn first_motion<const F: bool>(&self, f: &mut Frame, value: Real, s: Real, c: Real) {
@@ -339,6 +361,61 @@ impl Chain {
         } else {
             first.motion.apply_sc::<F>(f, value, s, c);
         }
+    }
+}
+
+/// The first [`Trig::BATCH`] joints of a chain as lanes: where
+/// [`Chain::trig`] reads their values from.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Batch {
+    var: [usize; Trig::BATCH],
+    scale: [Real; Trig::BATCH],
+    offset: [Real; Trig::BATCH],
+}
+
+impl Batch {
+    /// The lanes of `joints` (zero scale and offset past the last joint).
+    fn of(joints: &[ChainJoint]) -> Batch {
+        let mut b = Batch {
+            var: [0; Trig::BATCH],
+            scale: [0.0; Trig::BATCH],
+            offset: [0.0; Trig::BATCH],
+        };
+        for (i, j) in joints.iter().take(Trig::BATCH).enumerate() {
+            b.var[i] = j.var;
+            b.scale[i] = j.scale;
+            b.offset[i] = j.offset;
+        }
+        b
+    }
+}
+
+/// The values, sines and cosines of a chain's first joints at one `q`.
+pub(crate) struct Trig {
+    x: [Real; Trig::BATCH],
+    s: [Real; Trig::BATCH],
+    c: [Real; Trig::BATCH],
+}
+
+impl Trig {
+    /// Joints computed ahead: two vectors of [`LANES`], enough for arms.
+    pub(crate) const BATCH: usize = 2 * LANES;
+
+    /// `(value, sin, cos)` of joint `k` (`joint`), computed now past
+    /// [`Trig::BATCH`].
+    #[inline(always)]
+    pub(crate) fn get<const F: bool>(
+        &self,
+        k: usize,
+        joint: &ChainJoint,
+        q: &[Real],
+    ) -> (Real, Real, Real) {
+        if k < Trig::BATCH {
+            return (self.x[k], self.s[k], self.c[k]);
+        }
+        let value = joint.value::<F>(q);
+        let (s, c) = sin_cos::<F>(value);
+        (value, s, c)
     }
 }
 

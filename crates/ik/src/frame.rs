@@ -8,7 +8,7 @@
 
 use crate::cpu::madd;
 use crate::math::{Pose, Real, Rotation, Translation};
-use nalgebra::{Matrix3, Rotation3};
+use nalgebra::Quaternion;
 
 /// A rigid transform: `x ↦ R·x + t`, with `R` stored column by column.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,15 +41,53 @@ impl Frame {
         }
     }
 
-    /// The pose of this frame (the rotation is converted to a quaternion).
+    /// The pose of this frame (the rotation is converted to a quaternion
+    /// with `w ≥ 0`).
     #[inline]
     pub(crate) fn to_pose(self) -> Pose {
-        let r = &self.r;
-        let m = Matrix3::new(
-            r[0][0], r[1][0], r[2][0], r[0][1], r[1][1], r[2][1], r[0][2], r[1][2], r[2][2],
-        );
-        let rot = Rotation::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
-        Pose::from_parts(Translation::new(self.t[0], self.t[1], self.t[2]), rot)
+        Pose::from_parts(
+            Translation::new(self.t[0], self.t[1], self.t[2]),
+            Rotation::new_unchecked(self.quaternion()),
+        )
+    }
+
+    /// The unit quaternion of the rotation, `w ≥ 0`, without branches.
+    ///
+    /// Shepperd's method: of `4w², 4x², 4y², 4z²` (from the diagonal) the
+    /// largest gives its component by a square root, accurately, and the
+    /// other three follow from the off-diagonal sums and differences divided
+    /// by it. The four cases are a table indexed by the largest, not
+    /// branches: with random configurations any of them comes up, and a
+    /// mispredicted branch costs more than the whole table.
+    #[inline(always)]
+    pub(crate) fn quaternion(&self) -> Quaternion<Real> {
+        let r = &self.r; // m(i, j) = r[j][i]
+        let (m00, m11, m22) = (r[0][0], r[1][1], r[2][2]);
+        let t = [
+            1.0 + m00 + m11 + m22,
+            1.0 + m00 - m11 - m22,
+            1.0 - m00 + m11 - m22,
+            1.0 - m00 - m11 + m22,
+        ];
+        let a = r[1][2] - r[2][1];
+        let b = r[2][0] - r[0][2];
+        let c = r[0][1] - r[1][0];
+        let d = r[1][0] + r[0][1];
+        let e = r[2][0] + r[0][2];
+        let f = r[2][1] + r[1][2];
+        let table = [
+            [t[0], a, b, c],
+            [a, t[1], d, e],
+            [b, d, t[2], f],
+            [c, e, f, t[3]],
+        ];
+        let k01 = usize::from(t[1] > t[0]);
+        let k23 = 2 + usize::from(t[3] > t[2]);
+        let k = if t[k23] > t[k01] { k23 } else { k01 };
+        let row = table[k];
+        // 0.5 / sqrt(t_k), signed so that w comes out non-negative.
+        let s = (0.5 / t[k].sqrt()).copysign(row[0]);
+        Quaternion::new(row[0] * s, row[1] * s, row[2] * s, row[3] * s)
     }
 
     /// Whether the rotation is exactly the identity.
@@ -181,5 +219,34 @@ mod tests {
         assert!((back.to_homogeneous() - a.to_homogeneous()).abs().max() < 1e-15);
         let ab = fa.compose::<false>(&Frame::from_pose(&b)).to_pose();
         assert!((ab.to_homogeneous() - (a * b).to_homogeneous()).abs().max() < 1e-15);
+    }
+
+    #[test]
+    fn quaternions_of_every_case_match_nalgebra() {
+        use crate::math::Rotation;
+        // Near the identity (w largest) and half turns about each axis (x,
+        // y, z largest), plus scattered rotations.
+        let mut rotations: Vec<Rotation> = vec![
+            Rotation::identity(),
+            Rotation::from_euler_angles(3.1, 0.01, -0.02),
+            Rotation::from_euler_angles(0.02, 3.1, 0.01),
+            Rotation::from_euler_angles(-0.01, 0.02, 3.1),
+            Rotation::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+        ];
+        for i in 0..200 {
+            let x = i as f64;
+            rotations.push(Rotation::from_euler_angles(x * 0.37, x * -1.13, x * 2.71));
+        }
+        for rot in rotations {
+            let pose = Pose::from_parts(Translation::new(0.1, 0.2, 0.3), rot);
+            let q = Frame::from_pose(&pose).quaternion();
+            assert!(q.w >= 0.0);
+            let expected = if rot.w < 0.0 {
+                -rot.into_inner()
+            } else {
+                rot.into_inner()
+            };
+            assert!((q - expected).norm() < 1e-15, "{rot:?}: {q:?}");
+        }
     }
 }

@@ -92,35 +92,34 @@ pub(crate) fn fk_jacobian_body<const F: bool>(
     if chain.joints.is_empty() {
         return chain.start;
     }
+    let trig = chain.trig::<F>(q);
     let mut f = chain.start;
     for (k, j) in chain.joints.iter().enumerate() {
-        {
-            let first = k == 0;
-            let (value, sin, cos) = j.value_sin_cos::<F>(q);
-            if !first {
-                j.place::<F>(&mut f);
-            }
-            let z = j.motion.axis_in::<F>(&f);
-            let s = j.scale;
-            let c = &mut cols[j.var];
-            if j.motion.is_rotation() {
-                let m = cross::<F>(&z, &f.t);
-                c[0] = madd::<F>(-s, m[0], c[0]);
-                c[1] = madd::<F>(-s, m[1], c[1]);
-                c[2] = madd::<F>(-s, m[2], c[2]);
-                c[3] = madd::<F>(s, z[0], c[3]);
-                c[4] = madd::<F>(s, z[1], c[4]);
-                c[5] = madd::<F>(s, z[2], c[5]);
-            } else {
-                c[0] = madd::<F>(s, z[0], c[0]);
-                c[1] = madd::<F>(s, z[1], c[1]);
-                c[2] = madd::<F>(s, z[2], c[2]);
-            }
-            if first {
-                chain.first_motion::<F>(&mut f, value, sin, cos);
-            } else {
-                j.motion.apply_sc::<F>(&mut f, value, sin, cos);
-            }
+        let (value, sin, cos) = trig.get::<F>(k, j, q);
+        let first = k == 0;
+        if !first {
+            j.place::<F>(&mut f);
+        }
+        let z = j.motion.axis_in::<F>(&f);
+        let s = j.scale;
+        let c = &mut cols[j.var];
+        if j.motion.is_rotation() {
+            let m = cross::<F>(&z, &f.t);
+            c[0] = madd::<F>(-s, m[0], c[0]);
+            c[1] = madd::<F>(-s, m[1], c[1]);
+            c[2] = madd::<F>(-s, m[2], c[2]);
+            c[3] = madd::<F>(s, z[0], c[3]);
+            c[4] = madd::<F>(s, z[1], c[4]);
+            c[5] = madd::<F>(s, z[2], c[5]);
+        } else {
+            c[0] = madd::<F>(s, z[0], c[0]);
+            c[1] = madd::<F>(s, z[1], c[1]);
+            c[2] = madd::<F>(s, z[2], c[2]);
+        }
+        if first {
+            chain.first_motion::<F>(&mut f, value, sin, cos);
+        } else {
+            j.motion.apply_sc::<F>(&mut f, value, sin, cos);
         }
     }
     chain.place_tip::<F>(&mut f);

@@ -48,6 +48,85 @@ pub(crate) fn sin_cos<const F: bool>(x: f64) -> (f64, f64) {
     kernel::<F>(x)
 }
 
+/// Width of [`sin_cos_lanes`]: one AVX2 vector of `f64`.
+pub(crate) const LANES: usize = 4;
+
+/// [`sin_cos`] of [`LANES`] arguments at once: `(sines, cosines)`.
+///
+/// The kernel has no branches, so the lanes compile to vector
+/// instructions (four per AVX2 operation, two with SSE2); a chain's joints
+/// need their sines all at the start, not one by one on the critical path.
+#[inline(always)]
+pub(crate) fn sin_cos_lanes<const F: bool>(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    let mut fast = true;
+    for v in x {
+        fast &= v.abs() <= FAST_RANGE;
+    }
+    if fast {
+        kernel_lanes::<F>(x)
+    } else {
+        let mut s = [0.0; LANES];
+        let mut c = [0.0; LANES];
+        for i in 0..LANES {
+            (s[i], c[i]) = sin_cos::<F>(x[i]);
+        }
+        (s, c)
+    }
+}
+
+/// `[f(0), …, f(LANES − 1)]`.
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f64) -> [f64; LANES] {
+    let mut out = [0.0; LANES];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
+/// [`kernel`] on [`LANES`] arguments, written stage by stage (each stage
+/// one short loop over the lanes) so that it compiles to vector
+/// instructions; the per-lane form does not.
+#[inline(always)]
+fn kernel_lanes<const F: bool>(x: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    let m = |a, b, c| madd::<F>(a, b, c);
+    let shifted = lanes(|i| m(x[i], FRAC_2_PI, ROUND_MAGIC));
+    let k = lanes(|i| shifted[i] - ROUND_MAGIC);
+    let r = lanes(|i| m(-k[i], PIO2_LO, x[i] - k[i] * PIO2_HI));
+    let r2 = lanes(|i| r[i] * r[i]);
+    let s = lanes(|i| {
+        let z = r2[i];
+        m(r[i] * z, m(z, m(z, m(z, m(z, S5, S4), S3), S2), S1), r[i])
+    });
+    let c = lanes(|i| {
+        let z = r2[i];
+        m(z, m(z, m(z, m(z, m(z, m(z, C6, C5), C4), C3), C2), C1), 1.0)
+    });
+    let mut sin = [0.0; LANES];
+    let mut cos = [0.0; LANES];
+    for i in 0..LANES {
+        (sin[i], cos[i]) = quadrant(shifted[i], s[i], c[i]);
+    }
+    (sin, cos)
+}
+
+/// The sine and cosine of `x` from those of its reduced argument, `k` held
+/// in the low bits of `shifted`: without branches (a random quadrant would
+/// defeat the branch predictor), swap sin and cos for odd k, negate sin for
+/// k ≡ 2, 3 and cos for k ≡ 1, 2 (mod 4).
+#[inline(always)]
+fn quadrant(shifted: f64, s: f64, c: f64) -> (f64, f64) {
+    let k = shifted.to_bits();
+    let swap = (k & 1).wrapping_neg();
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let sin = (sb & !swap) | (cb & swap);
+    let cos = (cb & !swap) | (sb & swap);
+    (
+        f64::from_bits(sin ^ ((k & 2) << 62)),
+        f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
+    )
+}
+
 /// The branch-free part of [`sin_cos`], valid for |x| ≤ [`FAST_RANGE`].
 #[inline(always)]
 fn kernel<const F: bool>(x: f64) -> (f64, f64) {
@@ -64,18 +143,7 @@ fn kernel<const F: bool>(x: f64) -> (f64, f64) {
         m(r2, m(r2, m(r2, m(r2, m(r2, C6, C5), C4), C3), C2), C1),
         1.0,
     );
-    // Quadrant k mod 4 without branches (a random quadrant would defeat
-    // the branch predictor): swap sin and cos for odd k, negate sin for
-    // k ≡ 2, 3 and cos for k ≡ 1, 2 (mod 4).
-    let k = shifted.to_bits();
-    let swap = (k & 1).wrapping_neg();
-    let (sb, cb) = (s.to_bits(), c.to_bits());
-    let sin = (sb & !swap) | (cb & swap);
-    let cos = (cb & !swap) | (sb & swap);
-    (
-        f64::from_bits(sin ^ ((k & 2) << 62)),
-        f64::from_bits(cos ^ ((k.wrapping_add(1) & 2) << 62)),
-    )
+    quadrant(shifted, s, c)
 }
 
 #[cfg(test)]
@@ -96,6 +164,18 @@ mod tests {
             worst = worst.max((s - s0).abs()).max((c - c0).abs());
         }
         assert!(worst < 4e-15, "worst deviation {worst:e}");
+    }
+
+    #[test]
+    fn lanes_match_the_scalar_version() {
+        for xs in [[0.1, -2.0, 3.5, 40.0], [1e6, 0.3, f64::NAN, -1.0]] {
+            let (s, c) = super::sin_cos_lanes::<false>(&xs);
+            for i in 0..super::LANES {
+                let (s0, c0) = sin_cos(xs[i]);
+                assert!(s[i].to_bits() == s0.to_bits() || (s[i].is_nan() && s0.is_nan()));
+                assert!(c[i].to_bits() == c0.to_bits() || (c[i].is_nan() && c0.is_nan()));
+            }
+        }
     }
 
     #[test]
