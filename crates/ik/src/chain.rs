@@ -142,7 +142,7 @@ impl Chain {
         // Reach: the first joint's origin does not move; every later joint
         // origin and the tip sit at a fixed distance from the previous joint
         // origin, plus whatever a prismatic joint adds.
-        let norm = |t: &[Real; 3]| Vector3::new(t[0], t[1], t[2]).norm();
+        let norm = |t: &[Real; 4]| Vector3::new(t[0], t[1], t[2]).norm();
         let (reach_center, max_reach) = match joints.first() {
             None => (Vector3::new(acc.t[0], acc.t[1], acc.t[2]), 0.0),
             Some(first) => {

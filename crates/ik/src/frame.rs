@@ -5,25 +5,36 @@
 //! (an axis-aligned joint rotation touches two columns only) and gives the
 //! joint axes of the Jacobian for free (a column of the rotation). Public
 //! results are converted to [`Pose`] once, at the end.
+//!
+//! Columns and the translation are [`Lanes`] of four numbers, the fourth
+//! always zero: one AVX2 vector each, so that combining two columns is two
+//! vector instructions instead of six scalar ones.
 
 use crate::cpu::madd;
 use crate::math::{Pose, Real, Rotation, Translation};
 use nalgebra::Quaternion;
 
+/// A 3-vector padded to four lanes (the fourth is zero).
+pub(crate) type Lanes = [Real; 4];
+
 /// A rigid transform: `x ↦ R·x + t`, with `R` stored column by column.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Frame {
     /// Columns of the rotation matrix.
-    pub(crate) r: [[Real; 3]; 3],
+    pub(crate) r: [Lanes; 3],
     /// Translation.
-    pub(crate) t: [Real; 3],
+    pub(crate) t: Lanes,
 }
 
 impl Frame {
     /// The identity transform.
     pub(crate) const IDENTITY: Frame = Frame {
-        r: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-        t: [0.0, 0.0, 0.0],
+        r: [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ],
+        t: [0.0; 4],
     };
 
     /// The frame of a pose.
@@ -33,11 +44,11 @@ impl Frame {
         let v = &pose.translation.vector;
         Frame {
             r: [
-                [m[(0, 0)], m[(1, 0)], m[(2, 0)]],
-                [m[(0, 1)], m[(1, 1)], m[(2, 1)]],
-                [m[(0, 2)], m[(1, 2)], m[(2, 2)]],
+                [m[(0, 0)], m[(1, 0)], m[(2, 0)], 0.0],
+                [m[(0, 1)], m[(1, 1)], m[(2, 1)], 0.0],
+                [m[(0, 2)], m[(1, 2)], m[(2, 2)], 0.0],
             ],
-            t: [v.x, v.y, v.z],
+            t: [v.x, v.y, v.z, 0.0],
         }
     }
 
@@ -97,23 +108,22 @@ impl Frame {
 
     /// `R·v`.
     #[inline(always)]
-    pub(crate) fn rotate<const F: bool>(&self, v: &[Real; 3]) -> [Real; 3] {
+    pub(crate) fn rotate<const F: bool>(&self, v: &[Real; 3]) -> Lanes {
         let r = &self.r;
-        let row = |i: usize| madd::<F>(r[0][i], v[0], madd::<F>(r[1][i], v[1], r[2][i] * v[2]));
-        [row(0), row(1), row(2)]
+        lanes(|i| madd::<F>(r[0][i], v[0], madd::<F>(r[1][i], v[1], r[2][i] * v[2])))
     }
 
     /// `self ∘ other`: first `other`, then `self`.
     #[inline(always)]
     pub(crate) fn compose<const F: bool>(&self, other: &Frame) -> Frame {
-        let rt = self.rotate::<F>(&other.t);
+        let rt = self.rotate::<F>(&xyz(&other.t));
         Frame {
             r: [
-                self.rotate::<F>(&other.r[0]),
-                self.rotate::<F>(&other.r[1]),
-                self.rotate::<F>(&other.r[2]),
+                self.rotate::<F>(&xyz(&other.r[0])),
+                self.rotate::<F>(&xyz(&other.r[1])),
+                self.rotate::<F>(&xyz(&other.r[2])),
             ],
-            t: [self.t[0] + rt[0], self.t[1] + rt[1], self.t[2] + rt[2]],
+            t: lanes(|i| self.t[i] + rt[i]),
         }
     }
 
@@ -121,10 +131,25 @@ impl Frame {
     #[inline(always)]
     pub(crate) fn translate_local<const F: bool>(&mut self, v: &[Real; 3]) {
         let rv = self.rotate::<F>(v);
-        self.t[0] += rv[0];
-        self.t[1] += rv[1];
-        self.t[2] += rv[2];
+        self.t = lanes(|i| self.t[i] + rv[i]);
     }
+}
+
+/// `[f(0), f(1), f(2), f(3)]`, a loop the compiler turns into one vector
+/// operation.
+#[inline(always)]
+pub(crate) fn lanes(f: impl Fn(usize) -> Real) -> Lanes {
+    let mut out = [0.0; 4];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
+/// The first three lanes.
+#[inline(always)]
+pub(crate) fn xyz(v: &Lanes) -> [Real; 3] {
+    [v[0], v[1], v[2]]
 }
 
 /// A constant transform applied on the hot path, specialised for the
@@ -152,7 +177,7 @@ impl Place {
         if !frame.has_identity_rotation() {
             return Place::Full(*frame);
         }
-        match frame.t {
+        match xyz(&frame.t) {
             [0.0, 0.0, 0.0] => Place::Identity,
             [d, 0.0, 0.0] => Place::AlongX(d),
             [0.0, d, 0.0] => Place::AlongY(d),
@@ -175,34 +200,27 @@ impl Place {
     }
 }
 
-/// `t + d·c` for 3-vectors.
+/// `t + d·c`.
 #[inline(always)]
-fn add_scaled<const F: bool>(t: &[Real; 3], d: Real, c: &[Real; 3]) -> [Real; 3] {
-    [
-        madd::<F>(d, c[0], t[0]),
-        madd::<F>(d, c[1], t[1]),
-        madd::<F>(d, c[2], t[2]),
-    ]
+fn add_scaled<const F: bool>(t: &Lanes, d: Real, c: &Lanes) -> Lanes {
+    lanes(|i| madd::<F>(d, c[i], t[i]))
 }
 
-/// `a·x + b·y` for 3-vectors.
+/// `a·x + b·y`.
 #[inline(always)]
-pub(crate) fn lin2<const F: bool>(a: Real, x: &[Real; 3], b: Real, y: &[Real; 3]) -> [Real; 3] {
-    [
-        madd::<F>(a, x[0], b * y[0]),
-        madd::<F>(a, x[1], b * y[1]),
-        madd::<F>(a, x[2], b * y[2]),
-    ]
+pub(crate) fn lin2<const F: bool>(a: Real, x: &Lanes, b: Real, y: &Lanes) -> Lanes {
+    lanes(|i| madd::<F>(a, x[i], b * y[i]))
 }
 
-/// `a × b`.
+/// `a × b` (the fourth lane stays zero).
 #[inline(always)]
-pub(crate) fn cross<const F: bool>(a: &[Real; 3], b: &[Real; 3]) -> [Real; 3] {
-    [
-        madd::<F>(a[1], b[2], -(a[2] * b[1])),
-        madd::<F>(a[2], b[0], -(a[0] * b[2])),
-        madd::<F>(a[0], b[1], -(a[1] * b[0])),
-    ]
+pub(crate) fn cross<const F: bool>(a: &Lanes, b: &Lanes) -> Lanes {
+    // Lane i: a[i+1]·b[i+2] − a[i+2]·b[i+1] (indices mod 3), as shuffles.
+    let a1 = [a[1], a[2], a[0], 0.0];
+    let a2 = [a[2], a[0], a[1], 0.0];
+    let b1 = [b[1], b[2], b[0], 0.0];
+    let b2 = [b[2], b[0], b[1], 0.0];
+    lanes(|i| madd::<F>(a1[i], b2[i], -(a2[i] * b1[i])))
 }
 
 #[cfg(test)]

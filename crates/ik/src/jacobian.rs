@@ -125,7 +125,7 @@ pub(crate) fn fk_jacobian_body<const F: bool>(
     chain.place_tip::<F>(&mut f);
     let p = f.t;
     for c in cols.iter_mut() {
-        let m = cross::<F>(&[c[3], c[4], c[5]], &p);
+        let m = cross::<F>(&[c[3], c[4], c[5], 0.0], &p);
         c[0] += m[0];
         c[1] += m[1];
         c[2] += m[2];

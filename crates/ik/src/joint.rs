@@ -2,7 +2,7 @@
 //! and the internal, precompiled form of its motion.
 
 use crate::error::IkError;
-use crate::frame::{Frame, lin2};
+use crate::frame::{Frame, Lanes, lin2};
 use crate::math::{Pose, Real, UnitVector3};
 
 /// How a joint moves its child link relative to its parent link.
@@ -210,7 +210,7 @@ impl Motion {
 
     /// The joint axis in the frame `f` is attached to.
     #[inline(always)]
-    pub(crate) fn axis_in<const F: bool>(&self, f: &Frame) -> [Real; 3] {
+    pub(crate) fn axis_in<const F: bool>(&self, f: &Frame) -> Lanes {
         match self {
             Motion::RotX => f.r[0],
             Motion::RotY => f.r[1],
@@ -231,9 +231,9 @@ impl Motion {
         c: Real,
     ) {
         match self {
-            Motion::RotX => f.r = [[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]],
-            Motion::RotY => f.r = [[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]],
-            Motion::RotZ => f.r = [[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]],
+            Motion::RotX => f.r = [[1.0, 0.0, 0.0, 0.0], [0.0, c, s, 0.0], [0.0, -s, c, 0.0]],
+            Motion::RotY => f.r = [[c, 0.0, -s, 0.0], [0.0, 1.0, 0.0, 0.0], [s, 0.0, c, 0.0]],
+            Motion::RotZ => f.r = [[c, s, 0.0, 0.0], [-s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
             Motion::Rot(_) | Motion::Trans(_) => self.apply_sc::<F>(f, value, s, c),
         }
     }
@@ -273,30 +273,27 @@ impl Motion {
             Motion::Rot(k) => {
                 let v = 1.0 - c;
                 // Rodrigues: columns of c·I + s·[k]× + (1−c)·k·kᵀ.
-                let m = Frame {
-                    r: [
-                        [
-                            c + v * k[0] * k[0],
-                            v * k[0] * k[1] + s * k[2],
-                            v * k[0] * k[2] - s * k[1],
-                        ],
-                        [
-                            v * k[0] * k[1] - s * k[2],
-                            c + v * k[1] * k[1],
-                            v * k[1] * k[2] + s * k[0],
-                        ],
-                        [
-                            v * k[0] * k[2] + s * k[1],
-                            v * k[1] * k[2] - s * k[0],
-                            c + v * k[2] * k[2],
-                        ],
+                let m: [[Real; 3]; 3] = [
+                    [
+                        c + v * k[0] * k[0],
+                        v * k[0] * k[1] + s * k[2],
+                        v * k[0] * k[2] - s * k[1],
                     ],
-                    t: [0.0; 3],
-                };
+                    [
+                        v * k[0] * k[1] - s * k[2],
+                        c + v * k[1] * k[1],
+                        v * k[1] * k[2] + s * k[0],
+                    ],
+                    [
+                        v * k[0] * k[2] + s * k[1],
+                        v * k[1] * k[2] - s * k[0],
+                        c + v * k[2] * k[2],
+                    ],
+                ];
                 f.r = [
-                    f.rotate::<F>(&m.r[0]),
-                    f.rotate::<F>(&m.r[1]),
-                    f.rotate::<F>(&m.r[2]),
+                    f.rotate::<F>(&m[0]),
+                    f.rotate::<F>(&m[1]),
+                    f.rotate::<F>(&m[2]),
                 ];
             }
             Motion::Trans(a) => {
@@ -355,7 +352,9 @@ mod tests {
                 assert!(d < 1e-14);
                 let z = motion.axis_in::<false>(&base);
                 let z_expected = base.to_pose().rotation * axis.into_inner() * sign;
-                assert!((Vector3::from(z) - z_expected).norm() < 1e-15);
+                assert_eq!(z[3], 0.0);
+                let z = Vector3::new(z[0], z[1], z[2]);
+                assert!((z - z_expected).norm() < 1e-15);
             }
         }
     }
