@@ -267,6 +267,19 @@ dispatch! {
     ) -> Found => search_body
 }
 
+/// The number of variables of the arms the solver is specialised for.
+const ARM_DOF: usize = 7;
+
+/// The buffers of one search: the workspace's, or arrays on the stack for
+/// a chain of [`ARM_DOF`] variables.
+struct Bufs<'a> {
+    cols: &'a mut [[Real; 6]],
+    free_cols: &'a mut [[Real; 6]],
+    q: &'a mut [Real],
+    dq: &'a mut [Real],
+    best_q: &'a mut [Real],
+}
+
 #[inline(always)]
 fn search_body<const F: bool>(
     chain: &Chain,
@@ -275,10 +288,61 @@ fn search_body<const F: bool>(
     config: &IkConfig,
     ws: &mut IkWorkspace,
 ) -> Found {
+    if chain.dof() == ARM_DOF
+        && let (Ok(lower), Ok(upper)) = (
+            <[Real; ARM_DOF]>::try_from(chain.lower.as_slice()),
+            <[Real; ARM_DOF]>::try_from(chain.upper.as_slice()),
+        )
+    {
+        // The same search on arrays: with every length a constant, the
+        // loops over variables unroll and lose their bounds checks.
+        let mut cols = [[0.0; 6]; ARM_DOF];
+        let mut free_cols = [[0.0; 6]; ARM_DOF];
+        let mut q = [0.0; ARM_DOF];
+        let mut dq = [0.0; ARM_DOF];
+        let mut best_q = [0.0; ARM_DOF];
+        let bufs = Bufs {
+            cols: &mut cols,
+            free_cols: &mut free_cols,
+            q: &mut q,
+            dq: &mut dq,
+            best_q: &mut best_q,
+        };
+        let found = search_core::<F>(chain, target, q0, config, bufs, &lower, &upper);
+        ws.q.copy_from_slice(&q);
+        ws.best_q.copy_from_slice(&best_q);
+        return found;
+    }
+    let IkWorkspace {
+        cols,
+        free_cols,
+        q,
+        dq,
+        best_q,
+    } = ws;
+    let bufs = Bufs {
+        cols,
+        free_cols,
+        q,
+        dq,
+        best_q,
+    };
+    search_core::<F>(chain, target, q0, config, bufs, &chain.lower, &chain.upper)
+}
+
+#[inline(always)]
+fn search_core<const F: bool>(
+    chain: &Chain,
+    target: &Frame,
+    q0: &[Real],
+    config: &IkConfig,
+    mut ws: Bufs<'_>,
+    lower: &[Real],
+    upper: &[Real],
+) -> Found {
     let lambda2 = config.damping * config.damping;
     let tol_p2 = config.position_tolerance * config.position_tolerance;
     let tol_o2 = config.orientation_tolerance * config.orientation_tolerance;
-    let (lower, upper) = (&chain.lower, &chain.upper);
     for (i, q) in ws.q.iter_mut().enumerate() {
         *q = q0[i].max(lower[i]).min(upper[i]);
     }
@@ -291,7 +355,7 @@ fn search_body<const F: bool>(
         let mut progress_mark = Real::INFINITY;
         let mut progress_at = 0;
         for it in 0..config.max_iterations {
-            let frame = fk_jacobian_body::<F>(chain, &ws.q, &mut ws.cols);
+            let frame = fk_jacobian_body::<F>(chain, ws.q, ws.cols);
             let r = residual::<F>(target, &frame);
             iterations += 1;
             if r.position2 <= tol_p2 && r.orientation2 <= tol_o2 {
@@ -306,7 +370,7 @@ fn search_body<const F: bool>(
             let err2 = r.norm2();
             if err2 < best.0 {
                 best = (err2, r.position2, r.orientation2);
-                ws.best_q.copy_from_slice(&ws.q);
+                ws.best_q.copy_from_slice(ws.q);
             }
             if err2 < progress_mark * config.stall_factor {
                 progress_mark = err2;
@@ -315,7 +379,7 @@ fn search_body<const F: bool>(
                 break;
             }
             if !limited_step::<F>(
-                ws,
+                &mut ws,
                 &r.e,
                 lambda2,
                 lower,
@@ -339,7 +403,7 @@ fn search_body<const F: bool>(
                     .min(upper[i]);
             }
         } else {
-            random_configuration_into(chain, &mut rng, q0, &mut ws.q);
+            random_configuration_into(chain, &mut rng, q0, ws.q);
         }
     }
     Found {
@@ -358,7 +422,7 @@ fn search_body<const F: bool>(
 /// make up for the clamped ones instead of the step being cut short.
 #[inline(always)]
 fn limited_step<const F: bool>(
-    ws: &mut IkWorkspace,
+    ws: &mut Bufs<'_>,
     e: &[Real; 6],
     lambda2: Real,
     lower: &[Real],
@@ -366,7 +430,7 @@ fn limited_step<const F: bool>(
     passes: usize,
     max_step: Real,
 ) -> bool {
-    if !dls_step::<F>(&ws.cols, e, lambda2, &mut ws.dq) {
+    if !dls_step::<F>(ws.cols, e, lambda2, ws.dq) {
         return false;
     }
     let mut copied = false;
@@ -390,7 +454,7 @@ fn limited_step<const F: bool>(
                 continue;
             };
             if !copied {
-                ws.free_cols.copy_from_slice(&ws.cols);
+                ws.free_cols.copy_from_slice(ws.cols);
                 copied = true;
             }
             let fixed = bound - ws.q[i];
@@ -405,7 +469,7 @@ fn limited_step<const F: bool>(
         if !violated {
             break;
         }
-        if !dls_step::<F>(&ws.free_cols, &e, lambda2, &mut ws.dq) {
+        if !dls_step::<F>(ws.free_cols, &e, lambda2, ws.dq) {
             return false;
         }
         // Variables set onto a limit have zero columns, hence zero steps.
