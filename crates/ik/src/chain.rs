@@ -75,6 +75,9 @@ pub struct Chain {
     pub(crate) tip_offset: Frame,
     tip_place: Place,
     batch: Batch,
+    /// Whether joint `k` drives variable `k` for every `k` and nothing else
+    /// (no mimic joints on the path), so Jacobian columns need no sums.
+    pub(crate) one_joint_per_variable: bool,
     /// The first joint's origin (the tip offset for a chain without joints),
     /// where the hot loops start instead of composing it onto the identity.
     pub(crate) start: Frame,
@@ -163,12 +166,15 @@ impl Chain {
         };
         let start = joints.first().map_or(acc, |j| j.origin);
         let batch = Batch::of(&joints);
+        let one_joint_per_variable = joints.len() == tree_variables.len()
+            && joints.iter().enumerate().all(|(k, j)| j.var == k);
         Chain {
             root: root.to_string(),
             tip: tip.to_string(),
             joints,
             tip_place: Place::of(&acc),
             batch,
+            one_joint_per_variable,
             start_unrotated: start.has_identity_rotation(),
             start,
             tip_offset: acc,

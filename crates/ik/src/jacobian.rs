@@ -86,8 +86,13 @@ pub(crate) fn fk_jacobian_body<const F: bool>(
     q: &[Real],
     cols: &mut [[Real; 6]],
 ) -> Frame {
-    for c in cols.iter_mut() {
-        *c = [0.0; 6];
+    // With one joint per variable, in order (arms), each column is written
+    // once instead of zeroed and accumulated.
+    let direct = chain.one_joint_per_variable;
+    if !direct {
+        for c in cols.iter_mut() {
+            *c = [0.0; 6];
+        }
     }
     if chain.joints.is_empty() {
         return chain.start;
@@ -103,7 +108,21 @@ pub(crate) fn fk_jacobian_body<const F: bool>(
         let z = j.motion.axis_in::<F>(&f);
         let s = j.scale;
         let c = &mut cols[j.var];
-        if j.motion.is_rotation() {
+        if direct {
+            *c = if j.motion.is_rotation() {
+                let m = cross::<F>(&z, &f.t);
+                [
+                    -s * m[0],
+                    -s * m[1],
+                    -s * m[2],
+                    s * z[0],
+                    s * z[1],
+                    s * z[2],
+                ]
+            } else {
+                [s * z[0], s * z[1], s * z[2], 0.0, 0.0, 0.0]
+            };
+        } else if j.motion.is_rotation() {
             let m = cross::<F>(&z, &f.t);
             c[0] = madd::<F>(-s, m[0], c[0]);
             c[1] = madd::<F>(-s, m[1], c[1]);
