@@ -20,17 +20,25 @@
 //! [`CollisionScratch::update`] computes the world pose of every link that
 //! has shapes ([`Robot::query_fk`]: only the movable joints above those
 //! links, fixed joints folded into constant offsets) and, for each of them,
-//! its world bounding box from the link's precomputed local box (no hull
-//! points are touched). The
-//! environment's BVH is queried once with the box around the whole robot;
-//! each link then tests its box against that short candidate list before any
-//! narrow-phase test. All buffers live in the scratch and are reused.
+//! a cheap bounding cube: centred on the world centre of the link's
+//! precomputed local box, half side the length of that box's half diagonal
+//! (slightly padded). The cube contains the link's world bounding box
+//! whatever the rotation, so a cube that misses a box proves the link's box
+//! misses it too. The environment's BVH is queried once with the box around
+//! all cubes; each link tests its cube, then its world bounding box, then
+//! its local box as an oriented box (its three face normals as separating
+//! axes), against that short candidate list before any narrow-phase test;
+//! objects and self-collision pairs get the box and oriented-box tests too.
+//! Every one of these tests is conservative (padded against rounding), so
+//! the answer and the pairs are those of the narrow phase alone. A link's world
+//! box and its shapes' f32 poses are computed only when a query first needs
+//! them (once per update). All buffers live in the scratch and are reused.
 //!
 //! The query functions are pure functions of the poses in the scratch.
 
 use nalgebra::Isometry3;
 use parry3d::bounding_volume::{Aabb, BoundingVolume};
-use parry3d::math::Pose;
+use parry3d::math::{Matrix, Pose, Vector};
 use parry3d::shape::Shape as ParryShape;
 
 use crate::convert::{iso_from_planar, pose_from_iso};
@@ -132,6 +140,15 @@ pub struct CollisionScratch {
     /// Per robot body: index of its first shape pose in `shape_poses`.
     shape_start: Vec<u32>,
     shape_poses: Vec<Pose>,
+    /// Per robot body: its link's world pose in f32.
+    body_poses: Vec<Pose>,
+    /// Per robot body: the world centre of its local bounding box.
+    body_centers: Vec<Vector>,
+    /// Per robot body: the half side of its bounding cube (fixed).
+    body_radii: Vec<f32>,
+    /// Per robot body: which of `body_aabbs` ([`AABB_FRESH`]) and its
+    /// shape poses ([`SHAPES_FRESH`]) match the last update.
+    body_fresh: Vec<u8>,
     body_aabbs: Vec<Aabb>,
     robot_aabb: Aabb,
     object_isos: Vec<Isometry3<f64>>,
@@ -139,6 +156,45 @@ pub struct CollisionScratch {
     object_aabbs: Vec<Aabb>,
     candidates: Vec<u32>,
     pairs: Vec<CollisionPair>,
+}
+
+/// `body_fresh` bit: the body's world bounding box is up to date.
+const AABB_FRESH: u8 = 1;
+/// `body_fresh` bit: the body's shape poses are up to date.
+const SHAPES_FRESH: u8 = 2;
+
+/// Half side of a cube that contains the world bounding box of `local`
+/// under any rotation: each world half extent is a row of |R| times the
+/// local half extents, at most their length. Padded by far more than the
+/// f32 rounding of [`Aabb::transform_by`], so the containment holds for the
+/// computed boxes too.
+fn cube_radius(local: &Aabb) -> f32 {
+    if local.mins.x > local.maxs.x {
+        // An invalid (empty) box transforms to an invalid box: nothing to
+        // contain, an inverted cube misses everything as it does.
+        return f32::NEG_INFINITY;
+    }
+    local.half_extents().length() * (1.0 + 1e-5) + 1e-5
+}
+
+/// Whether the oriented box `local` posed by `pose` (world centre
+/// `center`) may meet `aabb`: false only when one of the oriented box's
+/// face normals separates the two by more than 0.1 mm (f32 rounding of the
+/// narrow phase is ~1e-6 m), so no shapes inside them can touch. The world
+/// axes are the bounding box test, done before; the edge cross products are
+/// left out (fewer rejections, never a wrong one).
+#[inline]
+fn obb_may_meet_aabb(local: &Aabb, pose: &Pose, center: Vector, aabb: &Aabb) -> bool {
+    const PAD: f32 = 1e-4;
+    let r = Matrix::from_quat(pose.rotation);
+    let (hb, ha) = (local.half_extents(), aabb.half_extents());
+    let t = center - aabb.center();
+    for (axis, h) in [(r.x_axis, hb.x), (r.y_axis, hb.y), (r.z_axis, hb.z)] {
+        if t.dot(axis).abs() > ha.dot(axis.abs()) + h + PAD {
+            return false;
+        }
+    }
+    true
 }
 
 impl CollisionScratch {
@@ -151,11 +207,20 @@ impl CollisionScratch {
             n += b.shapes.len() as u32;
         }
         shape_start.push(n);
+        let bodies = robot.bodies().len();
         CollisionScratch {
             link_poses: vec![Isometry3::identity(); robot.model().links().len()],
             shape_start,
             shape_poses: vec![Pose::IDENTITY; n as usize],
-            body_aabbs: vec![Aabb::new_invalid(); robot.bodies().len()],
+            body_poses: vec![Pose::IDENTITY; bodies],
+            body_centers: vec![Vector::ZERO; bodies],
+            body_radii: robot
+                .bodies()
+                .iter()
+                .map(|b| cube_radius(&b.local_aabb))
+                .collect(),
+            body_fresh: vec![0; bodies],
+            body_aabbs: vec![Aabb::new_invalid(); bodies],
             robot_aabb: Aabb::new_invalid(),
             object_isos: vec![Isometry3::identity(); objects],
             object_poses: vec![Pose::IDENTITY; objects],
@@ -165,9 +230,10 @@ impl CollisionScratch {
         }
     }
 
-    /// Computes every pose and bounding box for `state`: FK of all links
-    /// (base at `state.base`), the robot's shapes, the objects (attached ones
-    /// follow their link).
+    /// Computes the poses for `state`: FK of the links (base at
+    /// `state.base`), each robot body's bounding cube, the objects (attached
+    /// ones follow their link). The robot bodies' world boxes and shape
+    /// poses follow on demand.
     pub fn update(
         &mut self,
         robot: &Robot,
@@ -199,23 +265,21 @@ impl CollisionScratch {
             file: robot.model().file().to_path_buf(),
             message: e.to_string(),
         })?;
-        let mut all = Aabb::new_invalid();
+        let (mut lo, mut hi) = (
+            Vector::splat(f32::INFINITY),
+            Vector::splat(f32::NEG_INFINITY),
+        );
         for (b, body) in robot.bodies().iter().enumerate() {
-            let lp = &self.link_poses[body.link];
-            let lp32 = pose_from_iso(lp);
-            let start = self.shape_start[b] as usize;
-            for (k, s) in body.shapes.iter().enumerate() {
-                self.shape_poses[start + k] = if s.identity {
-                    lp32
-                } else {
-                    pose_from_iso(&(lp * s.pose))
-                };
-            }
-            let aabb = body.local_aabb.transform_by(&lp32);
-            all.merge(&aabb);
-            self.body_aabbs[b] = aabb;
+            let lp32 = pose_from_iso(&self.link_poses[body.link]);
+            let c = lp32 * body.local_aabb.center();
+            let r = Vector::splat(self.body_radii[b]);
+            lo = lo.min(c - r);
+            hi = hi.max(c + r);
+            self.body_poses[b] = lp32;
+            self.body_centers[b] = c;
         }
-        self.robot_aabb = all;
+        self.body_fresh.fill(0);
+        self.robot_aabb = Aabb::new(lo, hi);
         for (i, (o, st)) in objects.iter().zip(&state.objects).enumerate() {
             let iso = match st.attached {
                 Some(a) => self
@@ -230,6 +294,50 @@ impl CollisionScratch {
             self.object_aabbs[i] = o.local_aabb.transform_by(&frame);
         }
         Ok(())
+    }
+
+    /// The bounding cube of body `b` (contains its world box), loosened by
+    /// `margin`.
+    #[inline]
+    fn body_cube(&self, b: usize, margin: f32) -> Aabb {
+        Aabb::from_half_extents(
+            self.body_centers[b],
+            Vector::splat(self.body_radii[b] + margin),
+        )
+    }
+
+    /// The world bounding box of body `b`, computed on first use after an
+    /// update.
+    #[inline]
+    fn body_aabb(&mut self, robot: &Robot, b: usize) -> Aabb {
+        if self.body_fresh[b] & AABB_FRESH == 0 {
+            if let Some(body) = robot.bodies().get(b) {
+                self.body_aabbs[b] = body.local_aabb.transform_by(&self.body_poses[b]);
+            }
+            self.body_fresh[b] |= AABB_FRESH;
+        }
+        self.body_aabbs[b]
+    }
+
+    /// Makes the shape poses of body `b` match the last update.
+    #[inline]
+    fn ensure_shape_poses(&mut self, robot: &Robot, b: usize) {
+        if self.body_fresh[b] & SHAPES_FRESH != 0 {
+            return;
+        }
+        self.body_fresh[b] |= SHAPES_FRESH;
+        let Some(body) = robot.bodies().get(b) else {
+            return;
+        };
+        let start = self.shape_start[b] as usize;
+        let lp = &self.link_poses[body.link];
+        for (k, s) in body.shapes.iter().enumerate() {
+            self.shape_poses[start + k] = if s.identity {
+                self.body_poses[b]
+            } else {
+                pose_from_iso(&(lp * s.pose))
+            };
+        }
     }
 
     /// World poses of the robot links after the last [`update`](Self::update),
@@ -247,16 +355,24 @@ impl CollisionScratch {
         &self.object_isos
     }
 
-    /// World bounding box of each robot body after the last update.
-    pub fn body_aabbs(&self) -> &[Aabb] {
+    /// World bounding box of each robot body after the last update
+    /// (`robot` is the one of the update).
+    pub fn body_aabbs(&mut self, robot: &Robot) -> &[Aabb] {
+        for b in 0..self.body_aabbs.len() {
+            self.body_aabb(robot, b);
+        }
         &self.body_aabbs
     }
 
-    /// World pose of each robot shape of body `body` after the last update.
-    pub fn body_shape_poses(&self, body: usize) -> &[Pose] {
+    /// World pose of each robot shape of body `body` after the last update
+    /// (`robot` is the one of the update).
+    pub fn body_shape_poses(&mut self, robot: &Robot, body: usize) -> &[Pose] {
         let (a, b) = (self.shape_start.get(body), self.shape_start.get(body + 1));
         match (a, b) {
-            (Some(&a), Some(&b)) => &self.shape_poses[a as usize..b as usize],
+            (Some(&a), Some(&b)) => {
+                self.ensure_shape_poses(robot, body);
+                &self.shape_poses[a as usize..b as usize]
+            }
             _ => &[],
         }
     }
@@ -368,13 +484,23 @@ pub fn robot_environment(
     }
     let shapes = env.shapes();
     for (b, body) in robot.bodies().iter().enumerate() {
-        let aabb = scratch.body_aabbs[b].loosened(m);
-        let start = scratch.shape_start[b] as usize;
+        let cube = scratch.body_cube(b, m);
         for ci in 0..scratch.candidates.len() {
             let Some(e) = shapes.get(scratch.candidates[ci] as usize) else {
                 continue;
             };
-            if !aabb.intersects(&e.aabb) {
+            if !cube.intersects(&e.aabb) {
+                continue;
+            }
+            let eaabb = e.aabb.loosened(m);
+            if !scratch.body_aabb(robot, b).loosened(m).intersects(&e.aabb)
+                || !obb_may_meet_aabb(
+                    &body.local_aabb,
+                    &scratch.body_poses[b],
+                    scratch.body_centers[b],
+                    &eaabb,
+                )
+            {
                 continue;
             }
             let pair = CollisionPair {
@@ -384,6 +510,8 @@ pub fn robot_environment(
             if scratch.pairs.last() == Some(&pair) {
                 continue;
             }
+            scratch.ensure_shape_poses(robot, b);
+            let start = scratch.shape_start[b] as usize;
             for (k, s) in body.shapes.iter().enumerate() {
                 let p = &scratch.shape_poses[start + k];
                 if body.shapes.len() > 1 && !s.shape.compute_aabb(p).loosened(m).intersects(&e.aabb)
@@ -463,9 +591,18 @@ pub fn robot_objects(
             {
                 continue;
             }
-            if !oaabb.intersects(&scratch.body_aabbs[b]) {
+            if !oaabb.intersects(&scratch.body_cube(b, 0.0))
+                || !oaabb.intersects(&scratch.body_aabb(robot, b))
+                || !obb_may_meet_aabb(
+                    &body.local_aabb,
+                    &scratch.body_poses[b],
+                    scratch.body_centers[b],
+                    &oaabb,
+                )
+            {
                 continue;
             }
+            scratch.ensure_shape_poses(robot, b);
             let start = scratch.shape_start[b] as usize;
             let hit = body.shapes.iter().enumerate().any(|(k, s)| {
                 shapes_collide(
@@ -517,12 +654,25 @@ pub fn self_collision(robot: &Robot, scratch: &mut CollisionScratch, query: &Col
     let bodies = robot.bodies();
     for &[a, b] in robot.self_collision_pairs() {
         let (a, b) = (a as usize, b as usize);
-        if !scratch.body_aabbs[a]
-            .loosened(m)
-            .intersects(&scratch.body_aabbs[b])
+        let (box_a, box_b) = (scratch.body_aabb(robot, a), scratch.body_aabb(robot, b));
+        if !box_a.loosened(m).intersects(&box_b)
+            || !obb_may_meet_aabb(
+                &bodies[a].local_aabb,
+                &scratch.body_poses[a],
+                scratch.body_centers[a],
+                &box_b.loosened(m),
+            )
+            || !obb_may_meet_aabb(
+                &bodies[b].local_aabb,
+                &scratch.body_poses[b],
+                scratch.body_centers[b],
+                &box_a.loosened(m),
+            )
         {
             continue;
         }
+        scratch.ensure_shape_poses(robot, a);
+        scratch.ensure_shape_poses(robot, b);
         let (sa, sb) = (
             scratch.shape_start[a] as usize,
             scratch.shape_start[b] as usize,

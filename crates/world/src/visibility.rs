@@ -87,7 +87,7 @@ pub fn object_visibility(
     // Robot shapes that contain the camera (its own housing) cannot occlude.
     let mut robot_shapes = Vec::new();
     for (b, body) in robot.bodies().iter().enumerate() {
-        for (s, pose) in body.shapes.iter().zip(scratch.body_shape_poses(b)) {
+        for (s, pose) in body.shapes.iter().zip(scratch.body_shape_poses(robot, b)) {
             if !s.shape.contains_point(pose, origin) {
                 robot_shapes.push((body.link, *pose, s.shape.clone()));
             }
