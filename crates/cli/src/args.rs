@@ -34,6 +34,29 @@ pub enum Command {
     Experiment(ExperimentArgs),
     /// Measure the headline figures (kinematics, collision, forks, rollouts).
     Bench(BenchArgs),
+    /// Robot description files (docs/adding-a-robot.md).
+    #[command(subcommand)]
+    Robot(RobotCommand),
+}
+
+/// `prospect robot ...`.
+#[derive(Debug, Subcommand)]
+pub enum RobotCommand {
+    /// Load a robot description and its URDF and report the chains, tool
+    /// frames, joint limits, collision shapes and the self-collision pairs in
+    /// the park pose; a description with problems exits 2.
+    Check(RobotCheckArgs),
+}
+
+/// `prospect robot check`.
+#[derive(Debug, Args)]
+pub struct RobotCheckArgs {
+    /// The robot description (TOML, see docs/robot-description.md); it names its URDF.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Print JSON for scripts instead of tables.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options every scenario command shares.

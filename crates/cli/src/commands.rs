@@ -18,6 +18,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Project(a) => project(a),
         Command::Experiment(a) => crate::commands::experiment(a),
         Command::Bench(a) => crate::commands::bench(a),
+        Command::Robot(crate::args::RobotCommand::Check(a)) => crate::robot_check::robot_check(a),
     }
 }
 

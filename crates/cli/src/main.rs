@@ -7,6 +7,7 @@ mod args;
 mod bench;
 mod commands;
 mod output;
+mod robot_check;
 
 use std::process::ExitCode;
 

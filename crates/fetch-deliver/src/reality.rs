@@ -118,7 +118,11 @@ impl ProcessModules for SimulatedReality {
                 let _ = self.truth.set_base(from.x, from.y, from.yaw);
             })?;
         // It then stops a little off the goal; if that spot collides it
-        // stays at the goal.
+        // stays at the goal. A robot without a mobile base does not move.
+        if self.truth.statics().robot().description().base.is_none() {
+            self.sync_robot()?;
+            return Ok(Duration::ZERO);
+        }
         let b = &self.noise.base;
         let (ex, ey, eyaw) = (
             self.rng.normal(b.position_sigma_m),

@@ -87,7 +87,20 @@ fn ring_stream(
     })
 }
 
-/// Location designators:
+/// Whether the robot drives (its description has a `[base]`).
+fn has_mobile_base(agent: &Agent) -> bool {
+    agent
+        .domain
+        .scene
+        .statics
+        .robot()
+        .description()
+        .base
+        .is_some()
+}
+
+/// Location designators (for a robot without a mobile base, every
+/// `reachable-for` and `visible-for` location is where it stands):
 /// - `(a location (pose P))`: P itself;
 /// - `(suggested-pose P)`: P first, then the rest of the description's stream;
 /// - `(reachable-for robot) (object O)`: base poses from which O may be reached;
@@ -96,6 +109,16 @@ fn ring_stream(
 /// - `(on S) (target-pose P)`: P, then poses near P on surface S;
 /// - `(on S)`: points on support surface S (where to search).
 pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
+    if (d.has("reachable-for") || d.has("visible-for")) && !has_mobile_base(agent) {
+        // A robot without a mobile base has one base location: where it
+        // stands. Fetching and delivering then retry other arms and grasps.
+        let here = agent.pm.belief().state().base;
+        return Solutions::once(
+            d.clone()
+                .without("suggested-pose")
+                .with("pose", base_to_desig(here)),
+        );
+    }
     if let Some(suggested) = d.get_pose("suggested-pose").copied() {
         let rest = d.clone().without("suggested-pose");
         let first = rest.clone().with("pose", suggested);

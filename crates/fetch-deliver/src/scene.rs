@@ -2,13 +2,15 @@
 //! data (docs/scene.md): the environment URDF, the robot (its description
 //! file and initial base pose), the movable objects with their types, models,
 //! poses and grasps, the transports (object, search surface, target pose) and
-//! the noise model of the simulated reality.
+//! the noise model of the simulated reality. Paths are relative to the
+//! scene file and may name environment variables as `${NAME}`
+//! ([`expand_path`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nalgebra::Isometry3;
-use prospect_world::loader::{LoadConfig, load_environment, load_robot, read_urdf};
+use prospect_world::loader::{LoadConfig, expand_path, load_environment, load_robot, read_urdf};
 use prospect_world::{
     Body, CollisionQuery, Geometry, ObjectModel, StaticWorld, SupportSurface, World,
 };
@@ -166,7 +168,7 @@ impl Scene {
             |element: String, message: String| FetchDeliverError::invalid(path, element, message);
 
         let resolve = |p: &Path, what: &str| -> Result<PathBuf, FetchDeliverError> {
-            let full = dir.join(p);
+            let full = dir.join(expand_path(p).map_err(|m| bad(what.into(), m))?);
             if full.canonicalize().ok() == path.canonicalize().ok() {
                 return Err(bad(
                     what.into(),

@@ -167,7 +167,8 @@ impl Teleporter {
 
     /// Puts the base of `world` at `goal` and checks the robot against the
     /// environment and the objects: `navigation-goal-in-collision` naming the
-    /// pairs if they touch.
+    /// pairs if they touch; `navigation-pose-unreachable` for a goal off
+    /// where a robot without a mobile base stands.
     pub fn place_base(
         &mut self,
         world: &mut World,
@@ -175,6 +176,15 @@ impl Teleporter {
         y: f64,
         yaw: f64,
     ) -> Result<(), Failure> {
+        let from = world.state().base;
+        if self.statics.robot().description().base.is_none()
+            && ((x - from.x).hypot(y - from.y) > 1e-9 || wrap_angle(yaw - from.yaw).abs() > 1e-9)
+        {
+            return Err(Failure::new(
+                FailureClass::NavigationPoseUnreachable,
+                format!("the robot has no mobile base: it cannot drive to ({x:.2}, {y:.2})"),
+            ));
+        }
         if let Some(plan) = &self.kinematics.floor_plan
             && !plan.is_reachable(x, y)
         {
@@ -362,7 +372,28 @@ impl Teleporter {
                 + (point.y - cam.translation.y).powi(2))
             .sqrt();
             let down = cam.translation.z - point.z;
-            joints.push((tilt.clone(), down.atan2(horizontal)));
+            let angle = down.atan2(horizontal);
+            // Whether a positive tilt looks down depends on the joint's
+            // axis: take the sign that turns the optical axis to the point.
+            let mut best = (f64::NEG_INFINITY, angle);
+            for value in [angle, -angle] {
+                let mut trial = world.fork();
+                let mut set: Vec<(&str, f64)> =
+                    joints.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+                set.push((tilt.as_str(), value));
+                if trial.set_joints(&set).is_err() {
+                    continue;
+                }
+                let c = trial
+                    .link_pose(robot.link_name(camera.link))
+                    .map_err(world_failure)?;
+                let to = point.coords - c.translation.vector;
+                let facing = (c.rotation * nalgebra::Vector3::z()).dot(&to) / to.norm().max(1e-9);
+                if facing > best.0 {
+                    best = (facing, value);
+                }
+            }
+            joints.push((tilt.clone(), best.1));
         }
         for (name, value) in &joints {
             let limits = robot.model().joint(name).and_then(|j| j.limits);

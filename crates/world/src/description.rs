@@ -47,6 +47,27 @@ pub struct RobotDescription {
     /// Which link pairs are not checked for self-collision.
     #[serde(default)]
     pub collision_filter: CollisionFilter,
+    /// Fixed frames the URDF lacks (a tool frame with the grasp convention's
+    /// axes, a camera's optical frame), added to the robot as links without
+    /// shapes.
+    #[serde(default)]
+    pub frames: Vec<FrameDescription>,
+}
+
+/// `[[frames]]`: a frame fixed to a link of the URDF.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameDescription {
+    /// The new frame's name (a link name that the URDF does not use).
+    pub name: String,
+    /// The link it is fixed to.
+    pub parent: String,
+    /// Its position in the parent's frame (metres).
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    /// Its orientation in the parent's frame (roll, pitch, yaw as in URDF).
+    #[serde(default)]
+    pub rpy: [f64; 3],
 }
 
 /// `[base]`: a planar base placed at (x, y, yaw).

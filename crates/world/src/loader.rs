@@ -228,7 +228,8 @@ fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
 }
 
 /// Loads a robot from its description file: the description, the URDF it
-/// names (relative to the description), its meshes, and checks the names.
+/// names (relative to the description), its meshes, the description's extra
+/// `[[frames]]`, and checks the names.
 ///
 /// ```no_run
 /// # fn main() -> Result<(), prospect_world::WorldError> {
@@ -237,27 +238,131 @@ fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
 /// # Ok(()) }
 /// ```
 pub fn load_robot(description: &Path) -> Result<Robot, WorldError> {
-    let desc = read_description(description)?;
-    let dir = description.parent().unwrap_or_else(|| Path::new("."));
-    let config = LoadConfig {
-        package_paths: desc.package_paths.iter().map(|p| dir.join(p)).collect(),
-        collision: desc.collision,
-        check_visual_meshes: false,
-    };
-    let model = load_robot_model(&dir.join(&desc.urdf), &config)?;
-    Robot::new(model, desc, description)
+    load_described(description, &LoadConfig::default(), None)
 }
 
 /// Loads a robot from its description file with extra `package://` roots
-/// and a collision mode that override the description's.
+/// (searched before the description's `package_paths`) and a collision mode
+/// that override the description's.
 pub fn load_robot_with(description: &Path, config: &LoadConfig) -> Result<Robot, WorldError> {
+    load_described(description, config, Some(config.collision))
+}
+
+/// [`load_robot`] and [`load_robot_with`]: `collision` overrides the
+/// description's mode when given.
+fn load_described(
+    description: &Path,
+    config: &LoadConfig,
+    collision: Option<CollisionMode>,
+) -> Result<Robot, WorldError> {
     let desc = read_description(description)?;
     let dir = description.parent().unwrap_or_else(|| Path::new("."));
+    let expand = |key: &str, p: &Path| {
+        expand_path(p).map_err(|message| WorldError::InvalidDescription {
+            file: description.to_path_buf(),
+            table: key.to_string(),
+            message,
+        })
+    };
     let mut cfg = config.clone();
-    cfg.package_paths
-        .extend(desc.package_paths.iter().map(|p| dir.join(p)));
-    let model = load_robot_model(&dir.join(&desc.urdf), &cfg)?;
+    cfg.collision = collision.unwrap_or(desc.collision);
+    for p in &desc.package_paths {
+        cfg.package_paths
+            .push(dir.join(expand("package_paths", p)?));
+    }
+    let urdf_path = dir.join(expand("urdf", &desc.urdf)?);
+    let (mut urdf, _) = read_urdf(&urdf_path, &cfg)?;
+    add_frames(&mut urdf, &desc, description)?;
+    let model = RobotModel::new(urdf, cfg.collision)?;
     Robot::new(model, desc, description)
+}
+
+/// Adds the description's `[[frames]]` to `urdf`: each a link without
+/// shapes, fixed to its parent link.
+fn add_frames(
+    urdf: &mut UrdfModel,
+    desc: &RobotDescription,
+    description: &Path,
+) -> Result<(), WorldError> {
+    let urdf_name = urdf
+        .file
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    for f in &desc.frames {
+        let err = |message: String| WorldError::InvalidDescription {
+            file: description.to_path_buf(),
+            table: format!("[[frames]] \"{}\"", f.name),
+            message,
+        };
+        if urdf.links.iter().any(|l| l.name == f.name) {
+            return Err(err(format!("a link of {urdf_name} already has this name")));
+        }
+        if !urdf.links.iter().any(|l| l.name == f.parent) {
+            return Err(err(format!(
+                "parent \"{}\": no such link in {urdf_name}",
+                f.parent
+            )));
+        }
+        if !f.xyz.iter().chain(&f.rpy).all(|v| v.is_finite()) {
+            return Err(err("xyz and rpy must be finite".into()));
+        }
+        urdf.links.push(LinkModel {
+            name: f.name.clone(),
+            collisions: Vec::new(),
+        });
+        urdf.joints.push(JointModel {
+            name: format!("{}_joint", f.name),
+            kind: JointKind::Fixed,
+            parent: f.parent.clone(),
+            child: f.name.clone(),
+            origin: iso_from_xyz_rpy(f.xyz, f.rpy),
+            axis: Vector3::x_axis(),
+            limits: None,
+            mimic: None,
+        });
+    }
+    Ok(())
+}
+
+/// `path` with every `${NAME}` replaced by the value of the environment
+/// variable `NAME`: how a description or scene file refers to files of an
+/// installed package (e.g. `${PROSPECT_EXAMPLE_ROBOT_DATA}/example-robot-data/...`).
+/// An unset or empty variable, or an unclosed `${`, is an error message
+/// that names the variable.
+///
+/// ```
+/// # use std::path::Path;
+/// let p = prospect_world::loader::expand_path(Path::new("a/${PROSPECT_NOT_SET_ANYWHERE}/b"));
+/// assert!(p.unwrap_err().contains("PROSPECT_NOT_SET_ANYWHERE is not set"));
+/// ```
+pub fn expand_path(path: &Path) -> Result<PathBuf, String> {
+    let Some(text) = path.to_str() else {
+        return Ok(path.to_path_buf());
+    };
+    if !text.contains("${") {
+        return Ok(path.to_path_buf());
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find("${") {
+        out.push_str(&rest[..start]);
+        let Some(len) = rest[start + 2..].find('}') else {
+            return Err(format!("\"{text}\": \"${{\" without a closing \"}}\""));
+        };
+        let name = &rest[start + 2..start + 2 + len];
+        match std::env::var(name) {
+            Ok(v) if !v.is_empty() => out.push_str(&v),
+            _ => {
+                return Err(format!(
+                    "\"{text}\": environment variable {name} is not set (set it to the folder the path expects, see docs/adding-a-robot.md)"
+                ));
+            }
+        }
+        rest = &rest[start + 2 + len + 1..];
+    }
+    out.push_str(rest);
+    Ok(PathBuf::from(out))
 }
 
 /// Loads a robot that has no description file: kinematics and collision

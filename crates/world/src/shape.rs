@@ -80,6 +80,21 @@ impl std::fmt::Debug for Shape {
 }
 
 impl Shape {
+    /// What the shape is, for reports: `box`, `cylinder`, `ball`,
+    /// `convex hull (N vertices)` or `triangle mesh (N triangles)`.
+    pub fn describe(&self) -> String {
+        if let Some(c) = self.shape.as_convex_polyhedron() {
+            return format!("convex hull ({} vertices)", c.points().len());
+        }
+        if let Some(m) = self.shape.as_trimesh() {
+            return format!("triangle mesh ({} triangles)", m.indices().len());
+        }
+        match self.shape.shape_type() {
+            parry3d::shape::ShapeType::Cuboid => "box".into(),
+            other => format!("{other:?}").to_lowercase(),
+        }
+    }
+
     /// Builds the parry shape of `geometry`. `what` names the element in
     /// errors (e.g. `pr2.urdf: link "base_link" collision 0`).
     pub fn new(geometry: &Geometry, mode: CollisionMode, what: &str) -> Result<Shape, WorldError> {
