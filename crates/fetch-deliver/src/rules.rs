@@ -273,8 +273,9 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .collect();
     if !suggested.is_empty() {
         // Only the suggestions, in their order (fetching drops them when
-        // they keep failing).
-        combos = suggested
+        // they keep failing at other base locations). A robot without a
+        // mobile base has no other base location: the rest follow.
+        let mut first: Vec<(String, Grasp)> = suggested
             .iter()
             .filter_map(|(sa, sg)| {
                 combos
@@ -283,6 +284,10 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                     .cloned()
             })
             .collect();
+        if !has_mobile_base(agent) {
+            first.extend(combos.into_iter().filter(|c| !first.contains(c)).collect::<Vec<_>>());
+        }
+        combos = first;
     }
     let given_arm = d.get_symbol("arm").map(str::to_owned);
     let given_grasp = d.get_symbol("grasp").map(str::to_owned);

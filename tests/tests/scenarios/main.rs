@@ -11,4 +11,5 @@ mod common;
 mod determinism;
 mod fault_isolation;
 mod ground_truth;
+mod other_robots;
 mod recovery;
