@@ -285,7 +285,12 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
             })
             .collect();
         if !has_mobile_base(agent) {
-            first.extend(combos.into_iter().filter(|c| !first.contains(c)).collect::<Vec<_>>());
+            first.extend(
+                combos
+                    .into_iter()
+                    .filter(|c| !first.contains(c))
+                    .collect::<Vec<_>>(),
+            );
         }
         combos = first;
     }

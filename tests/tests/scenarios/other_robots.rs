@@ -22,7 +22,9 @@ fn installed_scene(name: &str) -> Option<Scene> {
             "PROSPECT_EXAMPLE_ROBOT_DATA is not set and PROSPECT_REQUIRE_REFERENCES=1: \
              set it to the share folder of example-robot-data (./scripts/test does)"
         );
-        eprintln!("skipped: PROSPECT_EXAMPLE_ROBOT_DATA is not set (the {name} scene needs example-robot-data)");
+        eprintln!(
+            "skipped: PROSPECT_EXAMPLE_ROBOT_DATA is not set (the {name} scene needs example-robot-data)"
+        );
         return None;
     }
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -85,8 +87,13 @@ fn panda_projects_a_pick_and_place_without_a_mobile_base() {
         let transport = scene.transport(object).unwrap();
         let o = scene.object(object).unwrap();
         let d = prospect_fetch_deliver::plans::transport_designator(transport, &o.object_type);
-        let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(object).unwrap());
-        let obj = d.get_designator("object").unwrap().clone().with("pose", pose);
+        let pose =
+            prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(object).unwrap());
+        let obj = d
+            .get_designator("object")
+            .unwrap()
+            .clone()
+            .with("pose", pose);
         let record = prospect_fetch_deliver::projected::project(
             &domain,
             &scene.initial.fork(),
@@ -140,5 +147,8 @@ fn panda_executes_the_pick_and_place_in_simulated_reality() {
         assert!(final_base > 0);
     }
     eprintln!("Panda pick-and-place with projection: {delivered} of {runs} transports delivered");
-    assert!(delivered * 2 >= runs, "only {delivered} of {runs} delivered");
+    assert!(
+        delivered * 2 >= runs,
+        "only {delivered} of {runs} delivered"
+    );
 }
