@@ -23,12 +23,23 @@ pub const GRIPPER_CLEARANCE: f64 = 0.02;
 pub const MAX_GRIPPER_OPENING: f64 = 0.09;
 
 /// The torso height for a key pose at height `z`: high surfaces need the
-/// torso up, low ones less (a linear rule, clamped to the torso's range).
-pub fn torso_height(range: &Option<(f64, f64)>, z: f64) -> f64 {
+/// torso up, low ones less (a linear rule, `z - offset` clamped to the
+/// torso's range; `offset` is the description's `[torso] height_offset`).
+pub fn torso_height(range: &Option<(f64, f64)>, z: f64, offset: f64) -> f64 {
     match range {
-        Some((lo, hi)) => (z - 0.6).clamp(*lo, *hi),
+        Some((lo, hi)) => (z - offset).clamp(*lo, *hi),
         None => 0.0,
     }
+}
+
+/// The robot's `[torso] height_offset` (0 without a torso: unused then).
+fn torso_offset(agent: &Agent) -> f64 {
+    let robot = agent.domain.scene.statics.robot();
+    robot
+        .description()
+        .torso
+        .as_ref()
+        .map_or(0.0, |t| t.height_offset)
 }
 
 /// Samples a costmap may reject before the stream ends.
@@ -304,6 +315,7 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let base = d.clone().without("suggested-grasps");
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
+    let offset = torso_offset(agent);
     Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {
         let k = pick_key_poses(&object_pose, grasp, object.half_height);
         base.clone()
@@ -313,7 +325,10 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                 "gripper-opening",
                 grasp.gripper_opening(object.size, GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING),
             )
-            .with("torso-height", torso_height(&torso, k.grasp.translation.z))
+            .with(
+                "torso-height",
+                torso_height(&torso, k.grasp.translation.z, offset),
+            )
             .with("grasping-force", force)
             .with("reach-poses", poses(&[k.pre_grasp, k.grasp]))
             .with("lift-poses", poses(&[k.lift]))
@@ -343,9 +358,13 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target);
     let k = place_key_poses(&t, grasp, object.half_height);
     let torso = agent.domain.torso_range;
+    let offset = torso_offset(agent);
     Solutions::once(
         d.clone()
-            .with("torso-height", torso_height(&torso, k.place.translation.z))
+            .with(
+                "torso-height",
+                torso_height(&torso, k.place.translation.z, offset),
+            )
             .with("arm", arm.as_str())
             .with("grasp", grasp.as_str())
             .with("reach-poses", poses(&[k.pre_place, k.place]))

@@ -87,6 +87,15 @@ pub struct BaseDescription {
 pub struct TorsoDescription {
     /// The torso joint.
     pub joint: String,
+    /// For a key pose at height z the plans set the torso joint to
+    /// z − `height_offset` (clamped to its limits): how far above the floor
+    /// a key pose is best reached with the torso at 0. Default 0.6 m.
+    #[serde(default = "default_height_offset")]
+    pub height_offset: f64,
+}
+
+fn default_height_offset() -> f64 {
+    0.6
 }
 
 /// `[[arms]]`.
@@ -241,6 +250,12 @@ impl RobotDescription {
         }
         if let Some(torso) = &self.torso {
             joint(&|| "[torso]".to_string(), "joint", &torso.joint)?;
+            if !torso.height_offset.is_finite() {
+                return Err(err(
+                    "[torso]".into(),
+                    format!("height_offset {} is not finite", torso.height_offset),
+                ));
+            }
         }
         for (k, arm) in self.arms.iter().enumerate() {
             let t = || format!("[[arms]] \"{}\"", arm.name);
