@@ -688,6 +688,60 @@ mod tests {
     }
 
     #[test]
+    fn environment_variables_in_paths() {
+        // Cargo sets CARGO_MANIFEST_DIR for the test process too.
+        let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap();
+        assert_eq!(
+            expand_path(Path::new("${CARGO_MANIFEST_DIR}/x.urdf")).unwrap(),
+            PathBuf::from(format!("{dir}/x.urdf"))
+        );
+        assert_eq!(
+            expand_path(Path::new("plain/x.urdf")).unwrap(),
+            PathBuf::from("plain/x.urdf")
+        );
+        let e = expand_path(Path::new("${CARGO_MANIFEST_DIR/x")).unwrap_err();
+        assert!(e.contains("without a closing"), "{e}");
+    }
+
+    #[test]
+    fn frames_are_added_and_checked() {
+        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+        let config = LoadConfig {
+            package_paths: vec![data.clone()],
+            ..LoadConfig::default()
+        };
+        let (urdf, _) = read_urdf(&data.join("arm.urdf"), &config).unwrap();
+        let mut desc = read_description(&data.join("arm.toml")).unwrap();
+        let parent = urdf.links[0].name.clone();
+        desc.frames.push(crate::description::FrameDescription {
+            name: "extra_frame".into(),
+            parent: parent.clone(),
+            xyz: [0.1, 0.0, 0.0],
+            rpy: [0.0, 0.0, 0.0],
+        });
+        let mut with = urdf.clone();
+        add_frames(&mut with, &desc, Path::new("arm.toml")).unwrap();
+        let model = RobotModel::new(with, CollisionMode::Convex).unwrap();
+        assert!(model.link_index("extra_frame").is_some());
+        desc.frames[0].parent = "no_such_link".into();
+        let e = add_frames(&mut urdf.clone(), &desc, Path::new("arm.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(
+                "arm.toml: [[frames]] \"extra_frame\": parent \"no_such_link\": no such link"
+            ),
+            "{e}"
+        );
+        desc.frames[0].parent = parent.clone();
+        desc.frames[0].name = parent;
+        let e = add_frames(&mut urdf.clone(), &desc, Path::new("arm.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("already has this name"), "{e}");
+    }
+
+    #[test]
     fn comments_are_stripped() {
         assert_eq!(strip_xml_comments("a<!-- <limit/> -->b<!--c-->d"), "abd");
         assert_eq!(strip_xml_comments("a<!-- open"), "a<!-- open");
