@@ -4,6 +4,10 @@
 //! `PROSPECT_EXAMPLE_ROBOT_DATA` says where it is (a failure when
 //! `PROSPECT_REQUIRE_REFERENCES=1` and it does not).
 
+// Tests may unwrap (clippy.toml): a panic here is a failed test. The
+// fixtures outside `#[test]` functions are test code too.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
