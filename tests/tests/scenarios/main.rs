@@ -13,3 +13,4 @@ mod fault_isolation;
 mod ground_truth;
 mod other_robots;
 mod recovery;
+mod robustness;
