@@ -44,6 +44,7 @@ fn tiago_runs_the_breakfast_experiment() {
         runs: 3,
         seed: 2019,
         projection: ProjectionSettings::default(),
+        reprojection: None,
     };
     let report = run_experiment(&domain, &config, &|| {}).unwrap();
     let (without, with) = (&report.without_projection, &report.with_projection);
