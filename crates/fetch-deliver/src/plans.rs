@@ -620,6 +620,26 @@ pub struct Suggestion {
     pub arm_grasps: Vec<(String, String)>,
     /// Where to stand to place.
     pub place_base: Option<prospect_designators::Pose>,
+    /// Where the successful rollouts stood to place, best first, each with
+    /// the arm and grasp it held the object with: when reality picked the
+    /// object up another way than the chosen rollout, delivering starts
+    /// from a place base projected for the grasp it actually holds.
+    pub place_bases: Vec<(String, String, prospect_designators::Pose)>,
+}
+
+impl Suggestion {
+    /// The place base to try first when the object is held with `arm` and
+    /// `grasp`: the best rollout's that held it so; the chosen one's if
+    /// no rollout says which grasp it held.
+    pub fn place_base_for(&self, arm: &str, grasp: &str) -> Option<prospect_designators::Pose> {
+        if self.place_bases.is_empty() {
+            return self.place_base;
+        }
+        self.place_bases
+            .iter()
+            .find(|(a, g, _)| a == arm && g == grasp)
+            .map(|(_, _, p)| *p)
+    }
 }
 
 impl From<&crate::projected::Parameters> for Suggestion {
@@ -628,6 +648,7 @@ impl From<&crate::projected::Parameters> for Suggestion {
             pick_base: Some(p.pick_base),
             arm_grasps: vec![(p.arm.clone(), p.grasp.clone())],
             place_base: Some(p.place_base),
+            place_bases: vec![(p.arm.clone(), p.grasp.clone(), p.place_base)],
         }
     }
 }
@@ -671,13 +692,17 @@ pub async fn fetch_and_deliver(
     let held = held
         .and_then(|v| v.as_designator().cloned())
         .ok_or_else(|| missing("held object", object))?;
+    let (arm, grasp) = (
+        held.get_symbol("arm").unwrap_or_default().to_owned(),
+        held.get_symbol("grasp").unwrap_or_default().to_owned(),
+    );
     let mut deliver = Designator::action("delivering")
         .with("object", held)
         .with("target", target.clone());
     // A re-projection while fetching may have chosen a new place base.
     let place_base = ctx
         .with(|a| a.pending_place_base.take())
-        .or(suggestion.place_base);
+        .or_else(|| suggestion.place_base_for(&arm, &grasp));
     if let Some(p) = place_base {
         deliver = deliver.with(
             "robot-location",

@@ -366,8 +366,9 @@ pub fn reproject_if_moved(ctx: &Ctx<Agent>, seen: &Designator) -> Option<Suggest
     Some(ranked)
 }
 
-/// The chosen rollout's parameters, with the arm and grasp of every other
-/// successful rollout after it (by cost) as fallbacks.
+/// The chosen rollout's parameters, with the arm and grasp (and the place
+/// base for that grasp) of every other successful rollout after it (by
+/// cost) as fallbacks.
 pub fn ranked_suggestion(record: &ProjectionRecord) -> Suggestion {
     let Some(best) = record.chosen_parameters() else {
         return Suggestion::default();
@@ -388,6 +389,8 @@ pub fn ranked_suggestion(record: &ProjectionRecord) -> Suggestion {
             let pair = (p.arm.clone(), p.grasp.clone());
             if !s.arm_grasps.contains(&pair) {
                 s.arm_grasps.push(pair);
+                s.place_bases
+                    .push((p.arm.clone(), p.grasp.clone(), p.place_base));
             }
         }
     }
