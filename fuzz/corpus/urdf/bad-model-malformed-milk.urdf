@@ -1,0 +1,1 @@
+<robot name='milk'><link name='milk'>

@@ -1,0 +1,9 @@
+<?xml version="1.0"?>
+<robot name="env">
+
+<link name="a"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<link name="b"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<link name="c"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
+<joint name="j" type="fixed"><parent link="a"/><child link="c"/></joint>
+</robot>

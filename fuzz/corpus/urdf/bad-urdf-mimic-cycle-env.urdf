@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<robot name="env">
+
+<link name="a"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<link name="b"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<link name="c"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<joint name="j1" type="revolute"><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  <mimic joint="j2"/><parent link="a"/><child link="b"/></joint>
+<joint name="j2" type="revolute"><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  <mimic joint="j1"/><parent link="b"/><child link="c"/></joint>
+</robot>

@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="env">
+
+<link name="a"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<link name="b"><collision><geometry><box size="1 1 0.1"/></geometry></collision></link>
+<joint name="j" type="revolute"><axis xyz="0 0 1"/><limit lower="nan" upper="1" effort="1" velocity="1"/>
+  <parent link="a"/><child link="b"/></joint>
+</robot>
