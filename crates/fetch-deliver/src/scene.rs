@@ -167,7 +167,10 @@ impl Scene {
 
         let resolve = |p: &Path, what: &str| -> Result<PathBuf, FetchDeliverError> {
             let full = dir.join(p);
-            if full.canonicalize().ok() == path.canonicalize().ok() {
+            // Two paths that do not exist are not the same file.
+            if let (Ok(a), Ok(b)) = (full.canonicalize(), path.canonicalize())
+                && a == b
+            {
                 return Err(bad(
                     what.into(),
                     format!("refers to the scene file itself ({})", p.display()),
