@@ -10,40 +10,257 @@ The kinematics and collision queries of the Rust crates, with numpy::
     world = prospect.World(robot, "assets/kitchen/kitchen.urdf")
     world.set_base(0.0, 0.0, 0.0)
     print(world.collisions())                              # [((kind, name), (kind, name)), ...]
+
+Scenes, designators, plans and task trees (each function's docstring has
+an example that runs as a test)::
+
+    scene = prospect.Scene.breakfast()                     # or prospect.Scene.load(path)
+    pick = prospect.Designator.parse("(an action (type picking-up) (arm left))")
+    run = prospect.run(scene, seed=1, project=True)        # results.ScenarioRun
+    ok, as_json = run.transports[0].success, run.to_dict() # the CLI's `run --json`
+    answers = run.tree.query("action_subtask(P, fetching, T, A), task_outcome(T, succeeded)")
+    record = prospect.project(scene, "milk", cost=lambda rollout, base: rollout.failures)
+    report = prospect.experiment(scene, runs=2)            # Ctrl-C stops it cleanly
+
+A process-module backend written in Python drives the plans' motions (see
+`run`): `prospect.run(scene, project=True, backend=MyRobot())`.
 """
 
+from __future__ import annotations
+
+from typing import Any, Callable, Optional, Tuple, Union
+
+from prospect import _native
 from prospect._native import (
     Chain,
     DescriptionError,
+    Designator,
+    Failure,
     IkError,
     IkNotConverged,
     IkSolution,
     KinematicsError,
     LoadError,
     ParseError,
+    PlanFailure,
     PlanningError,
     ProspectError,
     Robot,
+    Scene,
     SceneError,
+    Task,
+    TaskTree,
     UrdfError,
     World,
     __version__,
+)
+from prospect.results import (
+    Estimate,
+    ExperimentReport,
+    Parameters,
+    ProjectionRecord,
+    ProjectionSummary,
+    Rollout,
+    ScenarioRun,
+    Summary,
+    TransportResult,
 )
 
 __all__ = [
     "Chain",
     "DescriptionError",
+    "Designator",
+    "Estimate",
+    "ExperimentReport",
+    "Failure",
     "IkError",
     "IkNotConverged",
     "IkSolution",
     "KinematicsError",
     "LoadError",
+    "Parameters",
     "ParseError",
+    "PlanFailure",
     "PlanningError",
+    "ProjectionRecord",
+    "ProjectionSummary",
     "ProspectError",
     "Robot",
+    "Rollout",
+    "Scene",
+    "ScenarioRun",
     "SceneError",
+    "Summary",
+    "Task",
+    "TaskTree",
+    "TransportResult",
     "UrdfError",
     "World",
     "__version__",
+    "experiment",
+    "project",
+    "run",
 ]
+
+#: A cost function: `cost(rollout, base) -> float`, lower is better; `base`
+#: is the robot's current base pose `(x, y, yaw)`.
+CostFunction = Callable[[Rollout, Tuple[float, float, float]], float]
+Cost = Union[str, CostFunction]
+
+
+def _native_cost(cost: Cost) -> Any:
+    """The native form of a cost argument: a name, or a callable that
+    receives the rollout as the native layer hands it (dict and tree)."""
+    if isinstance(cost, str):
+        return cost
+    if not callable(cost):
+        raise TypeError('cost must be "distance", "failures" or a callable (rollout, base) -> float')
+
+    def native(d: Any, tree: Optional[TaskTree], base: Tuple[float, float, float]) -> float:
+        return float(cost(Rollout.from_native(d, tree), base))
+
+    return native
+
+
+def _cost_name(cost: Cost) -> Optional[str]:
+    return None if isinstance(cost, str) else getattr(cost, "__name__", "python")
+
+
+def _scene(scene: Optional[Scene]) -> Scene:
+    return Scene.breakfast() if scene is None else scene
+
+
+def run(
+    scene: Optional[Scene] = None,
+    *,
+    seed: int = 1,
+    project: bool = False,
+    rollouts: int = 4,
+    max_rollouts: Optional[int] = None,
+    cost: Cost = "distance",
+    reproject: Union[None, float, Tuple[float, float]] = None,
+    backend: Any = None,
+) -> ScenarioRun:
+    """One scenario run: every transport of `scene` (default: the breakfast
+    scene), in order, in the simulated reality seeded with `seed`; with
+    `project=True` each fetch and deliver is first projected
+    (`with_projected_task_tree`: `rollouts` per batch, up to `max_rollouts`,
+    ranked by `cost`). `reproject` (metres, or (metres, radians)) projects
+    again when re-perception moved the object by more than that.
+
+    `backend` replaces the simulated reality with process modules written in
+    Python: an object with any of the methods `navigate(x, y, yaw)`,
+    `park_arms()`, `move_torso(height)`, `look_at((x, y, z))`,
+    `detect(object_type) -> [(name, (4, 4) pose), ...]`,
+    `move_arm(arm, key_poses (K, 4, 4), touching)`,
+    `set_gripper(arm, opening)`, `grip(arm, object, force)`, `release(arm)`
+    (each returns the seconds it took, or None), and optionally
+    `localize() -> (x, y, yaw)` and `joint_states() -> {joint: value}` to
+    report where the robot truly is. Every motion is checked in the robot's
+    belief first (reachability, collisions); a missing method is carried out
+    in the belief only. A method that raises fails that motion: raise
+    `prospect.PlanFailure(failure_class, message)` for a failure class of the
+    paper; any other exception becomes the motion's low-level failure with
+    the exception in its message, and the plans' failure handling goes on.
+    A run with a backend is judged by the belief.
+
+    >>> class MyRobot:
+    ...     def __init__(self): self.log = []
+    ...     def navigate(self, x, y, yaw):
+    ...         self.log.append(("navigate", round(x, 2), round(y, 2)))  # send the goal here
+    ...         return 2.0                                               # seconds it took
+    ...     def move_arm(self, arm, key_poses, touching):
+    ...         if arm == "left":
+    ...             raise prospect.PlanFailure("manipulation-goal-not-reached", "left arm controller is off")
+    >>> robot = MyRobot()
+    >>> r = prospect.run(seed=1, project=True, backend=robot)
+    >>> len(r.transports), robot.log[0][0]
+    (5, 'navigate')
+    """
+    native = _native.run(
+        _scene(scene),
+        seed=seed,
+        project=project,
+        rollouts=rollouts,
+        max_rollouts=max_rollouts,
+        cost=_native_cost(cost),
+        cost_name=_cost_name(cost),
+        reproject=reproject,
+        backend=backend,
+    )
+    return ScenarioRun.from_native(native)
+
+
+def project(
+    scene: Optional[Scene] = None,
+    object: str = "milk",
+    *,
+    seed: int = 1,
+    rollouts: int = 4,
+    max_rollouts: Optional[int] = None,
+    cost: Cost = "distance",
+) -> ProjectionRecord:
+    """One projection of fetching and delivering `object` of `scene`
+    (default: the breakfast scene) to its target, from the scene's initial
+    belief: `rollouts` rollouts per batch (further batches while none
+    succeeded, up to `max_rollouts`), ranked by `cost`: "distance" (the
+    paper's), "failures", or a Python callable `cost(rollout, base)` where
+    `rollout` is a `prospect.Rollout` (with its task tree) and `base` the
+    robot's `(x, y, yaw)`. An exception in the callable fails that rollout,
+    with the exception in its `outcome`; the others are still ranked.
+
+    >>> def fewest_failures_then_right_arm(rollout, base):
+    ...     p = rollout.parameters
+    ...     return rollout.failures + (0.0 if p.arm == "right" else 0.5)
+    >>> record = prospect.project(object="milk", cost=fewest_failures_then_right_arm)
+    >>> record.cost_function, record.chosen is not None
+    ('fewest_failures_then_right_arm', True)
+    """
+    native = _native.project(
+        _scene(scene),
+        object,
+        seed=seed,
+        rollouts=rollouts,
+        max_rollouts=max_rollouts,
+        cost=_native_cost(cost),
+        cost_name=_cost_name(cost),
+    )
+    return ProjectionRecord.from_native(native)
+
+
+def experiment(
+    scene: Optional[Scene] = None,
+    runs: int = 100,
+    *,
+    seed: int = 1,
+    rollouts: int = 4,
+    max_rollouts: Optional[int] = None,
+    cost: Cost = "distance",
+    reproject: Union[None, float, Tuple[float, float]] = None,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> ExperimentReport:
+    """The paper's breakfast experiment on `scene` (default: the breakfast
+    scene): `runs` scenario runs without projection and `runs` with it, on
+    the same seeds, on `threads` threads (default: every core), with the GIL
+    released. `progress(done, total)` is called in this thread as runs
+    finish. Ctrl-C stops it cleanly: no new run starts, the running ones
+    finish, and `KeyboardInterrupt` is raised.
+
+    >>> report = prospect.experiment(runs=2, threads=2)
+    >>> sorted(report.to_dict()) == ["cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"]
+    True
+    """
+    native = _native.experiment(
+        _scene(scene),
+        runs,
+        seed=seed,
+        rollouts=rollouts,
+        max_rollouts=max_rollouts,
+        cost=_native_cost(cost),
+        cost_name=_cost_name(cost),
+        reproject=reproject,
+        threads=threads,
+        progress=progress,
+    )
+    return ExperimentReport.from_native(native)

@@ -21,3 +21,16 @@ def test_package_docstring_example_runs(capsys) -> None:  # type: ignore[no-unty
     finally:
         os.chdir(cwd)
     assert capsys.readouterr().out.startswith("[")
+
+
+def test_function_docstring_examples_run() -> None:
+    """The examples in the docstrings of run, project and experiment (a
+    Python backend, a Python cost function, an experiment) run as written."""
+    import doctest
+
+    for f in (prospect.run, prospect.project, prospect.experiment):
+        assert f.__doc__ is not None and ">>>" in f.__doc__, f.__name__
+        runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+        for test in doctest.DocTestFinder().find(f, f.__name__, globs={"prospect": prospect}):
+            runner.run(test)
+        assert runner.failures == 0 and runner.tries > 0, f.__name__

@@ -44,6 +44,9 @@ pub enum FetchDeliverError {
     /// A request that cannot be carried out: an unknown object, zero rollouts.
     #[error("{0}")]
     Invalid(String),
+    /// The caller asked a long run (an experiment) to stop before it finished.
+    #[error("interrupted before the last run finished")]
+    Interrupted,
 }
 
 impl FetchDeliverError {

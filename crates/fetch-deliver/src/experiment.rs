@@ -133,6 +133,19 @@ pub fn run_experiment(
     config: &ExperimentConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<ExperimentReport, FetchDeliverError> {
+    run_experiment_until(domain, config, progress, &|| false)
+}
+
+/// [`run_experiment`] that stops early: `stop` is asked before each run
+/// starts (from any thread); once it says `true`, no further run starts and
+/// the experiment ends with [`FetchDeliverError::Interrupted`] when the
+/// running ones have finished (Ctrl-C in the CLI or Python).
+pub fn run_experiment_until(
+    domain: &Arc<Domain>,
+    config: &ExperimentConfig,
+    progress: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<ExperimentReport, FetchDeliverError> {
     if config.runs == 0 {
         return Err(FetchDeliverError::Invalid(
             "an experiment needs at least one run".into(),
@@ -145,6 +158,9 @@ pub fn run_experiment(
     let results: Result<Vec<ScenarioRun>, FetchDeliverError> = jobs
         .par_iter()
         .map(|&(i, projects)| {
+            if stop() {
+                return Err(FetchDeliverError::Interrupted);
+            }
             let r = run_scenario(
                 domain,
                 derive_seed(config.seed, i as u64),

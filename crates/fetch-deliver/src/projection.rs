@@ -59,6 +59,12 @@ impl Projection {
         }
     }
 
+    /// The world, to correct it from outside (a backend that wraps
+    /// projection and reads back what a real robot reports).
+    pub fn belief_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
     /// The world as projection left it.
     pub fn into_world(self) -> World {
         self.world

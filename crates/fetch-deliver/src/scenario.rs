@@ -11,6 +11,7 @@ use serde::Serialize;
 use crate::domain::{Agent, Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
 use crate::plans::transport_designator;
+use crate::process_module::ProcessModules;
 use crate::projected::{ProjectionRecord, paper_counts};
 use crate::reality::SimulatedReality;
 use crate::seed::derive_seed;
@@ -105,7 +106,6 @@ pub fn run_scenario(
     seed: u64,
     projection: Option<ProjectionSettings>,
 ) -> Result<ScenarioRun, FetchDeliverError> {
-    let start = Instant::now();
     let scene = &domain.scene;
     let reality = SimulatedReality::new(
         scene.initial.fork(),
@@ -114,7 +114,22 @@ pub fn run_scenario(
         scene.timing.clone(),
         derive_seed(scene.noise.seed, seed),
     );
-    let mut agent = Agent::new(Box::new(reality), domain.clone(), derive_seed(seed, 0x5eed));
+    run_scenario_on(domain, Box::new(reality), seed, projection)
+}
+
+/// Runs every transport of the domain's scene on the process modules `pm`
+/// (a real robot, or any backend of the user's), projecting before each
+/// fetch when `projection` is set. A backend without a ground truth is
+/// judged by its belief.
+pub fn run_scenario_on(
+    domain: &Arc<Domain>,
+    pm: Box<dyn ProcessModules>,
+    seed: u64,
+    projection: Option<ProjectionSettings>,
+) -> Result<ScenarioRun, FetchDeliverError> {
+    let start = Instant::now();
+    let scene = &domain.scene;
+    let mut agent = Agent::new(pm, domain.clone(), derive_seed(seed, 0x5eed));
     let projects = projection.is_some();
     agent.projection = projection;
     let mut designators = Vec::new();

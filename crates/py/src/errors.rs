@@ -7,16 +7,20 @@
 //! ├── LoadError             a file that cannot be read
 //! │   ├── UrdfError         malformed or impossible URDF, missing or bad mesh
 //! │   └── DescriptionError  robot description TOML that does not fit its URDF
-//! ├── SceneError            unknown objects or surfaces, bad world state
-//! ├── PlanningError         plans (hook for the domain crate)
+//! ├── SceneError            a scene file that does not fit, unknown objects or surfaces, bad world state
+//! ├── PlanningError         authoring mistakes: no rule for a designator, a plan that cannot run
+//! ├── PlanFailure           raised by a Python process module: a plan failure of a given class
 //! └── KinematicsError       unknown joint or link, wrong length, NaN, bad pose
 //!     └── IkError           invalid IK options
 //!         └── IkNotConverged  no solution within the budget (best_q attached)
 //! ```
 
+use prospect_designators::DesignatorError;
+use prospect_fetch_deliver::FetchDeliverError;
 use prospect_ik::IkError as RustIkError;
+use prospect_introspect::IntrospectError;
 use prospect_world::WorldError;
-use pyo3::exceptions::PyException;
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt};
 use pyo3::prelude::*;
 use pyo3::{PyErr, create_exception};
 
@@ -64,6 +68,12 @@ create_exception!(
 );
 create_exception!(
     prospect,
+    PlanFailure,
+    ProspectError,
+    "Raise it in a Python process module to fail the motion with a failure class of the paper: PlanFailure(failure_class, message)."
+);
+create_exception!(
+    prospect,
     KinematicsError,
     ProspectError,
     "Bad kinematic input: unknown joint or link, wrong length, non-finite number, not a rigid transform."
@@ -90,6 +100,12 @@ pub enum Error {
     World(WorldError),
     /// An error of `prospect-ik`.
     Ik(RustIkError),
+    /// An error of `prospect-designators`.
+    Designator(DesignatorError),
+    /// An error of `prospect-introspect`.
+    Introspect(IntrospectError),
+    /// An error of `prospect-fetch-deliver`.
+    FetchDeliver(FetchDeliverError),
     /// Bad kinematic input detected here (raised as `KinematicsError`).
     Kinematics(String),
     /// Bad arguments of another kind (raised as `ValueError`).
@@ -110,6 +126,24 @@ impl From<RustIkError> for Error {
     }
 }
 
+impl From<DesignatorError> for Error {
+    fn from(e: DesignatorError) -> Self {
+        Error::Designator(e)
+    }
+}
+
+impl From<IntrospectError> for Error {
+    fn from(e: IntrospectError) -> Self {
+        Error::Introspect(e)
+    }
+}
+
+impl From<FetchDeliverError> for Error {
+    fn from(e: FetchDeliverError) -> Self {
+        Error::FetchDeliver(e)
+    }
+}
+
 impl From<PyErr> for Error {
     fn from(e: PyErr) -> Self {
         Error::Py(e)
@@ -121,6 +155,9 @@ impl From<Error> for PyErr {
         match e {
             Error::World(e) => world_error(e),
             Error::Ik(e) => ik_error(e),
+            Error::Designator(e) => designator_error(e),
+            Error::Introspect(e) => ParseError::new_err(e.to_string()),
+            Error::FetchDeliver(e) => fetch_deliver_error(e),
             Error::Kinematics(m) => KinematicsError::new_err(m),
             Error::Value(m) => pyo3::exceptions::PyValueError::new_err(m),
             Error::Py(e) => e,
@@ -145,6 +182,25 @@ fn world_error(e: WorldError) -> PyErr {
         | WorldError::UnknownLink { .. }
         | WorldError::NonFinite { .. } => KinematicsError::new_err(message),
         _ => SceneError::new_err(message),
+    }
+}
+
+/// The Python exception for an error of `prospect-designators`.
+fn designator_error(e: DesignatorError) -> PyErr {
+    match e {
+        DesignatorError::Parse { .. } => ParseError::new_err(e.to_string()),
+        _ => PlanningError::new_err(e.to_string()),
+    }
+}
+
+/// The Python exception for an error of `prospect-fetch-deliver`.
+fn fetch_deliver_error(e: FetchDeliverError) -> PyErr {
+    match e {
+        FetchDeliverError::Io { .. } => LoadError::new_err(e.to_string()),
+        FetchDeliverError::World(w) => world_error(w),
+        FetchDeliverError::Designator(d) => designator_error(d),
+        FetchDeliverError::Interrupted => PyKeyboardInterrupt::new_err(e.to_string()),
+        _ => SceneError::new_err(e.to_string()),
     }
 }
 
@@ -190,6 +246,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DescriptionError", py.get_type::<DescriptionError>())?;
     m.add("SceneError", py.get_type::<SceneError>())?;
     m.add("PlanningError", py.get_type::<PlanningError>())?;
+    m.add("PlanFailure", py.get_type::<PlanFailure>())?;
     m.add("KinematicsError", py.get_type::<KinematicsError>())?;
     m.add("IkError", py.get_type::<IkError>())?;
     m.add("IkNotConverged", py.get_type::<IkNotConverged>())?;

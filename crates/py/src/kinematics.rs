@@ -88,7 +88,8 @@ pub struct PyRobot {
 }
 
 impl PyRobot {
-    fn new(source: RobotSource, py: Python<'_>) -> Result<PyRobot, Error> {
+    /// Loads the robot of `source` (without the GIL).
+    pub fn new(source: RobotSource, py: Python<'_>) -> Result<PyRobot, Error> {
         let src = source.clone();
         let robot = py.detach(move || src.load())?;
         let arms = robot

@@ -6,11 +6,24 @@
 //!   crate error;
 //! - [`kinematics`]: `Robot` (loading, FK, Jacobian, IK, batched IK) and
 //!   `Chain`;
-//! - [`world`]: `World` (state, collision queries, forks).
+//! - [`world`]: `World` (state, collision queries, forks);
+//! - [`scene`]: `Scene` (scene files, the built-in breakfast scene,
+//!   designator resolution);
+//! - [`designator`]: `Designator` (text syntax, Python values);
+//! - [`tree`]: `TaskTree`, `Task`, `Failure` (introspection, queries);
+//! - [`plans`]: `run`, `project`, `experiment`, Python cost functions;
+//! - [`backend`]: process modules written in Python;
+//! - [`json`]: results as plain Python values.
 
 pub mod arrays;
+pub mod backend;
+pub mod designator;
 pub mod errors;
+pub mod json;
 pub mod kinematics;
+pub mod plans;
+pub mod scene;
+pub mod tree;
 pub mod world;
 
 use pyo3::prelude::*;
@@ -24,5 +37,13 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<kinematics::PyChain>()?;
     m.add_class::<kinematics::IkSolution>()?;
     m.add_class::<world::PyWorld>()?;
+    m.add_class::<scene::PyScene>()?;
+    m.add_class::<designator::PyDesignator>()?;
+    m.add_class::<tree::PyTaskTree>()?;
+    m.add_class::<tree::PyTask>()?;
+    m.add_class::<tree::PyFailure>()?;
+    m.add_function(wrap_pyfunction!(plans::run, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::project, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::experiment, m)?)?;
     Ok(())
 }

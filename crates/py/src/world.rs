@@ -32,6 +32,16 @@ pub struct PyWorld {
 }
 
 impl PyWorld {
+    /// A Python world over `world`, whose robot is `robot`.
+    pub fn from_world(robot: Py<PyRobot>, world: World) -> PyWorld {
+        let scratch = world.statics().scratch();
+        PyWorld {
+            robot,
+            world,
+            scratch,
+        }
+    }
+
     fn query(
         environment: bool,
         objects: bool,

@@ -1,0 +1,417 @@
+//! The plans from Python: `run` (one scenario run in simulated reality or on
+//! a Python backend), `project` (one projection of fetch and deliver) and
+//! `experiment` (the paper's breakfast experiment), with the GIL released
+//! while Rust works.
+//!
+//! Results come back as the serde output the CLI prints with `--json`
+//! (plain dicts) plus the task trees; the package `prospect` wraps them in
+//! dataclasses (`prospect.results`).
+//!
+//! A cost function may be a Python callable: it is called with the GIL for
+//! each successful rollout as `cost(rollout: dict, tree: TaskTree,
+//! base: (x, y, yaw)) -> float`. A Python exception in it fails that
+//! rollout, with the exception in the rollout's outcome (the domain crate
+//! isolates a failing cost function with `catch_unwind`; the exception
+//! travels there as the unwinding payload, without a panic message).
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use prospect_fetch_deliver::cost::CostFunction;
+use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment_until};
+use prospect_fetch_deliver::plans::transport_designator;
+use prospect_fetch_deliver::pose::to_desig;
+use prospect_fetch_deliver::projected::{ProjectionRecord, Rollout, project as project_rust};
+use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_on};
+use prospect_fetch_deliver::seed::derive_seed;
+use prospect_fetch_deliver::{FetchDeliverError, ProjectionSettings};
+use prospect_world::BasePose;
+use pyo3::exceptions::{PyException, PyTypeError};
+use pyo3::prelude::*;
+
+use crate::backend::{Fatal, PythonBackend};
+use crate::errors::Error;
+use crate::json::serialize;
+use crate::scene::PyScene;
+use crate::tree::PyTaskTree;
+
+/// A rollout as Python sees it: its dict and its task tree.
+type PyRollouts = Vec<(Py<PyAny>, Option<PyTaskTree>)>;
+/// A projection record as Python sees it.
+type PyRecord = (Py<PyAny>, PyRollouts);
+/// A scenario run as Python sees it: its dict, its tree and its projections.
+type PyRun = (Py<PyAny>, PyTaskTree, Vec<PyRecord>);
+
+/// The cost function of a `cost` argument: "distance", "failures" or a
+/// Python callable (named `cost_name`, default its `__name__`).
+fn cost_function(
+    cost: &Bound<'_, PyAny>,
+    cost_name: Option<String>,
+    fatal: &Fatal,
+) -> Result<CostFunction, Error> {
+    if let Ok(name) = cost.extract::<String>() {
+        return match name.as_str() {
+            "distance" => Ok(CostFunction::Distance),
+            "failures" => Ok(CostFunction::Failures),
+            other => Err(Error::Value(format!(
+                "cost must be \"distance\", \"failures\" or a callable, got \"{other}\""
+            ))),
+        };
+    }
+    if !cost.is_callable() {
+        return Err(Error::Py(PyTypeError::new_err(
+            "cost must be \"distance\", \"failures\" or a callable (rollout, tree, base) -> float",
+        )));
+    }
+    let name = match cost_name {
+        Some(n) => n,
+        None => cost
+            .getattr("__name__")
+            .and_then(|n| n.extract::<String>())
+            .unwrap_or_else(|_| "python".into()),
+    };
+    let f: Py<PyAny> = cost.clone().unbind();
+    let fatal = fatal.clone();
+    Ok(CostFunction::Custom(
+        name,
+        Arc::new(move |rollout: &Rollout, from: BasePose| -> f64 {
+            let outcome = Python::attach(|py| -> PyResult<f64> {
+                let d = serialize(py, rollout).map_err(PyErr::from)?;
+                let tree = rollout.tree.clone().map(|tree| PyTaskTree { tree });
+                f.bind(py)
+                    .call1((d, tree, (from.x, from.y, from.yaw)))?
+                    .extract::<f64>()
+            });
+            match outcome {
+                Ok(c) => c,
+                Err(e) => {
+                    let message = Python::attach(|py| {
+                        if !e.is_instance_of::<PyException>(py) {
+                            fatal.set(e.clone_ref(py));
+                        }
+                        let kind = e
+                            .get_type(py)
+                            .name()
+                            .map(|n| n.to_string())
+                            .unwrap_or_else(|_| "exception".into());
+                        format!("Python cost function raised {kind}: {}", e.value(py))
+                    });
+                    // The domain crate ranks under catch_unwind: this fails
+                    // the rollout with the message, without a panic hook.
+                    std::panic::resume_unwind(Box::new(message))
+                }
+            }
+        }),
+    ))
+}
+
+/// Projection settings from the keyword arguments.
+fn settings(
+    rollouts: usize,
+    max_rollouts: Option<usize>,
+    cost: &Bound<'_, PyAny>,
+    cost_name: Option<String>,
+    reproject: Option<(f64, f64)>,
+    fatal: &Fatal,
+) -> Result<ProjectionSettings, Error> {
+    if rollouts == 0 {
+        return Err(Error::Value("rollouts must be at least 1".into()));
+    }
+    let max_rollouts = max_rollouts.unwrap_or(rollouts.max(16));
+    if max_rollouts < rollouts {
+        return Err(Error::Value(format!(
+            "max_rollouts ({max_rollouts}) must be at least rollouts ({rollouts})"
+        )));
+    }
+    if let Some((m, a)) = reproject
+        && !(m.is_finite() && m >= 0.0 && a.is_finite() && a >= 0.0)
+    {
+        return Err(Error::Value(format!(
+            "reproject must be finite distances >= 0 (metres, radians), got ({m}, {a})"
+        )));
+    }
+    Ok(ProjectionSettings {
+        rollouts,
+        max_rollouts,
+        cost: cost_function(cost, cost_name, fatal)?,
+        reproject,
+    })
+}
+
+/// A `reproject` argument: metres, or (metres, radians); the angle
+/// defaults to 0.5 rad as in the CLI.
+fn reproject_of(value: Option<&Bound<'_, PyAny>>) -> Result<Option<(f64, f64)>, Error> {
+    let Some(v) = value else { return Ok(None) };
+    if v.is_none() {
+        return Ok(None);
+    }
+    if let Ok(m) = v.extract::<f64>() {
+        return Ok(Some((m, 0.5)));
+    }
+    Ok(Some(v.extract::<(f64, f64)>()?))
+}
+
+fn record_to_py(py: Python<'_>, r: &ProjectionRecord) -> Result<PyRecord, Error> {
+    let d = serialize(py, r)?;
+    let rollouts = r
+        .rollouts
+        .iter()
+        .map(|x| {
+            Ok((
+                serialize(py, x)?,
+                x.tree.clone().map(|tree| PyTaskTree { tree }),
+            ))
+        })
+        .collect::<Result<_, Error>>()?;
+    Ok((d, rollouts))
+}
+
+fn run_to_py(py: Python<'_>, r: &ScenarioRun) -> Result<PyRun, Error> {
+    Ok((
+        serialize(py, r)?,
+        PyTaskTree {
+            tree: r.tree.clone(),
+        },
+        r.projections
+            .iter()
+            .map(|p| record_to_py(py, p))
+            .collect::<Result<_, _>>()?,
+    ))
+}
+
+/// Raises the error a Python callback kept, if any.
+fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
+    match fatal.take() {
+        Some(e) => Err(Error::Py(e)),
+        None => Ok(()),
+    }
+}
+
+/// One scenario run: every transport of the scene, in simulated reality
+/// (or on the Python process-module `backend`), projecting before each
+/// fetch when `project` is true. Returns `(run dict, task tree,
+/// projections)`.
+#[pyfunction]
+#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn run(
+    py: Python<'_>,
+    scene: &PyScene,
+    seed: u64,
+    project: bool,
+    rollouts: usize,
+    max_rollouts: Option<usize>,
+    cost: Option<&Bound<'_, PyAny>>,
+    cost_name: Option<String>,
+    reproject: Option<&Bound<'_, PyAny>>,
+    backend: Option<Py<PyAny>>,
+) -> Result<PyRun, Error> {
+    let fatal = Fatal::default();
+    let distance = pyo3::types::PyString::new(py, "distance").into_any();
+    let cost = cost.unwrap_or(&distance);
+    let s = settings(
+        rollouts,
+        max_rollouts,
+        cost,
+        cost_name,
+        reproject_of(reproject)?,
+        &fatal,
+    )?;
+    let domain = scene.domain.clone();
+    let f = fatal.clone();
+    let result = py.detach(move || -> Result<ScenarioRun, FetchDeliverError> {
+        let projection = project.then_some(s);
+        match backend {
+            None => run_scenario(&domain, seed, projection),
+            Some(object) => {
+                let pm = PythonBackend::new(
+                    domain.clone(),
+                    domain.scene.initial.fork(),
+                    object,
+                    derive_seed(seed, 0xbac),
+                    f,
+                );
+                run_scenario_on(&domain, Box::new(pm), seed, projection)
+            }
+        }
+    });
+    raise_fatal(&fatal)?;
+    run_to_py(py, &result?)
+}
+
+/// One projection of fetching and delivering `object` to its target, from
+/// the belief a search would leave (the scene's initial state). Returns
+/// `(record dict, [(rollout dict, task tree or None), ...])`.
+#[pyfunction]
+#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn project(
+    py: Python<'_>,
+    scene: &PyScene,
+    object: &str,
+    seed: u64,
+    rollouts: usize,
+    max_rollouts: Option<usize>,
+    cost: Option<&Bound<'_, PyAny>>,
+    cost_name: Option<String>,
+) -> Result<PyRecord, Error> {
+    let fatal = Fatal::default();
+    let distance = pyo3::types::PyString::new(py, "distance").into_any();
+    let cost = cost.unwrap_or(&distance);
+    let s = settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?;
+    let domain = scene.domain.clone();
+    let sc = &domain.scene;
+    let transport = sc.transport(object)?;
+    let o = sc.object(object)?;
+    let d = transport_designator(transport, &o.object_type);
+    let missing = |key: &str| Error::Value(format!("the transport designator has no {key}"));
+    let obj = d
+        .get_designator("object")
+        .ok_or_else(|| missing("object"))?
+        .clone()
+        .with("pose", to_desig(&sc.initial.object_pose(object)?));
+    let target = d
+        .get_designator("target")
+        .ok_or_else(|| missing("target"))?
+        .clone();
+    let dom = domain.clone();
+    let record = py.detach(move || {
+        let belief = dom.scene.initial.fork();
+        project_rust(&dom, &belief, &obj, &target, &s, seed)
+    });
+    raise_fatal(&fatal)?;
+    record_to_py(py, &record)
+}
+
+/// The breakfast experiment: `runs` scenario runs without projection and
+/// `runs` with it, paired by seed, on `threads` threads (default: all
+/// cores). `progress(done, total)` is called from this thread as runs
+/// finish. Ctrl-C stops it cleanly: no new run starts, the running ones
+/// finish, and `KeyboardInterrupt` is raised. Returns `(report dict, first
+/// run without projection, first run with projection)`.
+#[pyfunction]
+#[pyo3(signature = (scene, runs=100, *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, threads=None, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn experiment(
+    py: Python<'_>,
+    scene: &PyScene,
+    runs: usize,
+    seed: u64,
+    rollouts: usize,
+    max_rollouts: Option<usize>,
+    cost: Option<&Bound<'_, PyAny>>,
+    cost_name: Option<String>,
+    reproject: Option<&Bound<'_, PyAny>>,
+    threads: Option<usize>,
+    progress: Option<Py<PyAny>>,
+) -> Result<(Py<PyAny>, PyRun, PyRun), Error> {
+    if runs == 0 {
+        return Err(Error::Value("runs must be at least 1".into()));
+    }
+    if threads == Some(0) {
+        return Err(Error::Value("threads must be at least 1".into()));
+    }
+    let fatal = Fatal::default();
+    let distance = pyo3::types::PyString::new(py, "distance").into_any();
+    let cost = cost.unwrap_or(&distance);
+    let config = ExperimentConfig {
+        runs,
+        seed,
+        projection: settings(
+            rollouts,
+            max_rollouts,
+            cost,
+            cost_name,
+            reproject_of(reproject)?,
+            &fatal,
+        )?,
+    };
+    let domain = scene.domain.clone();
+    let total = 2 * runs;
+    let done = Arc::new(AtomicUsize::new(0));
+    let stop = Arc::new(AtomicBool::new(false));
+    let (tx, rx) = mpsc::channel::<()>();
+    let report = std::thread::scope(|s| -> Result<_, Error> {
+        let worker = {
+            let (done, stop, fatal) = (done.clone(), stop.clone(), fatal.clone());
+            let domain = domain.clone();
+            let config = config.clone();
+            s.spawn(move || {
+                let tx = std::sync::Mutex::new(tx);
+                let go = || {
+                    run_experiment_until(
+                        &domain,
+                        &config,
+                        &|| {
+                            done.fetch_add(1, Ordering::Relaxed);
+                            if let Ok(tx) = tx.lock() {
+                                let _ = tx.send(());
+                            }
+                        },
+                        &|| stop.load(Ordering::Relaxed) || fatal.is_set(),
+                    )
+                };
+                match threads {
+                    None => go(),
+                    Some(t) => match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
+                        Ok(pool) => pool.install(go),
+                        Err(e) => Err(FetchDeliverError::Invalid(format!(
+                            "cannot start {t} threads: {e}"
+                        ))),
+                    },
+                }
+            })
+        };
+        // This (the main) thread waits without the GIL, and between runs
+        // takes it to check for Ctrl-C and to report progress.
+        let mut interrupted: Option<PyErr> = None;
+        let mut rx = rx;
+        loop {
+            let (finished, back) = py.detach(move || {
+                let finished = match rx.recv_timeout(Duration::from_millis(50)) {
+                    Ok(()) | Err(mpsc::RecvTimeoutError::Timeout) => false,
+                    Err(mpsc::RecvTimeoutError::Disconnected) => true,
+                };
+                (finished, rx)
+            });
+            rx = back;
+            if interrupted.is_none() {
+                if let Err(e) = py.check_signals() {
+                    stop.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                } else if let Some(p) = &progress
+                    && let Err(e) = p.call1(py, (done.load(Ordering::Relaxed), total))
+                {
+                    stop.store(true, Ordering::Relaxed);
+                    interrupted = Some(e);
+                }
+            }
+            if finished {
+                break;
+            }
+        }
+        let result = py.detach(|| worker.join());
+        if let Some(e) = interrupted {
+            return Err(Error::Py(e));
+        }
+        match result {
+            Ok(r) => Ok(r),
+            Err(_) => Err(Error::Value("the experiment thread panicked".into())),
+        }
+    })?;
+    raise_fatal(&fatal)?;
+    let report = report?;
+    let mut d = serde_json::to_value(&report)
+        .map_err(|e| Error::Value(format!("cannot convert the report: {e}")))?;
+    if let Some(o) = d.as_object_mut() {
+        o.remove("first_without");
+        o.remove("first_with");
+    }
+    Ok((
+        crate::json::to_py(py, &d)?,
+        run_to_py(py, &report.first_without)?,
+        run_to_py(py, &report.first_with)?,
+    ))
+}

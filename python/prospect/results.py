@@ -1,0 +1,302 @@
+"""The results of `prospect.run`, `prospect.project` and `prospect.experiment`
+as plain Python objects.
+
+Every result is a dataclass with plain attributes (numbers, strings, lists,
+dicts, other results); task trees are `prospect.TaskTree`s. `to_dict()`
+gives the JSON form, with the same keys as the CLI's `--json` output
+(`prospect run --json`, `prospect project --json`, `prospect experiment
+--json`), so `json.dumps(result.to_dict())` is what the CLI would print.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from prospect._native import TaskTree
+
+__all__ = [
+    "Estimate",
+    "ExperimentReport",
+    "Parameters",
+    "ProjectionRecord",
+    "ProjectionSummary",
+    "Rollout",
+    "ScenarioRun",
+    "Summary",
+    "TransportResult",
+]
+
+# Field metadata: "json": False leaves a field out of to_dict (task trees,
+# records the CLI does not print); "omit": "none" / "empty" leaves it out when
+# it is None / empty, as the Rust serialisation does.
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, _Result):
+        return value.to_dict()
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
+class _Result:
+    """The shared `to_dict` of the result dataclasses."""
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The JSON form, with the CLI's `--json` keys."""
+        out: Dict[str, Any] = {}
+        for f in dataclasses.fields(self):  # type: ignore[arg-type]
+            if not f.metadata.get("json", True):
+                continue
+            v = getattr(self, f.name)
+            omit = f.metadata.get("omit")
+            if (omit == "none" and v is None) or (omit == "empty" and not v):
+                continue
+            out[f.name] = _plain(v)
+        return out
+
+
+@dataclass(frozen=True)
+class Estimate(_Result):
+    """A mean or a rate with its 95% confidence interval, from `n` samples."""
+
+    value: float
+    ci_low: float
+    ci_high: float
+    n: int
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "Estimate":
+        return Estimate(float(d["value"]), float(d["ci_low"]), float(d["ci_high"]), int(d["n"]))
+
+
+@dataclass(frozen=True)
+class Parameters(_Result):
+    """The four parameters projection chooses (the paper's): where the base
+    stood to pick up (`{"position", "orientation"}`), the arm, the grasp, and
+    where the base stood to place."""
+
+    pick_base: Dict[str, List[float]]
+    arm: str
+    grasp: str
+    place_base: Dict[str, List[float]]
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "Parameters":
+        return Parameters(dict(d["pick_base"]), d["arm"], d["grasp"], dict(d["place_base"]))
+
+
+@dataclass(frozen=True)
+class Rollout(_Result):
+    """One rollout of a projection, with its task tree (`None` if it crashed)."""
+
+    index: int
+    seed: int
+    success: bool
+    parameters: Optional[Parameters]
+    failures: int
+    collision_failures: int
+    reachability_failures: int
+    outcome: Optional[str]
+    cost: Optional[float]
+    sim_time_s: float
+    wall_ms: float
+    tree: Optional[TaskTree] = field(default=None, metadata={"json": False}, compare=False)
+
+    @staticmethod
+    def from_native(d: Mapping[str, Any], tree: Optional[TaskTree]) -> "Rollout":
+        p = d.get("parameters")
+        return Rollout(
+            index=d["index"],
+            seed=d["seed"],
+            success=d["success"],
+            parameters=Parameters.from_dict(p) if p is not None else None,
+            failures=d["failures"],
+            collision_failures=d["collision_failures"],
+            reachability_failures=d["reachability_failures"],
+            outcome=d.get("outcome"),
+            cost=d.get("cost"),
+            sim_time_s=d["sim_time_s"],
+            wall_ms=d["wall_ms"],
+            tree=tree,
+        )
+
+
+@dataclass(frozen=True)
+class ProjectionRecord(_Result):
+    """What one projection did: every rollout, the chosen one (its index)."""
+
+    object: str
+    rollouts: List[Rollout]
+    chosen: Optional[int]
+    wall_ms: float
+    cost_function: str
+
+    @property
+    def chosen_parameters(self) -> Optional[Parameters]:
+        """The parameters of the chosen rollout, if any rollout succeeded."""
+        if self.chosen is None:
+            return None
+        return self.rollouts[self.chosen].parameters
+
+    @staticmethod
+    def from_native(native: Tuple[Mapping[str, Any], Sequence[Tuple[Mapping[str, Any], Optional[TaskTree]]]]) -> "ProjectionRecord":
+        d, rollouts = native
+        return ProjectionRecord(
+            object=d["object"],
+            rollouts=[Rollout.from_native(r, t) for r, t in rollouts],
+            chosen=d.get("chosen"),
+            wall_ms=d["wall_ms"],
+            cost_function=d["cost_function"],
+        )
+
+
+@dataclass(frozen=True)
+class ProjectionSummary(_Result):
+    """A projection in brief, as a transport reports it."""
+
+    successful_rollouts: int
+    rollouts: int
+    wall_ms: float
+    chosen: Optional[Tuple[str, str]]
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "ProjectionSummary":
+        c = d.get("chosen")
+        return ProjectionSummary(d["successful_rollouts"], d["rollouts"], d["wall_ms"], (c[0], c[1]) if c else None)
+
+
+@dataclass(frozen=True)
+class TransportResult(_Result):
+    """How one transport went, judged by the ground truth."""
+
+    object: str
+    success: bool
+    failure: Optional[str]
+    collision_failures: int
+    reachability_failures: int
+    all_failures: int
+    sim_time_s: float
+    arm: Optional[str]
+    grasp: Optional[str]
+    projection: Optional[ProjectionSummary]
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "TransportResult":
+        p = d.get("projection")
+        return TransportResult(
+            object=d["object"],
+            success=d["success"],
+            failure=d.get("failure"),
+            collision_failures=d["collision_failures"],
+            reachability_failures=d["reachability_failures"],
+            all_failures=d["all_failures"],
+            sim_time_s=d["sim_time_s"],
+            arm=d.get("arm"),
+            grasp=d.get("grasp"),
+            projection=ProjectionSummary.from_dict(p) if p is not None else None,
+        )
+
+
+@dataclass(frozen=True)
+class ScenarioRun(_Result):
+    """One scenario run: every transport, its task tree and its projections.
+
+    `to_dict()` is `prospect run --json` (with the tree's nodes under
+    `task_tree`)."""
+
+    seed: int
+    projection: bool
+    transports: List[TransportResult]
+    sim_time_s: float
+    wall_ms: float
+    tree: TaskTree = field(metadata={"json": False}, compare=False)
+    projections: List[ProjectionRecord] = field(default_factory=list, metadata={"json": False}, compare=False)
+
+    def to_dict(self) -> Dict[str, Any]:
+        out = super().to_dict()
+        out["task_tree"] = self.tree.to_dict()["nodes"]
+        return out
+
+    @staticmethod
+    def from_native(native: Tuple[Mapping[str, Any], TaskTree, Sequence[Any]]) -> "ScenarioRun":
+        d, tree, projections = native
+        return ScenarioRun(
+            seed=d["seed"],
+            projection=d["projection"],
+            transports=[TransportResult.from_dict(t) for t in d["transports"]],
+            sim_time_s=d["sim_time_s"],
+            wall_ms=d["wall_ms"],
+            tree=tree,
+            projections=[ProjectionRecord.from_native(p) for p in projections],
+        )
+
+
+@dataclass(frozen=True)
+class Summary(_Result):
+    """Per-run averages of one way of running, with 95% confidence intervals."""
+
+    success_rate: Estimate
+    failures_per_run: Estimate
+    collision_failures_per_run: Estimate
+    reachability_failures_per_run: Estimate
+    all_failures_per_run: Estimate
+    sim_runtime_per_run_s: Estimate
+    projection_wall_ms_per_object: Optional[Estimate] = field(default=None, metadata={"omit": "none"})
+    rollouts_per_object: Optional[Estimate] = field(default=None, metadata={"omit": "none"})
+    per_object: Dict[str, "Summary"] = field(default_factory=dict, metadata={"omit": "empty"})
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "Summary":
+        def est(key: str) -> Optional[Estimate]:
+            v = d.get(key)
+            return Estimate.from_dict(v) if v is not None else None
+
+        return Summary(
+            success_rate=Estimate.from_dict(d["success_rate"]),
+            failures_per_run=Estimate.from_dict(d["failures_per_run"]),
+            collision_failures_per_run=Estimate.from_dict(d["collision_failures_per_run"]),
+            reachability_failures_per_run=Estimate.from_dict(d["reachability_failures_per_run"]),
+            all_failures_per_run=Estimate.from_dict(d["all_failures_per_run"]),
+            sim_runtime_per_run_s=Estimate.from_dict(d["sim_runtime_per_run_s"]),
+            projection_wall_ms_per_object=est("projection_wall_ms_per_object"),
+            rollouts_per_object=est("rollouts_per_object"),
+            per_object={k: Summary.from_dict(v) for k, v in d.get("per_object", {}).items()},
+        )
+
+
+@dataclass(frozen=True)
+class ExperimentReport(_Result):
+    """The breakfast experiment: N paired runs without and with projection.
+
+    `to_dict()` is `prospect experiment --json` (without the two first runs,
+    which are attributes here)."""
+
+    runs: int
+    seed: int
+    rollouts: int
+    cost: str
+    without_projection: Summary
+    with_projection: Summary
+    wall_s: float
+    first_without: ScenarioRun = field(metadata={"json": False}, compare=False)
+    first_with: ScenarioRun = field(metadata={"json": False}, compare=False)
+
+    @staticmethod
+    def from_native(native: Tuple[Mapping[str, Any], Any, Any]) -> "ExperimentReport":
+        d, first_without, first_with = native
+        return ExperimentReport(
+            runs=d["runs"],
+            seed=d["seed"],
+            rollouts=d["rollouts"],
+            cost=d["cost"],
+            without_projection=Summary.from_dict(d["without_projection"]),
+            with_projection=Summary.from_dict(d["with_projection"]),
+            wall_s=d["wall_s"],
+            first_without=ScenarioRun.from_native(first_without),
+            first_with=ScenarioRun.from_native(first_with),
+        )
