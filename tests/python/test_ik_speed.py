@@ -1,5 +1,8 @@
 """What Python adds to IK (issue 6): the cost of one `Robot.ik` call above
-the Rust solve, and `ik_batch`'s rate on one core and on all of them.
+the Rust solve, `ik_batch`'s rate on one core and on all of them, and how
+many cores `threads=` keeps busy.
+
+    PROSPECT_ASSERT_SPEED=1 python -m pytest -s tests/python/test_ik_speed.py
 
 The figures are printed; they are asserted only with PROSPECT_ASSERT_SPEED=1,
 on a quiet machine (a shared, loaded one makes them meaningless)."""
@@ -47,16 +50,26 @@ def test_ik_overhead_and_batch_rate() -> None:
         for t in easy:
             robot.ik(chain, t, q0=park)
 
+    # Every core when asked: the CPU time of a batch on `cores` threads is
+    # about `cores` times its wall time (the GIL is released; rayon inside).
+    cores = os.cpu_count() or 1
+    many = np.concatenate([targets] * 4)
+    cpu, wall = time.process_time(), time.perf_counter()
+    robot.ik_batch(chain, many, q0=park, threads=cores)
+    busy = (time.process_time() - cpu) / (time.perf_counter() - wall)
+
     batch_easy = best_of(5, lambda: robot.ik_batch(chain, easy, q0=park, threads=1))
     single = best_of(5, singles)
     overhead_us = (single - batch_easy) / N * 1e6
     print(
         f"\nik_batch: {N / one_core:,.0f} solves/s on one core, {N / all_cores:,.0f} on all cores ({os.cpu_count()});"
+        f" threads={cores} kept {busy:.2f} cores busy;"
         f" a single ik call takes {single / N * 1e6:.2f} us, {overhead_us:.2f} us above the Rust solve ({batch_easy / N * 1e6:.2f} us)"
     )
     if os.environ.get("PROSPECT_ASSERT_SPEED") == "1":
         assert overhead_us <= 2.0
         assert N / one_core >= 70_000
+        assert busy >= 0.8 * cores
 
 
 def test_ik_batch_releases_the_gil() -> None:

@@ -52,3 +52,18 @@ def test_bad_scene_files(tmp_path: Path) -> None:
     unknown.write_text(text.replace('"../', f'"{ASSETS}/').replace('search_surface = "', 'search_surface = "nowhere_', 1))
     with pytest.raises(prospect.SceneError, match="nowhere_"):
         prospect.Scene.load(unknown)
+
+
+def test_scene_world_objects() -> None:
+    scene = prospect.Scene.breakfast()
+    world = scene.world()
+    assert world.object_names == [o["name"] for o in scene.objects]
+    milk = next(o for o in scene.objects if o["name"] == "milk")
+    assert np.array_equal(world.object_pose("milk"), milk["pose"])
+    moved = milk["pose"].copy()
+    moved[0, 3] += 0.1
+    world.set_object_pose("milk", moved)
+    assert np.allclose(world.object_pose("milk"), moved)
+    assert np.array_equal(scene.world().object_pose("milk"), milk["pose"])
+    with pytest.raises(prospect.SceneError, match="teapot"):
+        world.object_pose("teapot")

@@ -193,3 +193,44 @@ pub fn run_experiment_until(
         first_with,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use super::*;
+    use crate::Scene;
+
+    fn breakfast() -> Arc<Domain> {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml");
+        Domain::new(Scene::load(&path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn an_experiment_asked_to_stop_starts_no_further_run() {
+        let domain = breakfast();
+        let config = ExperimentConfig {
+            runs: 50,
+            seed: 1,
+            projection: ProjectionSettings::default(),
+        };
+        let finished = AtomicUsize::new(0);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let r = pool.install(|| {
+            run_experiment_until(
+                &domain,
+                &config,
+                &|| {
+                    finished.fetch_add(1, Ordering::Relaxed);
+                },
+                &|| finished.load(Ordering::Relaxed) >= 3,
+            )
+        });
+        assert!(matches!(r, Err(FetchDeliverError::Interrupted)), "{r:?}");
+        assert_eq!(finished.load(Ordering::Relaxed), 3);
+    }
+}

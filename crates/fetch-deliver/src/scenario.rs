@@ -251,3 +251,35 @@ fn truth_pose(
 ) -> Option<nalgebra::Isometry3<f64>> {
     pm.truth().unwrap_or(pm.belief()).object_pose(object).ok()
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::Scene;
+    use crate::projection::Projection;
+
+    #[test]
+    fn a_backend_without_ground_truth_is_judged_by_its_belief() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml");
+        let domain = Domain::new(Scene::load(&path).unwrap()).unwrap();
+        // Projection as the backend: no noise, no ground truth.
+        let pm = Projection::new(
+            domain.scene.initial.fork(),
+            domain.kinematics.clone(),
+            domain.scene.timing.clone(),
+            7,
+        );
+        let run = run_scenario_on(&domain, Box::new(pm), 7, None).unwrap();
+        assert_eq!(run.transports.len(), domain.scene.transports.len());
+        assert!(
+            run.transports.iter().any(|t| t.success),
+            "{:?}",
+            run.transports
+        );
+        for t in run.transports.iter().filter(|t| t.success) {
+            assert!(t.failure.is_none() && t.arm.is_some());
+        }
+    }
+}

@@ -4,14 +4,14 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use numpy::PyArray2;
+use numpy::{AllowTypeChange, PyArray2, PyArrayLike2};
 use prospect_world::{
     CollisionQuery, CollisionScratch, Environment, LoadConfig, StaticWorld, World, loader,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::pose_to_array;
+use crate::arrays::{pose_from_view, pose_to_array};
 use crate::errors::Error;
 use crate::kinematics::PyRobot;
 
@@ -160,6 +160,36 @@ impl PyWorld {
         name: &str,
     ) -> Result<Bound<'py, PyArray2<f64>>, Error> {
         Ok(pose_to_array(py, &self.world.link_pose(name)?))
+    }
+
+    /// The names of the movable objects.
+    #[getter]
+    fn object_names(&self) -> Vec<String> {
+        self.world
+            .statics()
+            .objects()
+            .iter()
+            .map(|o| o.name.clone())
+            .collect()
+    }
+
+    /// The world pose (4, 4) of object `name`.
+    fn object_pose<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+    ) -> Result<Bound<'py, PyArray2<f64>>, Error> {
+        Ok(pose_to_array(py, &self.world.object_pose(name)?))
+    }
+
+    /// Puts object `name` at `pose` (4, 4).
+    fn set_object_pose(
+        &mut self,
+        name: &str,
+        pose: PyArrayLike2<'_, f64, AllowTypeChange>,
+    ) -> Result<(), Error> {
+        let pose = pose_from_view(pose.as_array(), &|| format!("the pose of {name}"))?;
+        Ok(self.world.set_object_pose(name, pose)?)
     }
 
     /// The colliding pairs `((kind, name), (kind, name))` of the robot
