@@ -98,7 +98,7 @@ def test_experiment(scene: prospect.Scene) -> None:
     assert report.with_projection.projection_wall_ms_per_object is not None
     assert report.without_projection.projection_wall_ms_per_object is None
     assert report.first_with.projection and not report.first_without.projection
-    assert seen and seen[-1][1] == 6 and all(a <= b for (a, _), (b, _) in zip(seen, seen[1:]))
+    assert seen and seen[-1] == (6, 6) and all(a < b for (a, _), (b, _) in zip(seen, seen[1:]))
     d = report.to_dict()
     json.dumps(d)
     assert sorted(d) == ["cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"]
@@ -141,3 +141,13 @@ def test_experiment_releases_the_gil(scene: prospect.Scene) -> None:
         ticks += 1
     t.join()
     assert ticks > 1000
+
+
+def test_an_error_in_the_progress_callback_stops_the_experiment(scene: prospect.Scene) -> None:
+    def progress(done: int, total: int) -> None:
+        raise RuntimeError(f"progress bar broke at {done} of {total}")
+
+    start = time.perf_counter()
+    with pytest.raises(RuntimeError, match="progress bar broke"):
+        prospect.experiment(scene, runs=100_000, threads=1, progress=progress)
+    assert time.perf_counter() - start < 30

@@ -367,6 +367,7 @@ pub fn experiment(
         // This (the main) thread waits without the GIL, and between runs
         // takes it to check for Ctrl-C and to report progress.
         let mut interrupted: Option<PyErr> = None;
+        let mut reported = 0;
         let mut rx = rx;
         loop {
             let (finished, back) = py.detach(move || {
@@ -381,11 +382,15 @@ pub fn experiment(
                 if let Err(e) = py.check_signals() {
                     stop.store(true, Ordering::Relaxed);
                     interrupted = Some(e);
-                } else if let Some(p) = &progress
-                    && let Err(e) = p.call1(py, (done.load(Ordering::Relaxed), total))
-                {
-                    stop.store(true, Ordering::Relaxed);
-                    interrupted = Some(e);
+                } else if let Some(p) = &progress {
+                    let now = done.load(Ordering::Relaxed);
+                    if now != reported {
+                        reported = now;
+                        if let Err(e) = p.call1(py, (now, total)) {
+                            stop.store(true, Ordering::Relaxed);
+                            interrupted = Some(e);
+                        }
+                    }
                 }
             }
             if finished {
