@@ -20,7 +20,7 @@ import prospect
 
 def without_wall(v: Any) -> Any:
     if isinstance(v, dict):
-        return {k: without_wall(x) for k, x in v.items() if k not in ("wall_ms", "wall_ns", "wall_s")}
+        return {k: without_wall(x) for k, x in v.items() if "wall" not in k}
     if isinstance(v, list):
         return [without_wall(x) for x in v]
     return v
