@@ -23,7 +23,10 @@ an example that runs as a test)::
     report = prospect.experiment(scene, runs=2)            # Ctrl-C stops it cleanly
 
 A process-module backend written in Python drives the plans' motions (see
-`run`): `prospect.run(scene, project=True, backend=MyRobot())`.
+`run`): `prospect.run(scene, project=True, backend=MyRobot())`. Sweeps of
+many experiment configurations run on Ray or a local process pool, with
+one Parquet row per run: `prospect.sweep(prospect.grid(rollouts=[1, 4]),
+"sweep.parquet")` (see `prospect.sweeps`).
 """
 
 from __future__ import annotations
@@ -65,6 +68,7 @@ from prospect.results import (
     Summary,
     TransportResult,
 )
+from prospect.sweeps import grid, sweep
 
 __all__ = [
     "Chain",
@@ -98,8 +102,10 @@ __all__ = [
     "World",
     "__version__",
     "experiment",
+    "grid",
     "project",
     "run",
+    "sweep",
 ]
 
 #: A cost function: `cost(rollout, base) -> float`, lower is better; `base`

@@ -33,6 +33,8 @@ __all__ = [
     "run",
     "project",
     "experiment",
+    "scenario_runs",
+    "derive_run_seed",
 ]
 
 __version__: str
@@ -365,3 +367,15 @@ def experiment(
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[dict[str, Any], _NativeRun, _NativeRun]: ...
+def scenario_runs(
+    scene: Scene,
+    seeds: Sequence[int],
+    *,
+    project: bool = False,
+    rollouts: int = 4,
+    max_rollouts: Optional[int] = None,
+    cost: Optional[str] = None,
+    reproject: Union[None, float, tuple[float, float]] = None,
+    threads: Optional[int] = None,
+) -> list[dict[str, Any]]: ...
+def derive_run_seed(seed: int, index: int) -> int: ...

@@ -45,5 +45,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plans::run, m)?)?;
     m.add_function(wrap_pyfunction!(plans::project, m)?)?;
     m.add_function(wrap_pyfunction!(plans::experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::scenario_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::derive_run_seed, m)?)?;
     Ok(())
 }

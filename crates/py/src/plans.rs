@@ -420,3 +420,65 @@ pub fn experiment(
         run_to_py(py, &report.first_with)?,
     ))
 }
+
+/// Scenario runs of the scene for each of `seeds`, in parallel on rayon
+/// (`threads`, default: every core) with the GIL released: the unit of work
+/// of a sweep. Returns one run dict per seed, in order (as `run` returns
+/// them, without task trees).
+#[pyfunction]
+#[pyo3(signature = (scene, seeds, *, project=false, rollouts=4, max_rollouts=None, cost=None, reproject=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn scenario_runs(
+    py: Python<'_>,
+    scene: &PyScene,
+    seeds: Vec<u64>,
+    project: bool,
+    rollouts: usize,
+    max_rollouts: Option<usize>,
+    cost: Option<&Bound<'_, PyAny>>,
+    reproject: Option<&Bound<'_, PyAny>>,
+    threads: Option<usize>,
+) -> Result<Vec<Py<PyAny>>, Error> {
+    use rayon::prelude::*;
+    if threads == Some(0) {
+        return Err(Error::Value("threads must be at least 1".into()));
+    }
+    let fatal = Fatal::default();
+    let distance = pyo3::types::PyString::new(py, "distance").into_any();
+    let cost = cost.unwrap_or(&distance);
+    let s = settings(
+        rollouts,
+        max_rollouts,
+        cost,
+        None,
+        reproject_of(reproject)?,
+        &fatal,
+    )?;
+    let domain = scene.domain.clone();
+    let runs = py.detach(move || -> Result<Vec<ScenarioRun>, FetchDeliverError> {
+        let go = || {
+            seeds
+                .par_iter()
+                .map(|&seed| run_scenario(&domain, seed, project.then(|| s.clone())))
+                .collect::<Result<Vec<_>, _>>()
+        };
+        match threads {
+            None => go(),
+            Some(t) => match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
+                Ok(pool) => pool.install(go),
+                Err(e) => Err(FetchDeliverError::Invalid(format!(
+                    "cannot start {t} threads: {e}"
+                ))),
+            },
+        }
+    });
+    raise_fatal(&fatal)?;
+    runs?.iter().map(|r| serialize(py, r)).collect()
+}
+
+/// The seed of run `index` of an experiment seeded with `seed` (both ways
+/// of running use it), as `prospect experiment` derives it.
+#[pyfunction]
+pub fn derive_run_seed(seed: u64, index: u64) -> u64 {
+    derive_seed(seed, index)
+}

@@ -1,0 +1,540 @@
+"""Sweeps: many experiment configurations, on Ray or on a local process pool,
+with one Parquet row per scenario run.
+
+A configuration is what `prospect.experiment` runs: `runs` scenario runs
+without projection and `runs` with it, paired by seed (run i uses
+`derive_run_seed(seed, i)` both ways, exactly as the CLI's experiment), with
+the projection settings `rollouts`, `max_rollouts`, `cost` ("distance" or
+"failures"), `reproject`, on the scene file `scene` (None: the built-in
+breakfast scene)::
+
+    import prospect
+    configs = prospect.grid(rollouts=[1, 4], cost=["distance", "failures"], runs=100)
+    report = prospect.sweep(configs, "sweep.parquet")     # Ray if installed, else local
+    for c in report.configurations:
+        print(c.config, c.with_projection.success_rate)
+
+Each task is a batch of seeds of one configuration and one way of running,
+run through the Rust core with the GIL released (`batch_size` runs a task).
+On Ray (`pip install .[ray]`; `ray.init()` first, or the sweep starts a
+local cluster) a task whose worker dies is retried by Ray; without Ray the
+same tasks run on a `concurrent.futures` process pool, with identical
+results for the same seeds.
+
+Every finished task is written at once to `<out>.parts/`, and when the sweep
+ends the parts are merged into the single Parquet file `out` (read it with
+pandas, polars or DuckDB). A sweep that is started again with the same
+`out` skips the tasks whose runs are already there (in `out` or in its
+parts): an interrupted sweep resumes, and configurations already finished
+are not run again.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import hashlib
+import itertools
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+from prospect.results import Estimate, Summary
+
+__all__ = ["Configuration", "ConfigurationResult", "SweepReport", "grid", "sweep"]
+
+#: z for a two-sided 95% interval (as in crates/fetch-deliver/src/stats.rs).
+Z95 = 1.959963984540054
+
+#: The keys of a configuration and their defaults (those of `prospect experiment`).
+DEFAULTS: Dict[str, Any] = {
+    "scene": None,
+    "runs": 100,
+    "seed": 1,
+    "rollouts": 4,
+    "max_rollouts": None,
+    "cost": "distance",
+    "reproject": None,
+}
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One experiment configuration of a sweep (see the module docstring)."""
+
+    scene: Optional[str] = None
+    runs: int = 100
+    seed: int = 1
+    rollouts: int = 4
+    max_rollouts: Optional[int] = None
+    cost: str = "distance"
+    reproject: Optional[float] = None
+
+    @staticmethod
+    def of(value: Union["Configuration", Mapping[str, Any]]) -> "Configuration":
+        """A configuration from a dict (unknown keys are an error)."""
+        if isinstance(value, Configuration):
+            return value
+        unknown = set(value) - set(DEFAULTS)
+        if unknown:
+            raise ValueError(f"unknown configuration keys {sorted(unknown)} (keys: {', '.join(DEFAULTS)})")
+        d = {**DEFAULTS, **value}
+        scene = d["scene"]
+        c = Configuration(
+            scene=None if scene is None else str(Path(scene).resolve()),
+            runs=int(d["runs"]),
+            seed=int(d["seed"]),
+            rollouts=int(d["rollouts"]),
+            max_rollouts=None if d["max_rollouts"] is None else int(d["max_rollouts"]),
+            cost=str(d["cost"]),
+            reproject=None if d["reproject"] is None else float(d["reproject"]),
+        )
+        if c.runs < 1:
+            raise ValueError("a configuration needs runs >= 1")
+        if c.cost not in ("distance", "failures"):
+            raise ValueError(f'a sweep\'s cost must be "distance" or "failures", got {c.cost!r}')
+        return c
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {k: getattr(self, k) for k in DEFAULTS}
+
+    @property
+    def key(self) -> str:
+        """A stable identifier: a hash of the configuration."""
+        text = json.dumps(self.to_dict(), sort_keys=True)
+        return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def grid(**axes: Any) -> List[Configuration]:
+    """Every combination of the values of the axes given as lists (a value
+    that is not a list is fixed): `grid(rollouts=[1, 4], runs=50)`."""
+    names = list(axes)
+    values = [v if isinstance(v, (list, tuple)) else [v] for v in axes.values()]
+    return [Configuration.of(dict(zip(names, combo))) for combo in itertools.product(*values)]
+
+
+# --- the unit of work ------------------------------------------------------
+
+_SCENES: Dict[Optional[str], Any] = {}
+
+
+def _scene(path: Optional[str]) -> Any:
+    """The scene of a worker process, loaded once."""
+    from prospect import _native
+
+    if path not in _SCENES:
+        _SCENES[path] = _native.Scene.breakfast() if path is None else _native.Scene.load(path)
+    return _SCENES[path]
+
+
+def _rows(config: Configuration, projection: bool, start: int, stop: int, threads: Optional[int]) -> List[Dict[str, Any]]:
+    """Runs `start..stop` of `config`, one way: one row per run."""
+    from prospect import _native
+
+    seeds = [_native.derive_run_seed(config.seed, i) for i in range(start, stop)]
+    runs = _native.scenario_runs(
+        _scene(config.scene),
+        seeds,
+        project=projection,
+        rollouts=config.rollouts,
+        max_rollouts=config.max_rollouts,
+        cost=config.cost,
+        reproject=config.reproject,
+        threads=threads,
+    )
+    out = []
+    for i, r in zip(range(start, stop), runs):
+        transports = []
+        for t in r["transports"]:
+            p = t.get("projection")
+            transports.append(
+                {
+                    "object": t["object"],
+                    "success": t["success"],
+                    "failure": t["failure"],
+                    "collision_failures": t["collision_failures"],
+                    "reachability_failures": t["reachability_failures"],
+                    "all_failures": t["all_failures"],
+                    "sim_time_s": t["sim_time_s"],
+                    "arm": t["arm"],
+                    "grasp": t["grasp"],
+                    "projection_rollouts": p["rollouts"] if p else None,
+                    "projection_successful_rollouts": p["successful_rollouts"] if p else None,
+                    "projection_wall_ms": p["wall_ms"] if p else None,
+                }
+            )
+        out.append(
+            {
+                "config": config.key,
+                **{f"config_{k}": v for k, v in config.to_dict().items()},
+                "run": i,
+                "run_seed": r["seed"],
+                "projection": projection,
+                "transports": transports,
+                "delivered": sum(t["success"] for t in transports),
+                "collision_failures": sum(t["collision_failures"] for t in transports),
+                "reachability_failures": sum(t["reachability_failures"] for t in transports),
+                "all_failures": sum(t["all_failures"] for t in transports),
+                "sim_time_s": r["sim_time_s"],
+                "wall_ms": r["wall_ms"],
+            }
+        )
+    return out
+
+
+def _task(config: Dict[str, Any], projection: bool, start: int, stop: int, threads: Optional[int]) -> List[Dict[str, Any]]:
+    """A task of the sweep (picklable arguments only)."""
+    return _rows(Configuration.of(config), projection, start, stop, threads)
+
+
+# --- statistics ------------------------------------------------------------
+
+
+def _mean(samples: Sequence[float]) -> Estimate:
+    """`Estimate::mean` of the Rust crate, summed in the same order."""
+    n = len(samples)
+    if n == 0:
+        return Estimate(0.0, 0.0, 0.0, 0)
+    total = 0.0
+    for x in samples:
+        total += x
+    mean = total / n
+    half = 0.0
+    if n > 1:
+        var = 0.0
+        for x in samples:
+            var += (x - mean) ** 2
+        var /= n - 1
+        half = Z95 * math.sqrt(var / n)
+    return Estimate(mean, mean - half, mean + half, n)
+
+
+def _proportion(successes: int, trials: int) -> Estimate:
+    """`Estimate::proportion` (Wilson score interval) of the Rust crate."""
+    if trials == 0:
+        return Estimate(0.0, 0.0, 0.0, 0)
+    n = float(trials)
+    p = successes / n
+    z2 = Z95 * Z95
+    denom = 1.0 + z2 / n
+    centre = (p + z2 / (2.0 * n)) / denom
+    half = Z95 * math.sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / denom
+    return Estimate(p, max(centre - half, 0.0), min(centre + half, 1.0), trials)
+
+
+def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -> Summary:
+    """The statistics of `prospect experiment` over run rows of one way of
+    running, ordered by run (per object when `object` is given)."""
+    rows = sorted(rows, key=lambda r: r["run"])
+
+    def pick(r: Mapping[str, Any]) -> List[Mapping[str, Any]]:
+        return [t for t in r["transports"] if object is None or t["object"] == object]
+
+    def per_run(f: Callable[[Mapping[str, Any]], float]) -> Estimate:
+        values = []
+        for r in rows:
+            s = 0.0
+            for t in pick(r):
+                s += f(t)
+            values.append(s)
+        return _mean(values)
+
+    transports = [t for r in rows for t in pick(r)]
+    projected = [t for t in transports if t["projection_rollouts"] is not None]
+    per_object: Dict[str, Summary] = {}
+    if object is None and rows:
+        for t in rows[0]["transports"]:
+            per_object[t["object"]] = summarise(rows, t["object"])
+    return Summary(
+        success_rate=_proportion(sum(1 for t in transports if t["success"]), len(transports)),
+        failures_per_run=per_run(lambda t: float(t["collision_failures"] + t["reachability_failures"])),
+        collision_failures_per_run=per_run(lambda t: float(t["collision_failures"])),
+        reachability_failures_per_run=per_run(lambda t: float(t["reachability_failures"])),
+        all_failures_per_run=per_run(lambda t: float(t["all_failures"])),
+        sim_runtime_per_run_s=per_run(lambda t: float(t["sim_time_s"])),
+        projection_wall_ms_per_object=_mean([t["projection_wall_ms"] for t in projected]) if projected else None,
+        rollouts_per_object=_mean([float(t["projection_rollouts"]) for t in projected]) if projected else None,
+        per_object=per_object,
+    )
+
+
+@dataclass(frozen=True)
+class ConfigurationResult:
+    """The statistics of one configuration, as `prospect experiment` gives them."""
+
+    config: Configuration
+    without_projection: Summary
+    with_projection: Summary
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {
+            "config": self.config.to_dict(),
+            "without_projection": self.without_projection.to_dict(),
+            "with_projection": self.with_projection.to_dict(),
+        }
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """What a sweep did: the statistics per configuration, where its rows
+    are, how many runs it ran now and how many it found already done."""
+
+    configurations: List[ConfigurationResult]
+    out: Optional[Path]
+    runs: int
+    resumed_runs: int
+    wall_s: float
+    backend: str
+    rows: List[Dict[str, Any]] = field(repr=False, compare=False, default_factory=list)
+
+    @property
+    def runs_per_second(self) -> float:
+        """Runs run now per second of wall time."""
+        return self.runs / self.wall_s if self.wall_s > 0 else float("nan")
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {
+            "configurations": [c.to_dict() for c in self.configurations],
+            "out": None if self.out is None else str(self.out),
+            "runs": self.runs,
+            "resumed_runs": self.resumed_runs,
+            "wall_s": self.wall_s,
+            "backend": self.backend,
+        }
+
+
+# --- Parquet ---------------------------------------------------------------
+
+
+def _parts_dir(out: Path) -> Path:
+    return out.with_name(out.name + ".parts")
+
+
+def _task_key(config: str, projection: bool, start: int) -> str:
+    return f"{config}-{'with' if projection else 'without'}-{start}"
+
+
+def _read_rows(path: Path) -> List[Dict[str, Any]]:
+    import pyarrow.parquet as pq
+
+    rows: List[Dict[str, Any]] = pq.read_table(path).to_pylist()
+    return rows
+
+
+def _write_rows(path: Path, rows: List[Dict[str, Any]]) -> None:
+    """Writes `rows` to `path` atomically (a temporary file, then a rename)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    tmp = path.with_name(path.name + ".tmp")
+    pq.write_table(pa.Table.from_pylist(rows, schema=_schema()), tmp)
+    os.replace(tmp, path)
+
+
+def _schema() -> Any:
+    import pyarrow as pa
+
+    transport = pa.struct(
+        [
+            ("object", pa.string()),
+            ("success", pa.bool_()),
+            ("failure", pa.string()),
+            ("collision_failures", pa.int64()),
+            ("reachability_failures", pa.int64()),
+            ("all_failures", pa.int64()),
+            ("sim_time_s", pa.float64()),
+            ("arm", pa.string()),
+            ("grasp", pa.string()),
+            ("projection_rollouts", pa.int64()),
+            ("projection_successful_rollouts", pa.int64()),
+            ("projection_wall_ms", pa.float64()),
+        ]
+    )
+    return pa.schema(
+        [
+            ("config", pa.string()),
+            ("config_scene", pa.string()),
+            ("config_runs", pa.int64()),
+            ("config_seed", pa.uint64()),
+            ("config_rollouts", pa.int64()),
+            ("config_max_rollouts", pa.int64()),
+            ("config_cost", pa.string()),
+            ("config_reproject", pa.float64()),
+            ("run", pa.int64()),
+            ("run_seed", pa.uint64()),
+            ("projection", pa.bool_()),
+            ("transports", pa.list_(transport)),
+            ("delivered", pa.int64()),
+            ("collision_failures", pa.int64()),
+            ("reachability_failures", pa.int64()),
+            ("all_failures", pa.int64()),
+            ("sim_time_s", pa.float64()),
+            ("wall_ms", pa.float64()),
+        ]
+    )
+
+
+# --- running ---------------------------------------------------------------
+
+_Task = Tuple[Configuration, bool, int, int]
+
+
+def _tasks(configs: Sequence[Configuration], batch_size: int) -> List[_Task]:
+    out = []
+    for c in configs:
+        for projection in (False, True):
+            for start in range(0, c.runs, batch_size):
+                out.append((c, projection, start, min(start + batch_size, c.runs)))
+    return out
+
+
+def _ray_available() -> bool:
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _run_ray(todo: List[_Task], on_done: Callable[[_Task, List[Dict[str, Any]]], None], max_retries: int) -> None:
+    import ray
+
+    if not ray.is_initialized():
+        ray.init()
+    remote = ray.remote(num_cpus=1, max_retries=max_retries)(_task)
+    pending = {remote.remote(c.to_dict(), p, a, b, 1): (c, p, a, b) for c, p, a, b in todo}
+    try:
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1)
+            for ref in done:
+                task = pending.pop(ref)
+                on_done(task, ray.get(ref))
+    except BaseException:
+        for ref in pending:
+            ray.cancel(ref)
+        raise
+
+
+def _run_local(todo: List[_Task], on_done: Callable[[_Task, List[Dict[str, Any]]], None], workers: Optional[int]) -> None:
+    workers = workers or os.cpu_count() or 1
+    pool = concurrent.futures.ProcessPoolExecutor(max_workers=workers)
+    try:
+        futures = {pool.submit(_task, c.to_dict(), p, a, b, 1): (c, p, a, b) for c, p, a, b in todo}
+        for f in concurrent.futures.as_completed(futures):
+            on_done(futures[f], f.result())
+    except BaseException:
+        # Stop at once (Ctrl-C): queued tasks are dropped, finished ones are in the parts.
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+
+
+def sweep(
+    configs: Iterable[Union[Configuration, Mapping[str, Any]]],
+    out: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    backend: str = "auto",
+    batch_size: int = 50,
+    workers: Optional[int] = None,
+    max_retries: int = 3,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> SweepReport:
+    """Runs every configuration (see the module docstring) as tasks of
+    `batch_size` runs: on Ray (`backend="ray"`, each task retried up to
+    `max_retries` times if its worker dies), on a local process pool of
+    `workers` processes (`backend="local"`), or on Ray if it is installed
+    (`"auto"`). Rows go to the Parquet file `out` (one per run; resumed if it
+    exists); `progress(done_runs, total_runs)` is called as tasks finish.
+    The statistics per configuration are those of `prospect.experiment`.
+    """
+    configurations = [Configuration.of(c) for c in configs]
+    if not configurations:
+        raise ValueError("a sweep needs at least one configuration")
+    keys = [c.key for c in configurations]
+    if len(set(keys)) != len(keys):
+        raise ValueError("a sweep lists the same configuration twice")
+    if batch_size < 1:
+        raise ValueError("batch_size must be at least 1")
+    if backend == "auto":
+        backend = "ray" if _ray_available() else "local"
+    if backend not in ("ray", "local"):
+        raise ValueError(f'backend must be "ray", "local" or "auto", got {backend!r}')
+    start_time = time.perf_counter()
+    path = None if out is None else Path(out)
+    rows: Dict[str, List[Dict[str, Any]]] = {}
+    others: List[Dict[str, Any]] = []  # rows of configurations not in this sweep: kept in `out`
+    if path is not None:
+        parts = _parts_dir(path)
+        found: List[Dict[str, Any]] = []
+        if path.exists():
+            found += _read_rows(path)
+        if parts.is_dir():
+            for p in sorted(parts.glob("*.parquet")):
+                found += _read_rows(p)
+        by_task: Dict[str, List[Dict[str, Any]]] = {}
+        sizes = {c.key: c for c in configurations}
+        for r in found:
+            c = sizes.get(r["config"])
+            if c is None:
+                others.append(r)
+                continue
+            start = (r["run"] // batch_size) * batch_size
+            by_task.setdefault(_task_key(r["config"], r["projection"], start), []).append(r)
+        for k, rs in by_task.items():
+            # Deduplicate (a part may repeat rows merged into `out` already).
+            unique = {(r["run"], r["projection"]): r for r in rs}
+            rows[k] = sorted(unique.values(), key=lambda r: r["run"])
+    all_tasks = _tasks(configurations, batch_size)
+    todo = [t for t in all_tasks if len(rows.get(_task_key(t[0].key, t[1], t[2]), [])) != t[3] - t[2]]
+    resumed = sum(t[3] - t[2] for t in all_tasks) - sum(t[3] - t[2] for t in todo)
+    total = sum(t[3] - t[2] for t in all_tasks)
+    done_runs = resumed
+
+    def on_done(task: _Task, result: List[Dict[str, Any]]) -> None:
+        nonlocal done_runs
+        c, projection, a, _ = task
+        key = _task_key(c.key, projection, a)
+        rows[key] = result
+        if path is not None:
+            parts = _parts_dir(path)
+            parts.mkdir(parents=True, exist_ok=True)
+            _write_rows(parts / f"{key}.parquet", result)
+        done_runs += len(result)
+        if progress is not None:
+            progress(done_runs, total)
+
+    if todo:
+        if backend == "ray":
+            _run_ray(todo, on_done, max_retries)
+        else:
+            _run_local(todo, on_done, workers)
+    all_rows = [r for t in all_tasks for r in rows[_task_key(t[0].key, t[1], t[2])]]
+    if path is not None:
+        _write_rows(path, others + all_rows)
+        parts = _parts_dir(path)
+        if parts.is_dir():
+            for p in parts.glob("*.parquet"):
+                p.unlink()
+            parts.rmdir()
+    results = []
+    for c in configurations:
+        mine = [r for r in all_rows if r["config"] == c.key]
+        results.append(
+            ConfigurationResult(
+                config=c,
+                without_projection=summarise([r for r in mine if not r["projection"]]),
+                with_projection=summarise([r for r in mine if r["projection"]]),
+            )
+        )
+    return SweepReport(
+        configurations=results,
+        out=path,
+        runs=total - resumed,
+        resumed_runs=resumed,
+        wall_s=time.perf_counter() - start_time,
+        backend=backend,
+        rows=all_rows,
+    )
