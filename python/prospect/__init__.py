@@ -249,8 +249,10 @@ def experiment(
     """The paper's breakfast experiment on `scene` (default: the breakfast
     scene): `runs` scenario runs without projection and `runs` with it, on
     the same seeds, on `threads` threads (default: every core), with the GIL
-    released. `progress(done, total)` is called in this thread as runs
-    finish. Ctrl-C stops it cleanly: no new run starts, the running ones
+    released; with `reproject` (metres, or (metres, radians)) a third way
+    runs projection with the re-projection policy (`with_reprojection`), as
+    `prospect experiment --with-reprojection`. `progress(done, total)` is
+    called in this thread as runs finish. Ctrl-C stops it cleanly: no new run starts, the running ones
     finish, and `KeyboardInterrupt` is raised.
 
     >>> report = prospect.experiment(runs=2, threads=2)

@@ -285,6 +285,10 @@ class ExperimentReport(_Result):
     wall_s: float
     first_without: ScenarioRun = field(metadata={"json": False}, compare=False)
     first_with: ScenarioRun = field(metadata={"json": False}, compare=False)
+    #: With `reproject`: the third way, projection with the re-projection policy.
+    with_reprojection: Optional[Summary] = field(default=None, metadata={"omit": "none"})
+    #: Its thresholds (metres, radians).
+    reprojection_thresholds: Optional[Tuple[float, float]] = field(default=None, metadata={"omit": "none"})
 
     @staticmethod
     def from_native(native: Tuple[Mapping[str, Any], Any, Any]) -> "ExperimentReport":
@@ -299,4 +303,6 @@ class ExperimentReport(_Result):
             wall_s=d["wall_s"],
             first_without=ScenarioRun.from_native(first_without),
             first_with=ScenarioRun.from_native(first_with),
+            with_reprojection=Summary.from_dict(d["with_reprojection"]) if d.get("with_reprojection") else None,
+            reprojection_thresholds=tuple(d["reprojection_thresholds"]) if d.get("reprojection_thresholds") else None,  # type: ignore[arg-type]
         )

@@ -16,7 +16,7 @@ BREAKFAST = ASSETS / "scenes" / "breakfast.toml"
 
 def test_breakfast_scene() -> None:
     scene = prospect.Scene.breakfast()
-    assert scene.name == "breakfast" and scene.file == BREAKFAST.resolve()
+    assert scene.name == "breakfast" and scene.file.name == "breakfast.toml" and scene.file.is_file()
     names = [o["name"] for o in scene.objects]
     assert names == [t["object"] for t in scene.transports] and "milk" in names
     milk = scene.objects[names.index("milk")]

@@ -86,47 +86,65 @@ pub(crate) fn fk_jacobian_body<const F: bool>(
     q: &[Real],
     cols: &mut [[Real; 6]],
 ) -> Frame {
-    for c in cols.iter_mut() {
-        *c = [0.0; 6];
+    // With one joint per variable, in order (arms), each column is written
+    // once instead of zeroed and accumulated.
+    let direct = chain.one_joint_per_variable;
+    if !direct {
+        for c in cols.iter_mut() {
+            *c = [0.0; 6];
+        }
     }
     if chain.joints.is_empty() {
         return chain.start;
     }
+    let trig = chain.trig::<F>(q);
     let mut f = chain.start;
     for (k, j) in chain.joints.iter().enumerate() {
-        {
-            let first = k == 0;
-            let (value, sin, cos) = j.value_sin_cos::<F>(q);
-            if !first {
-                j.place::<F>(&mut f);
-            }
-            let z = j.motion.axis_in::<F>(&f);
-            let s = j.scale;
-            let c = &mut cols[j.var];
-            if j.motion.is_rotation() {
+        let (value, sin, cos) = trig.get::<F>(k, j, q);
+        let first = k == 0;
+        if !first {
+            j.place::<F>(&mut f);
+        }
+        let z = j.motion.axis_in::<F>(&f);
+        let s = j.scale;
+        let c = &mut cols[j.var];
+        if direct {
+            *c = if j.motion.is_rotation() {
                 let m = cross::<F>(&z, &f.t);
-                c[0] = madd::<F>(-s, m[0], c[0]);
-                c[1] = madd::<F>(-s, m[1], c[1]);
-                c[2] = madd::<F>(-s, m[2], c[2]);
-                c[3] = madd::<F>(s, z[0], c[3]);
-                c[4] = madd::<F>(s, z[1], c[4]);
-                c[5] = madd::<F>(s, z[2], c[5]);
+                [
+                    -s * m[0],
+                    -s * m[1],
+                    -s * m[2],
+                    s * z[0],
+                    s * z[1],
+                    s * z[2],
+                ]
             } else {
-                c[0] = madd::<F>(s, z[0], c[0]);
-                c[1] = madd::<F>(s, z[1], c[1]);
-                c[2] = madd::<F>(s, z[2], c[2]);
-            }
-            if first {
-                chain.first_motion::<F>(&mut f, value, sin, cos);
-            } else {
-                j.motion.apply_sc::<F>(&mut f, value, sin, cos);
-            }
+                [s * z[0], s * z[1], s * z[2], 0.0, 0.0, 0.0]
+            };
+        } else if j.motion.is_rotation() {
+            let m = cross::<F>(&z, &f.t);
+            c[0] = madd::<F>(-s, m[0], c[0]);
+            c[1] = madd::<F>(-s, m[1], c[1]);
+            c[2] = madd::<F>(-s, m[2], c[2]);
+            c[3] = madd::<F>(s, z[0], c[3]);
+            c[4] = madd::<F>(s, z[1], c[4]);
+            c[5] = madd::<F>(s, z[2], c[5]);
+        } else {
+            c[0] = madd::<F>(s, z[0], c[0]);
+            c[1] = madd::<F>(s, z[1], c[1]);
+            c[2] = madd::<F>(s, z[2], c[2]);
+        }
+        if first {
+            chain.first_motion::<F>(&mut f, value, sin, cos);
+        } else {
+            j.motion.apply_sc::<F>(&mut f, value, sin, cos);
         }
     }
     chain.place_tip::<F>(&mut f);
     let p = f.t;
     for c in cols.iter_mut() {
-        let m = cross::<F>(&[c[3], c[4], c[5]], &p);
+        let m = cross::<F>(&[c[3], c[4], c[5], 0.0], &p);
         c[0] += m[0];
         c[1] += m[1];
         c[2] += m[2];

@@ -137,6 +137,7 @@ fn settings(
         max_rollouts,
         cost: cost_function(cost, cost_name, fatal)?,
         reproject,
+        ..ProjectionSettings::default()
     })
 }
 
@@ -287,7 +288,7 @@ pub fn project(
 
 /// The breakfast experiment: `runs` scenario runs without projection and
 /// `runs` with it, paired by seed, on `threads` threads (default: all
-/// cores). `progress(done, total)` is called from this thread as runs
+/// cores); with `reproject`, a third way with the re-projection policy. `progress(done, total)` is called from this thread as runs
 /// finish. Ctrl-C stops it cleanly: no new run starts, the running ones
 /// finish, and `KeyboardInterrupt` is raised. Returns `(report dict, first
 /// run without projection, first run with projection)`.
@@ -316,20 +317,16 @@ pub fn experiment(
     let fatal = Fatal::default();
     let distance = pyo3::types::PyString::new(py, "distance").into_any();
     let cost = cost.unwrap_or(&distance);
+    // As in the CLI: "with projection" is the paper's policy; re-projection
+    // (if asked for) is a third way of running.
     let config = ExperimentConfig {
         runs,
         seed,
-        projection: settings(
-            rollouts,
-            max_rollouts,
-            cost,
-            cost_name,
-            reproject_of(reproject)?,
-            &fatal,
-        )?,
+        projection: settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?,
+        reprojection: reproject_of(reproject)?,
     };
     let domain = scene.domain.clone();
-    let total = 2 * runs;
+    let total = if config.reprojection.is_some() { 3 } else { 2 } * runs;
     let done = Arc::new(AtomicUsize::new(0));
     let stop = Arc::new(AtomicBool::new(false));
     let (tx, rx) = mpsc::channel::<()>();

@@ -2,7 +2,7 @@
 //! it refers to, the domain built over it (plans, reasoning rules, floor
 //! plan), and designator resolution with its reasoning rules.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use prospect_designators::Resolver;
@@ -18,18 +18,6 @@ use crate::errors::Error;
 use crate::kinematics::{PyRobot, RobotSource};
 use crate::world::PyWorld;
 
-/// The directory of the built-in assets: `$PROSPECT_ASSETS`, else the
-/// repository's `assets/` this module was built from.
-pub fn assets_dir() -> PathBuf {
-    match std::env::var_os("PROSPECT_ASSETS") {
-        Some(dir) => PathBuf::from(dir),
-        None => {
-            let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
-            dir.canonicalize().unwrap_or(dir)
-        }
-    }
-}
-
 /// A scene: the environment, the robot, the objects and the transports,
 /// with the domain (plans and reasoning rules) built over it.
 ///
@@ -43,9 +31,12 @@ pub struct PyScene {
 }
 
 impl PyScene {
-    fn open(py: Python<'_>, path: PathBuf) -> Result<PyScene, Error> {
+    fn open(py: Python<'_>, path: Option<PathBuf>) -> Result<PyScene, Error> {
         let domain = py.detach(move || -> Result<Arc<Domain>, Error> {
-            let scene = Scene::load(&path)?;
+            let scene = match path {
+                Some(p) => Scene::load(&p)?,
+                None => prospect_fetch_deliver::builtin::breakfast()?,
+            };
             Ok(Domain::new(scene)?)
         })?;
         let description = domain
@@ -75,14 +66,15 @@ impl PyScene {
     /// or `DescriptionError` for the robot or environment it names.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> Result<PyScene, Error> {
-        PyScene::open(py, path)
+        PyScene::open(py, Some(path))
     }
 
     /// The built-in breakfast scene: the PR2 in the kitchen, five objects
-    /// to bring from the counter and the fridge to the table.
+    /// to bring from the counter and the fridge to the table (embedded in
+    /// the module: it needs no files of the repository).
     #[staticmethod]
     fn breakfast(py: Python<'_>) -> Result<PyScene, Error> {
-        PyScene::open(py, assets_dir().join("scenes").join("breakfast.toml"))
+        PyScene::open(py, None)
     }
 
     /// The scene's name.
