@@ -153,6 +153,19 @@ pub fn run_experiment(
     config: &ExperimentConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<ExperimentReport, FetchDeliverError> {
+    run_experiment_until(domain, config, progress, &|| false)
+}
+
+/// [`run_experiment`] that stops early: `stop` is asked before each run
+/// starts (from any thread); once it says `true`, no further run starts and
+/// the experiment ends with [`FetchDeliverError::Interrupted`] when the
+/// running ones have finished (Ctrl-C in the CLI or Python).
+pub fn run_experiment_until(
+    domain: &Arc<Domain>,
+    config: &ExperimentConfig,
+    progress: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<ExperimentReport, FetchDeliverError> {
     if config.runs == 0 {
         return Err(FetchDeliverError::Invalid(
             "an experiment needs at least one run".into(),
@@ -177,6 +190,9 @@ pub fn run_experiment(
     let results: Result<Vec<(Way, ScenarioRun)>, FetchDeliverError> = jobs
         .par_iter()
         .map(|&(i, way)| {
+            if stop() {
+                return Err(FetchDeliverError::Interrupted);
+            }
             let r = run_scenario(domain, derive_seed(config.seed, i as u64), settings(way));
             progress();
             r.map(|r| (way, r))
@@ -211,4 +227,46 @@ pub fn run_experiment(
         first_without,
         first_with,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use super::*;
+    use crate::Scene;
+
+    fn breakfast() -> Arc<Domain> {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml");
+        Domain::new(Scene::load(&path).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn an_experiment_asked_to_stop_starts_no_further_run() {
+        let domain = breakfast();
+        let config = ExperimentConfig {
+            runs: 50,
+            seed: 1,
+            projection: ProjectionSettings::default(),
+            reprojection: None,
+        };
+        let finished = AtomicUsize::new(0);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let r = pool.install(|| {
+            run_experiment_until(
+                &domain,
+                &config,
+                &|| {
+                    finished.fetch_add(1, Ordering::Relaxed);
+                },
+                &|| finished.load(Ordering::Relaxed) >= 3,
+            )
+        });
+        assert!(matches!(r, Err(FetchDeliverError::Interrupted)), "{r:?}");
+        assert_eq!(finished.load(Ordering::Relaxed), 3);
+    }
 }

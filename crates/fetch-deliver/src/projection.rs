@@ -59,6 +59,12 @@ impl Projection {
         }
     }
 
+    /// The world, to correct it from outside (a backend that wraps
+    /// projection and reads back what a real robot reports).
+    pub fn belief_mut(&mut self) -> &mut World {
+        &mut self.world
+    }
+
     /// Accepts a key pose only if it stays reachable with the target moved
     /// by `margin_m` in each horizontal direction (see
     /// [`Teleporter::pose_margin_m`]); 0 turns the check off.

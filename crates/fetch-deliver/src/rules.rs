@@ -23,12 +23,23 @@ pub const GRIPPER_CLEARANCE: f64 = 0.02;
 pub const MAX_GRIPPER_OPENING: f64 = 0.09;
 
 /// The torso height for a key pose at height `z`: high surfaces need the
-/// torso up, low ones less (a linear rule, clamped to the torso's range).
-pub fn torso_height(range: &Option<(f64, f64)>, z: f64) -> f64 {
+/// torso up, low ones less (a linear rule, `z - offset` clamped to the
+/// torso's range; `offset` is the description's `[torso] height_offset`).
+pub fn torso_height(range: &Option<(f64, f64)>, z: f64, offset: f64) -> f64 {
     match range {
-        Some((lo, hi)) => (z - 0.6).clamp(*lo, *hi),
+        Some((lo, hi)) => (z - offset).clamp(*lo, *hi),
         None => 0.0,
     }
+}
+
+/// The robot's `[torso] height_offset` (0 without a torso: unused then).
+fn torso_offset(agent: &Agent) -> f64 {
+    let robot = agent.domain.scene.statics.robot();
+    robot
+        .description()
+        .torso
+        .as_ref()
+        .map_or(0.0, |t| t.height_offset)
 }
 
 /// Samples a costmap may reject before the stream ends.
@@ -132,7 +143,20 @@ impl ParkedFootprint {
     }
 }
 
-/// Location designators:
+/// Whether the robot drives (its description has a `[base]`).
+fn has_mobile_base(agent: &Agent) -> bool {
+    agent
+        .domain
+        .scene
+        .statics
+        .robot()
+        .description()
+        .base
+        .is_some()
+}
+
+/// Location designators (for a robot without a mobile base, every
+/// `reachable-for` and `visible-for` location is where it stands):
 /// - `(a location (pose P))`: P itself;
 /// - `(suggested-pose P)`: P first, then the rest of the description's stream;
 /// - `(reachable-for robot) (object O)`: base poses from which O may be reached;
@@ -141,6 +165,16 @@ impl ParkedFootprint {
 /// - `(on S) (target-pose P)`: P, then poses near P on surface S;
 /// - `(on S)`: points on support surface S (where to search).
 pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
+    if (d.has("reachable-for") || d.has("visible-for")) && !has_mobile_base(agent) {
+        // A robot without a mobile base has one base location: where it
+        // stands. Fetching and delivering then retry other arms and grasps.
+        let here = agent.pm.belief().state().base;
+        return Solutions::once(
+            d.clone()
+                .without("suggested-pose")
+                .with("pose", base_to_desig(here)),
+        );
+    }
     if let Some(suggested) = d.get_pose("suggested-pose").copied() {
         let rest = d.clone().without("suggested-pose");
         let first = rest.clone().with("pose", suggested);
@@ -295,8 +329,9 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .collect();
     if !suggested.is_empty() {
         // Only the suggestions, in their order (fetching drops them when
-        // they keep failing).
-        combos = suggested
+        // they keep failing at other base locations). A robot without a
+        // mobile base has no other base location: the rest follow.
+        let mut first: Vec<(String, Grasp)> = suggested
             .iter()
             .filter_map(|(sa, sg)| {
                 combos
@@ -305,6 +340,15 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                     .cloned()
             })
             .collect();
+        if !has_mobile_base(agent) {
+            first.extend(
+                combos
+                    .into_iter()
+                    .filter(|c| !first.contains(c))
+                    .collect::<Vec<_>>(),
+            );
+        }
+        combos = first;
     }
     let given_arm = d.get_symbol("arm").map(str::to_owned);
     let given_grasp = d.get_symbol("grasp").map(str::to_owned);
@@ -316,6 +360,7 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let base = d.clone().without("suggested-grasps");
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
+    let offset = torso_offset(agent);
     Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {
         let k = pick_key_poses(&object_pose, grasp, object.half_height);
         base.clone()
@@ -325,7 +370,10 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                 "gripper-opening",
                 grasp.gripper_opening(object.size, GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING),
             )
-            .with("torso-height", torso_height(&torso, k.grasp.translation.z))
+            .with(
+                "torso-height",
+                torso_height(&torso, k.grasp.translation.z, offset),
+            )
             .with("grasping-force", force)
             .with("reach-poses", poses(&[k.pre_grasp, k.grasp]))
             .with("lift-poses", poses(&[k.lift]))
@@ -355,9 +403,13 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target);
     let k = place_key_poses(&t, grasp, object.half_height);
     let torso = agent.domain.torso_range;
+    let offset = torso_offset(agent);
     Solutions::once(
         d.clone()
-            .with("torso-height", torso_height(&torso, k.place.translation.z))
+            .with(
+                "torso-height",
+                torso_height(&torso, k.place.translation.z, offset),
+            )
             .with("arm", arm.as_str())
             .with("grasp", grasp.as_str())
             .with("reach-poses", poses(&[k.pre_place, k.place]))

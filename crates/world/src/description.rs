@@ -47,6 +47,27 @@ pub struct RobotDescription {
     /// Which link pairs are not checked for self-collision.
     #[serde(default)]
     pub collision_filter: CollisionFilter,
+    /// Fixed frames the URDF lacks (a tool frame with the grasp convention's
+    /// axes, a camera's optical frame), added to the robot as links without
+    /// shapes.
+    #[serde(default)]
+    pub frames: Vec<FrameDescription>,
+}
+
+/// `[[frames]]`: a frame fixed to a link of the URDF.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameDescription {
+    /// The new frame's name (a link name that the URDF does not use).
+    pub name: String,
+    /// The link it is fixed to.
+    pub parent: String,
+    /// Its position in the parent's frame (metres).
+    #[serde(default)]
+    pub xyz: [f64; 3],
+    /// Its orientation in the parent's frame (roll, pitch, yaw as in URDF).
+    #[serde(default)]
+    pub rpy: [f64; 3],
 }
 
 /// `[base]`: a planar base placed at (x, y, yaw).
@@ -66,6 +87,15 @@ pub struct BaseDescription {
 pub struct TorsoDescription {
     /// The torso joint.
     pub joint: String,
+    /// For a key pose at height z the plans set the torso joint to
+    /// z − `height_offset` (clamped to its limits): how far above the floor
+    /// a key pose is best reached with the torso at 0. Default 0.6 m.
+    #[serde(default = "default_height_offset")]
+    pub height_offset: f64,
+}
+
+fn default_height_offset() -> f64 {
+    0.6
 }
 
 /// `[[arms]]`.
@@ -220,6 +250,12 @@ impl RobotDescription {
         }
         if let Some(torso) = &self.torso {
             joint(&|| "[torso]".to_string(), "joint", &torso.joint)?;
+            if !torso.height_offset.is_finite() {
+                return Err(err(
+                    "[torso]".into(),
+                    format!("height_offset {} is not finite", torso.height_offset),
+                ));
+            }
         }
         for (k, arm) in self.arms.iter().enumerate() {
             let t = || format!("[[arms]] \"{}\"", arm.name);

@@ -11,5 +11,6 @@ mod common;
 mod determinism;
 mod fault_isolation;
 mod ground_truth;
+mod other_robots;
 mod recovery;
 mod robustness;
