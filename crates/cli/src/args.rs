@@ -34,6 +34,77 @@ pub enum Command {
     Experiment(ExperimentArgs),
     /// Measure the headline figures (kinematics, collision, forks, rollouts).
     Bench(BenchArgs),
+    /// Print the task trees of a recording (`--record FILE.mcap`): indented,
+    /// with statuses and failures.
+    Tree(TreeArgs),
+    /// Run an introspection query on the task trees of a recording, e.g.
+    /// 'action_subtask(P, fetching, T, A), task_outcome(T, succeeded)'.
+    Query(QueryArgs),
+    /// Run an experiment and write a self-contained HTML report: tables,
+    /// Figure-7 bar charts with confidence intervals, a map of the base
+    /// poses tried, and the task tree of one run.
+    Report(ReportArgs),
+}
+
+/// `prospect tree`.
+#[derive(Debug, Args)]
+pub struct TreeArgs {
+    /// The recording (MCAP).
+    #[arg(value_name = "FILE.mcap")]
+    pub file: PathBuf,
+    /// Only the streams whose name contains this (e.g. `reality`, `rollout_2`).
+    #[arg(long, value_name = "TEXT")]
+    pub stream: Option<String>,
+    /// Colour the statuses: auto (on a terminal, unless NO_COLOR is set), always, never.
+    #[arg(long, value_enum, default_value_t = ColorArg::Auto)]
+    pub color: ColorArg,
+}
+
+/// `prospect query`.
+#[derive(Debug, Args)]
+pub struct QueryArgs {
+    /// The recording (MCAP).
+    #[arg(value_name = "FILE.mcap")]
+    pub file: PathBuf,
+    /// The query, in the introspection query language (see `prospect_introspect`).
+    #[arg(value_name = "QUERY")]
+    pub query: String,
+    /// Only the streams whose name contains this.
+    #[arg(long, value_name = "TEXT")]
+    pub stream: Option<String>,
+    /// Print JSON for scripts instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `prospect report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Scene file (TOML); the built-in breakfast scene if omitted.
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+    /// Scenario runs each way.
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub runs: u32,
+    /// Seed of the experiment.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub projection: ProjectionArgs,
+    /// Where to write the HTML page.
+    #[arg(short = 'o', long = "output", value_name = "FILE.html")]
+    pub output: PathBuf,
+}
+
+/// When `prospect tree` colours.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// On a terminal, unless NO_COLOR is set.
+    Auto,
+    /// Always.
+    Always,
+    /// Never.
+    Never,
 }
 
 /// Options every scenario command shares.
@@ -63,6 +134,9 @@ pub struct RunArgs {
     /// Do not print the task tree.
     #[arg(long)]
     pub no_tree: bool,
+    /// Record the run (reality and every rollout) to this MCAP file for Foxglove.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
 }
 
 /// `prospect project`.
@@ -78,6 +152,9 @@ pub struct ProjectArgs {
     /// Also print the task tree of this rollout.
     #[arg(long, value_name = "INDEX")]
     pub tree: Option<usize>,
+    /// Record every rollout to this MCAP file for Foxglove.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
 }
 
 /// `prospect experiment`.
@@ -90,6 +167,12 @@ pub struct ExperimentArgs {
     pub runs: u32,
     #[command(flatten)]
     pub projection: ProjectionArgs,
+    /// Record the first --record-runs runs (each way) to this MCAP file.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+    /// How many runs (each way) --record records.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1_000), requires = "record")]
+    pub record_runs: u32,
 }
 
 /// How projection runs.

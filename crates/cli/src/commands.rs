@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::cost::CostFunction;
-use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario};
+use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_recorded};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
 use crate::args::{Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs};
@@ -18,6 +18,9 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Project(a) => project(a),
         Command::Experiment(a) => crate::commands::experiment(a),
         Command::Bench(a) => crate::commands::bench(a),
+        Command::Tree(a) => crate::record::tree(a),
+        Command::Query(a) => crate::record::query(a),
+        Command::Report(a) => crate::report::report(a),
     }
 }
 
@@ -50,7 +53,16 @@ pub(crate) fn cost_of(c: CostArg) -> CostFunction {
 fn run(a: RunArgs) -> Result<()> {
     let domain = load_domain(&a.scene)?;
     let settings = a.project.then(|| settings_of(&a.projection));
-    let r = run_scenario(&domain, a.scene.seed, settings)?;
+    let r = match &a.record {
+        None => run_scenario(&domain, a.scene.seed, settings)?,
+        Some(path) => {
+            let open = crate::record::Open::create(path)?;
+            let recorders = open.recording().scenario(None, &domain.scene.initial)?;
+            let r = run_scenario_recorded(&domain, a.scene.seed, settings, Some(recorders))?;
+            open.close()?;
+            r
+        }
+    };
     if a.scene.json {
         let mut v = serde_json::to_value(&r)?;
         if !a.no_tree {
@@ -185,14 +197,28 @@ fn project(a: ProjectArgs) -> Result<()> {
         .get_designator("target")
         .context("transport designator has no target")?;
     let settings = settings_of(&a.projection);
-    let record = prospect_fetch_deliver::projected::project(
+    let open = a.record.as_deref().map(crate::record::Open::create).transpose()?;
+    let factory = open.as_ref().map(|o| {
+        o.recording().environment(&belief);
+        o.recording().rollouts(None)
+    });
+    let context = prospect_fetch_deliver::recording::ProjectionContext {
+        index: 0,
+        object: a.object.clone(),
+        sim_start_s: 0.0,
+    };
+    let record = prospect_fetch_deliver::projected::project_recorded(
         &domain,
         &belief,
         &obj,
         target,
         &settings,
         a.scene.seed,
+        factory.as_deref().map(|f| (f, &context)),
     );
+    if let Some(o) = open {
+        o.close()?;
+    }
     // Before anything is printed: bad input leaves stdout empty.
     if let Some(i) = a.tree
         && i >= record.rollouts.len()
@@ -307,6 +333,10 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
     } else {
         indicatif::ProgressBar::hidden()
     };
+    // The recorded runs first: an interrupted experiment leaves them.
+    if let Some(path) = &a.record {
+        record_runs(&domain, &config, a.record_runs as usize, path)?;
+    }
     let report = run_experiment(&domain, &config, &|| bar.inc(1))?;
     bar.finish_and_clear();
     if a.scene.json {
@@ -391,6 +421,34 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
     print!("{}", t.render());
     println!("(the paper: 91% vs 96% success, 55.45 vs 9.82 failures per run)");
     Ok(())
+}
+
+/// Records the first `n` runs of the experiment each way. Runs are
+/// deterministic in their seed, so these are the experiment's own runs.
+fn record_runs(
+    domain: &Arc<Domain>,
+    config: &prospect_fetch_deliver::experiment::ExperimentConfig,
+    n: usize,
+    path: &Path,
+) -> Result<()> {
+    let open = crate::record::Open::create(path)?;
+    for i in 0..n.min(config.runs) {
+        let seed = prospect_fetch_deliver::seed::derive_seed(config.seed, i as u64);
+        for projects in [false, true] {
+            let label = format!(
+                "run_{i}_{}",
+                if projects { "with_projection" } else { "without_projection" }
+            );
+            let recorders = open.recording().scenario(Some(&label), &domain.scene.initial)?;
+            run_scenario_recorded(
+                domain,
+                seed,
+                projects.then(|| config.projection.clone()),
+                Some(recorders),
+            )?;
+        }
+    }
+    open.close()
 }
 
 fn print_averages(s: &prospect_fetch_deliver::experiment::Summary, runs: usize) {

@@ -7,6 +7,8 @@ mod args;
 mod bench;
 mod commands;
 mod output;
+mod record;
+mod report;
 
 use std::process::ExitCode;
 

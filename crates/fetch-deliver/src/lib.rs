@@ -18,6 +18,7 @@ pub mod projected;
 pub mod projection;
 pub mod random;
 pub mod reality;
+pub mod recording;
 pub mod rules;
 pub mod scenario;
 pub mod scene;

@@ -75,6 +75,12 @@ pub trait ProcessModules: Send {
         None
     }
 
+    /// Who records the rollouts of this run's projections, if the run is
+    /// recorded (see [`crate::recording`]). `None` by default.
+    fn rollout_recorders(&self) -> Option<&std::sync::Arc<dyn crate::recording::RecorderFactory>> {
+        None
+    }
+
     /// Drives the base to `goal`.
     fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure>;
 

@@ -23,7 +23,9 @@ use serde::Serialize;
 use crate::domain::{Agent, Domain, ProjectionSettings};
 use crate::plans::{Suggestion, fetch_and_deliver};
 use crate::pose::base_of;
+use crate::process_module::ProcessModules;
 use crate::projection::Projection;
+use crate::recording::{ProjectionContext, Recorded, RecorderFactory, RunRecorder};
 use crate::seed::derive_seed;
 
 /// The parameters projection chooses: the paper's four.
@@ -142,6 +144,7 @@ pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
     (collision, reach)
 }
 
+#[allow(clippy::too_many_arguments)] // one rollout's inputs, passed once
 fn run_rollout(
     domain: &Arc<Domain>,
     belief: World,
@@ -150,6 +153,7 @@ fn run_rollout(
     first: Option<(String, String)>,
     index: usize,
     seed: u64,
+    recorder: Option<RunRecorder>,
 ) -> Rollout {
     let start = Instant::now();
     let pm = Projection::new(
@@ -158,10 +162,17 @@ fn run_rollout(
         domain.scene.timing.clone(),
         derive_seed(seed, 0),
     );
-    let agent = Agent::new(Box::new(pm), domain.clone(), derive_seed(seed, 1));
+    let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
+        None => (Box::new(pm), None),
+        Some(r) => (
+            Box::new(Recorded::new(Box::new(pm), r.key_poses, None)),
+            Some(r.observer),
+        ),
+    };
+    let agent = Agent::new(pm, domain.clone(), derive_seed(seed, 1));
     let config = RunConfig {
         root_name: "projection".into(),
-        observer: None,
+        observer,
     };
     let run = catch_unwind(AssertUnwindSafe(|| {
         let suggestion = Suggestion {
@@ -236,6 +247,20 @@ pub fn project(
     settings: &ProjectionSettings,
     seed: u64,
 ) -> ProjectionRecord {
+    project_recorded(domain, belief, object, target, settings, seed, None)
+}
+
+/// [`project`], each rollout recorded by a recorder from `recording` (see
+/// [`crate::recording`]); with `None` it is [`project`].
+pub fn project_recorded(
+    domain: &Arc<Domain>,
+    belief: &World,
+    object: &Designator,
+    target: &Designator,
+    settings: &ProjectionSettings,
+    seed: u64,
+    recording: Option<(&dyn RecorderFactory, &ProjectionContext)>,
+) -> ProjectionRecord {
     let start = Instant::now();
     let from = belief.state().base;
     let combos = first_choices(domain, object, seed);
@@ -249,14 +274,17 @@ pub fn project(
             .into_par_iter()
             .map(|i| {
                 let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
+                let fork = belief.fork();
+                let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
                 run_rollout(
                     domain,
-                    belief.fork(),
+                    fork,
                     object,
                     target,
                     choice,
                     i,
                     derive_seed(seed, i as u64),
+                    recorder,
                 )
             })
             .collect();
@@ -336,7 +364,7 @@ pub struct ProjectedFrom {
 /// place base is left for delivering in `Agent::pending_place_base`).
 /// `None` when the policy is off, nothing moved, or nothing was projected.
 pub fn reproject_if_moved(ctx: &Ctx<Agent>, seen: &Designator) -> Option<Suggestion> {
-    let (domain, belief, settings, from, seed) = ctx.with(|a| {
+    let (domain, belief, settings, from, seed, recording) = ctx.with(|a| {
         let settings = a.projection.clone()?;
         settings.reproject?;
         let from = a.projected_from.clone()?;
@@ -346,6 +374,7 @@ pub fn reproject_if_moved(ctx: &Ctx<Agent>, seen: &Designator) -> Option<Suggest
             settings,
             from,
             derive_seed(a.seed, 2_000 + a.projections.len() as u64),
+            recording_of(ctx, a, seen),
         ))
     })?;
     let (max_move, max_turn) = settings.reproject?;
@@ -356,13 +385,38 @@ pub fn reproject_if_moved(ctx: &Ctx<Agent>, seen: &Designator) -> Option<Suggest
     if moved <= max_move && turned <= max_turn {
         return None;
     }
-    let record = project(&domain, &belief, seen, &from.target, &settings, seed);
+    let record = project_recorded(
+        &domain,
+        &belief,
+        seen,
+        &from.target,
+        &settings,
+        seed,
+        recording.as_ref().map(|(f, p)| (f.as_ref(), p)),
+    );
     let ranked = ranked_suggestion(&record);
     ctx.with(|a| {
         a.pending_place_base = ranked.place_base;
         a.projections.push(record);
     });
     Some(ranked)
+}
+
+/// The rollouts' recorders of a recorded run, and which projection is next.
+fn recording_of(
+    ctx: &Ctx<Agent>,
+    a: &Agent,
+    object: &Designator,
+) -> Option<(Arc<dyn RecorderFactory>, ProjectionContext)> {
+    let factory = a.pm.rollout_recorders()?.clone();
+    Some((
+        factory,
+        ProjectionContext {
+            index: a.projections.len(),
+            object: object.get_symbol("name").unwrap_or("?").to_owned(),
+            sim_start_s: ctx.now().sim.as_secs_f64(),
+        },
+    ))
 }
 
 /// The chosen rollout's parameters, with the arm and grasp of every other
@@ -403,15 +457,24 @@ pub async fn with_projected_task_tree(
     object: &Designator,
     target: &Designator,
 ) -> PlanResult {
-    let (domain, belief, settings, seed) = ctx.with(|a| {
+    let (domain, belief, settings, seed, recording) = ctx.with(|a| {
         (
             a.domain.clone(),
             a.pm.belief().fork(),
             a.projection.clone().unwrap_or_default(),
             derive_seed(a.seed, 1_000 + a.projections.len() as u64),
+            recording_of(ctx, a, object),
         )
     });
-    let record = project(&domain, &belief, object, target, &settings, seed);
+    let record = project_recorded(
+        &domain,
+        &belief,
+        object,
+        target,
+        &settings,
+        seed,
+        recording.as_ref().map(|(f, p)| (f.as_ref(), p)),
+    );
     let suggestion = ranked_suggestion(&record);
     ctx.with(|a| {
         a.projections.push(record);

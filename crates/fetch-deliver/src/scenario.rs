@@ -12,7 +12,9 @@ use crate::domain::{Agent, Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
 use crate::plans::transport_designator;
 use crate::projected::{ProjectionRecord, paper_counts};
+use crate::process_module::ProcessModules;
 use crate::reality::SimulatedReality;
+use crate::recording::{Recorded, ScenarioRecorders};
 use crate::seed::derive_seed;
 
 /// An object counts as delivered when the ground truth has it this close
@@ -105,6 +107,18 @@ pub fn run_scenario(
     seed: u64,
     projection: Option<ProjectionSettings>,
 ) -> Result<ScenarioRun, FetchDeliverError> {
+    run_scenario_recorded(domain, seed, projection, None)
+}
+
+/// [`run_scenario`], its reality and every rollout of its projections
+/// recorded by `recorders` (see [`crate::recording`]); with `None` it is
+/// [`run_scenario`].
+pub fn run_scenario_recorded(
+    domain: &Arc<Domain>,
+    seed: u64,
+    projection: Option<ProjectionSettings>,
+    recorders: Option<ScenarioRecorders>,
+) -> Result<ScenarioRun, FetchDeliverError> {
     let start = Instant::now();
     let scene = &domain.scene;
     let reality = SimulatedReality::new(
@@ -114,7 +128,18 @@ pub fn run_scenario(
         scene.timing.clone(),
         derive_seed(scene.noise.seed, seed),
     );
-    let mut agent = Agent::new(Box::new(reality), domain.clone(), derive_seed(seed, 0x5eed));
+    let (pm, observer): (Box<dyn ProcessModules>, _) = match recorders {
+        None => (Box::new(reality), None),
+        Some(r) => (
+            Box::new(Recorded::new(
+                Box::new(reality),
+                r.reality.key_poses,
+                Some(r.rollouts),
+            )),
+            Some(r.reality.observer),
+        ),
+    };
+    let mut agent = Agent::new(pm, domain.clone(), derive_seed(seed, 0x5eed));
     let projects = projection.is_some();
     agent.projection = projection;
     let mut designators = Vec::new();
@@ -124,7 +149,7 @@ pub fn run_scenario(
     }
     let config = RunConfig {
         root_name: scene.name.clone(),
-        observer: None,
+        observer,
     };
     let report = domain
         .program

@@ -1,0 +1,485 @@
+//! The experiment report: one self-contained HTML page (no scripts, no
+//! network, inline SVG) with the experiment's tables, Figure-7-style bar
+//! charts with 95% confidence intervals, a top-down map of the scene with
+//! the base poses that were sampled, chosen and failed (coloured by failure
+//! class), and the task tree of one run as a collapsible tree.
+
+use std::fmt::Write as _;
+
+use prospect_fetch_deliver::experiment::{ExperimentReport, Summary};
+use prospect_fetch_deliver::pose::base_of;
+use prospect_fetch_deliver::scenario::ScenarioRun;
+use prospect_fetch_deliver::stats::Estimate;
+use prospect_designators::Kind;
+use prospect_plan_core::{Status, TaskNode, TaskTree};
+use prospect_world::World;
+
+/// Where a base pose came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PoseSource {
+    /// Sampled in a projection rollout.
+    Rollout,
+    /// Driven to in the real execution.
+    Reality,
+    /// Chosen by projection (a pick or place base of the chosen rollout).
+    Chosen,
+}
+
+/// One base pose on the map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapPose {
+    /// World x, y (metres) and yaw (radians).
+    pub x: f64,
+    /// World y.
+    pub y: f64,
+    /// Heading.
+    pub yaw: f64,
+    /// Where it came from.
+    pub source: PoseSource,
+    /// `reached` or the failure class that made the robot leave it.
+    pub outcome: String,
+}
+
+/// The outcome classes the map and legend colour, in legend order.
+pub const OUTCOME_COLORS: [(&str, &str); 7] = [
+    ("reached", "#2e9d4a"),
+    ("navigation-goal-in-collision", "#d62728"),
+    ("navigation-pose-unreachable", "#9467bd"),
+    ("manipulation-goal-in-collision", "#ff7f0e"),
+    ("manipulation-pose-unreachable", "#1f77b4"),
+    ("object-unreachable", "#17becf"),
+    ("other failure", "#7f7f7f"),
+];
+
+fn outcome_color(outcome: &str) -> &'static str {
+    OUTCOME_COLORS
+        .iter()
+        .find(|(o, _)| *o == outcome)
+        .map_or("#7f7f7f", |(_, c)| c)
+}
+
+fn legend_class(class: &str) -> String {
+    if OUTCOME_COLORS.iter().any(|(o, _)| *o == class) {
+        class.to_owned()
+    } else {
+        "other failure".to_owned()
+    }
+}
+
+/// The base poses a task tree drove to (`going` motions), each with
+/// `reached` or the failure class that ended it: the motion's own failure,
+/// or the failure of the action that followed the navigation there
+/// (picking up or placing from that base).
+pub fn base_poses(tree: &TaskTree, source: PoseSource) -> Vec<MapPose> {
+    let mut out = Vec::new();
+    for n in tree.nodes() {
+        if n.name != "going" || n.kind != Some(Kind::Motion) {
+            continue;
+        }
+        let Some(p) = n.designator().and_then(|d| d.get_pose("pose")) else {
+            continue;
+        };
+        let b = base_of(p);
+        let outcome = match n.status {
+            Status::Failed => n.failure.as_ref().map_or("other failure".to_owned(), |f| legend_class(f.class.name())),
+            _ => after_navigation(tree, n),
+        };
+        out.push(MapPose {
+            x: b.x,
+            y: b.y,
+            yaw: b.yaw,
+            source,
+            outcome,
+        });
+    }
+    out
+}
+
+fn after_navigation(tree: &TaskTree, going: &TaskNode) -> String {
+    let navigating = going.parent.and_then(|p| tree.get(p)).filter(|p| p.name == "navigating");
+    let next = navigating.and_then(|n| tree.next_siblings(n.id).find(|s| s.is_action()));
+    match next {
+        Some(s) if s.status == Status::Failed => s
+            .failure
+            .as_ref()
+            .map_or("other failure".to_owned(), |f| legend_class(f.class.name())),
+        _ => "reached".to_owned(),
+    }
+}
+
+/// Every base pose of a scenario run: its reality, its rollouts and the
+/// projections' choices.
+pub fn run_poses(run: &ScenarioRun) -> Vec<MapPose> {
+    let mut v = Vec::new();
+    for p in &run.projections {
+        for r in &p.rollouts {
+            if let Some(t) = &r.tree {
+                v.extend(base_poses(t, PoseSource::Rollout));
+            }
+        }
+    }
+    v.extend(base_poses(&run.tree, PoseSource::Reality));
+    for p in &run.projections {
+        if let Some(c) = p.chosen_parameters() {
+            for b in [c.pick_base_pose(), c.place_base_pose()] {
+                v.push(MapPose {
+                    x: b.x,
+                    y: b.y,
+                    yaw: b.yaw,
+                    source: PoseSource::Chosen,
+                    outcome: "reached".to_owned(),
+                });
+            }
+        }
+    }
+    v
+}
+
+/// Escapes text for HTML.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn ci(e: &Estimate, scale: f64, digits: usize) -> String {
+    format!(
+        "{:.d$} <span class=ci>[{:.d$}, {:.d$}]</span>",
+        e.value * scale,
+        e.ci_low * scale,
+        e.ci_high * scale,
+        d = digits
+    )
+}
+
+/// One bar of a chart: label, estimate, colour.
+struct Bar<'a> {
+    group: &'a str,
+    label: &'a str,
+    estimate: Estimate,
+    color: &'a str,
+}
+
+/// A grouped bar chart with confidence-interval whiskers, as inline SVG.
+fn bar_chart(title: &str, unit: &str, scale: f64, bars: &[Bar<'_>]) -> String {
+    let (w, h, left, bottom, top) = (520.0, 300.0, 60.0, 50.0, 30.0);
+    let max = bars
+        .iter()
+        .map(|b| (b.estimate.ci_high.max(b.estimate.value)) * scale)
+        .fold(0.0f64, f64::max)
+        .max(1e-9)
+        * 1.1;
+    let plot_h = h - bottom - top;
+    let y_of = |v: f64| top + plot_h * (1.0 - (v / max).clamp(0.0, 1.0));
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        r#"<figure class=chart><svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" role="img" aria-label="{t}"><text x="{x}" y="18" text-anchor="middle" class=title>{t}</text>"#,
+        t = escape(title),
+        x = w / 2.0
+    );
+    for k in 0..=4 {
+        let v = max * f64::from(k) / 4.0;
+        let y = y_of(v);
+        let _ = write!(
+            s,
+            r##"<line x1="{left}" x2="{x2}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{tx}" y="{ty:.1}" text-anchor="end" class=tick>{v:.1}</text>"##,
+            x2 = w - 10.0,
+            tx = left - 6.0,
+            ty = y + 4.0
+        );
+    }
+    let _ = write!(
+        s,
+        r#"<text x="14" y="{y}" transform="rotate(-90 14 {y})" text-anchor="middle" class=tick>{u}</text>"#,
+        y = top + plot_h / 2.0,
+        u = escape(unit)
+    );
+    let n = bars.len().max(1) as f64;
+    let slot = (w - left - 10.0) / n;
+    let bw = slot * 0.6;
+    for (i, b) in bars.iter().enumerate() {
+        let x = left + slot * i as f64 + (slot - bw) / 2.0;
+        let v = b.estimate.value * scale;
+        let y = y_of(v);
+        let cx = x + bw / 2.0;
+        let (lo, hi) = (y_of(b.estimate.ci_low * scale), y_of(b.estimate.ci_high * scale));
+        let _ = write!(
+            s,
+            r##"<rect class=bar x="{x:.1}" y="{y:.1}" width="{bw:.1}" height="{bh:.1}" fill="{c}"><title>{g} {l}: {v:.2}</title></rect><line class=whisker x1="{cx:.1}" x2="{cx:.1}" y1="{lo:.1}" y2="{hi:.1}" stroke="#222" stroke-width="1.5"/><line x1="{a:.1}" x2="{b2:.1}" y1="{lo:.1}" y2="{lo:.1}" stroke="#222"/><line x1="{a:.1}" x2="{b2:.1}" y1="{hi:.1}" y2="{hi:.1}" stroke="#222"/><text x="{cx:.1}" y="{vy:.1}" text-anchor="middle" class=value>{v:.1}</text><text x="{cx:.1}" y="{ly:.1}" text-anchor="middle" class=tick>{l}</text><text x="{cx:.1}" y="{gy:.1}" text-anchor="middle" class=tick>{g}</text>"##,
+            bh = (top + plot_h - y).max(0.0),
+            c = b.color,
+            g = escape(b.group),
+            l = escape(b.label),
+            a = cx - 6.0,
+            b2 = cx + 6.0,
+            vy = hi - 4.0,
+            ly = h - bottom + 16.0,
+            gy = h - bottom + 32.0,
+        );
+    }
+    s.push_str("</svg></figure>");
+    s
+}
+
+/// The top-down map of `world` with `poses`, as inline SVG.
+pub fn scene_map(world: &World, poses: &[MapPose]) -> String {
+    let env = world.statics().environment();
+    let mut rects = Vec::new();
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for s in env.shapes() {
+        let (mn, mx) = (s.aabb.mins, s.aabb.maxs);
+        // Floors and ceilings would hide everything: only what stands in the way of a base.
+        if f64::from(mx.z) < 0.05 || f64::from(mn.z) > 2.0 {
+            continue;
+        }
+        let r = [f64::from(mn.x), f64::from(mn.y), f64::from(mx.x), f64::from(mx.y)];
+        x0 = x0.min(r[0]);
+        y0 = y0.min(r[1]);
+        x1 = x1.max(r[2]);
+        y1 = y1.max(r[3]);
+        rects.push((r, env.link_name(s.link as usize).to_owned()));
+    }
+    for p in poses {
+        x0 = x0.min(p.x - 0.5);
+        y0 = y0.min(p.y - 0.5);
+        x1 = x1.max(p.x + 0.5);
+        y1 = y1.max(p.y + 0.5);
+    }
+    if x0 > x1 {
+        (x0, y0, x1, y1) = (-1.0, -1.0, 1.0, 1.0);
+    }
+    let scale = 640.0 / (x1 - x0).max(y1 - y0).max(0.1);
+    let (w, h) = ((x1 - x0) * scale + 20.0, (y1 - y0) * scale + 20.0);
+    // World y points up on the page.
+    let px = |x: f64| 10.0 + (x - x0) * scale;
+    let py = |y: f64| 10.0 + (y1 - y) * scale;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        r##"<figure class=map><svg xmlns="http://www.w3.org/2000/svg" id="scene-map" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.1} {h:.1}" role="img" aria-label="top-down map of the scene"><rect x="0" y="0" width="{w:.1}" height="{h:.1}" fill="#fbfaf7"/>"##
+    );
+    for (r, name) in &rects {
+        let _ = write!(
+            s,
+            r##"<rect class=env x="{x:.1}" y="{y:.1}" width="{rw:.1}" height="{rh:.1}" fill="#c9c2b3" stroke="#8a8170" stroke-width="0.5"><title>{n}</title></rect>"##,
+            x = px(r[0]),
+            y = py(r[3]),
+            rw = (r[2] - r[0]) * scale,
+            rh = (r[3] - r[1]) * scale,
+            n = escape(name)
+        );
+    }
+    for sfc in env.surfaces() {
+        let _ = write!(
+            s,
+            r##"<text x="{x:.1}" y="{y:.1}" text-anchor="middle" class=surface>{n}</text>"##,
+            x = px(sfc.center[0]),
+            y = py(sfc.center[1]),
+            n = escape(&sfc.name)
+        );
+    }
+    for o in world.statics().objects() {
+        if let Ok(p) = world.object_pose(&o.name) {
+            let _ = write!(
+                s,
+                r##"<circle class=object cx="{x:.1}" cy="{y:.1}" r="4" fill="#f2c500" stroke="#222" stroke-width="0.5"><title>{n}</title></circle>"##,
+                x = px(p.translation.x),
+                y = py(p.translation.y),
+                n = escape(&o.name)
+            );
+        }
+    }
+    for p in poses {
+        let (x, y) = (px(p.x), py(p.y));
+        let c = outcome_color(&p.outcome);
+        let (hx, hy) = (x + 9.0 * p.yaw.cos(), y - 9.0 * p.yaw.sin());
+        let title = format!(
+            "{} ({:.2}, {:.2}, {:.2}): {}",
+            match p.source {
+                PoseSource::Rollout => "sampled in a rollout",
+                PoseSource::Reality => "driven to in execution",
+                PoseSource::Chosen => "chosen by projection",
+            },
+            p.x,
+            p.y,
+            p.yaw,
+            p.outcome
+        );
+        match p.source {
+            PoseSource::Rollout => {
+                let _ = write!(
+                    s,
+                    r#"<g class="pose rollout"><circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{c}" fill-opacity="0.55"/><line x1="{x:.1}" y1="{y:.1}" x2="{hx:.1}" y2="{hy:.1}" stroke="{c}"/><title>{t}</title></g>"#,
+                    t = escape(&title)
+                );
+            }
+            PoseSource::Reality => {
+                let _ = write!(
+                    s,
+                    r##"<g class="pose reality"><rect x="{rx:.1}" y="{ry:.1}" width="9" height="9" fill="{c}" stroke="#222"/><line x1="{x:.1}" y1="{y:.1}" x2="{hx:.1}" y2="{hy:.1}" stroke="#222"/><title>{t}</title></g>"##,
+                    rx = x - 4.5,
+                    ry = y - 4.5,
+                    t = escape(&title)
+                );
+            }
+            PoseSource::Chosen => {
+                let _ = write!(
+                    s,
+                    r##"<g class="pose chosen"><circle cx="{x:.1}" cy="{y:.1}" r="8" fill="none" stroke="#000" stroke-width="2"/><title>{t}</title></g>"##,
+                    t = escape(&title)
+                );
+            }
+        }
+    }
+    s.push_str("</svg><figcaption>");
+    for (o, c) in OUTCOME_COLORS {
+        let _ = write!(s, r#"<span class=key><span class=swatch style="background:{c}"></span>{o}</span> "#);
+    }
+    s.push_str("<br>dots: base poses sampled in rollouts; squares: driven to in the real execution; rings: chosen by projection. A pose's colour is the failure that made the robot leave it (its own, or the pick-up's or placing's from there).</figcaption></figure>");
+    s
+}
+
+/// The task tree as nested `<details>`: failed and running tasks open.
+pub fn tree_html(tree: &TaskTree) -> String {
+    let mut s = String::from("<div class=tree>");
+    if let Some(root) = tree.root() {
+        node_html(&mut s, tree, root);
+    }
+    s.push_str("</div>");
+    s
+}
+
+fn node_html(s: &mut String, tree: &TaskTree, n: &TaskNode) {
+    let label = if n.path.as_str().is_empty() {
+        n.name.clone()
+    } else {
+        n.path.as_str().rsplit('/').next().unwrap_or(&n.name).to_owned()
+    };
+    let failure = n
+        .raised_failure()
+        .map(|f| format!(" <span class=failure>{}: {}</span>", escape(f.class.name()), escape(&f.message)))
+        .unwrap_or_default();
+    let time = n
+        .ended
+        .map(|t| format!(" <span class=time>{:.1} s</span>", t.sim.as_secs_f64()))
+        .unwrap_or_default();
+    let head = format!(
+        "<span class=name>{}</span> <span class=\"status {st}\">{st}</span>{time}{failure}",
+        escape(&label),
+        st = n.status
+    );
+    if n.children.is_empty() {
+        let _ = write!(s, "<div class=leaf>{head}</div>");
+        return;
+    }
+    let open = if n.status == Status::Failed || n.parent.is_none() { " open" } else { "" };
+    let _ = write!(s, "<details{open}><summary>{head}</summary>");
+    for c in &n.children {
+        if let Some(child) = tree.get(*c) {
+            node_html(s, tree, child);
+        }
+    }
+    s.push_str("</details>");
+}
+
+fn summary_table(title: &str, w: &Summary) -> String {
+    let mut s = format!("<table><caption>{}</caption><tr><th>object</th><th>success rate [%]</th><th>collision failures / run</th><th>reachability failures / run</th><th>failures / run</th><th>runtime / run [s]</th></tr>", escape(title));
+    let row = |name: &str, x: &Summary| {
+        format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(name),
+            ci(&x.success_rate, 100.0, 1),
+            ci(&x.collision_failures_per_run, 1.0, 2),
+            ci(&x.reachability_failures_per_run, 1.0, 2),
+            ci(&x.failures_per_run, 1.0, 2),
+            ci(&x.sim_runtime_per_run_s, 1.0, 1),
+        )
+    };
+    for (o, x) in &w.per_object {
+        s.push_str(&row(o, x));
+    }
+    s.push_str(&row("all", w));
+    s.push_str("</table>");
+    s
+}
+
+const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em;color:#222;max-width:1200px}\
+h1{font-size:1.6em}h2{margin-top:1.6em;border-bottom:1px solid #ccc}\
+table{border-collapse:collapse;margin:1em 0}caption{text-align:left;font-weight:bold;padding:.3em 0}\
+td,th{border:1px solid #ccc;padding:.3em .6em;text-align:right}td:first-child,th:first-child{text-align:left}\
+.ci{color:#777;font-size:.85em}.charts{display:flex;flex-wrap:wrap;gap:1em}\
+svg text{font-family:system-ui,sans-serif}.title{font-weight:bold;font-size:14px}.tick{font-size:11px;fill:#444}.value{font-size:11px}\
+.surface{font-size:9px;fill:#555}.key{margin-right:1em;white-space:nowrap}.swatch{display:inline-block;width:.9em;height:.9em;margin-right:.3em;vertical-align:middle}\
+.tree{font-family:ui-monospace,monospace;font-size:13px}.tree details,.tree .leaf{margin-left:1.2em}.tree summary{cursor:pointer}\
+.status.succeeded{color:#2e7d32}.status.failed{color:#c62828;font-weight:bold}.status.evaporated{color:#888}.failure{color:#c62828}.time{color:#777}";
+
+/// The report of `report`, its map drawn on `world` (the scene's initial
+/// ground truth). `title` heads the page.
+pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
+    let (w, p) = (&report.without_projection, &report.with_projection);
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>{t}</title><style>{STYLE}</style></head><body><h1>{t}</h1>",
+        t = escape(title)
+    );
+    let _ = write!(
+        s,
+        "<p>{} scenario runs without projection and {} with ({} rollouts per batch, cost function <code>{}</code>), seed {}; {:.1} s wall. Intervals are 95% confidence intervals (Wilson for rates, normal for means).</p>",
+        report.runs, report.runs, report.rollouts, escape(&report.cost), report.seed, report.wall_s
+    );
+    s.push_str("<h2>Figure 7: without and with projection</h2><div class=charts>");
+    let (grey, blue) = ("#9e9e9e", "#1f77b4");
+    s.push_str(&bar_chart(
+        "Success rate",
+        "% of transports delivered",
+        100.0,
+        &[
+            Bar { group: "", label: "without", estimate: w.success_rate, color: grey },
+            Bar { group: "", label: "with", estimate: p.success_rate, color: blue },
+        ],
+    ));
+    s.push_str(&bar_chart(
+        "Failures per run",
+        "failures per run",
+        1.0,
+        &[
+            Bar { group: "collision", label: "without", estimate: w.collision_failures_per_run, color: grey },
+            Bar { group: "collision", label: "with", estimate: p.collision_failures_per_run, color: blue },
+            Bar { group: "reachability", label: "without", estimate: w.reachability_failures_per_run, color: grey },
+            Bar { group: "reachability", label: "with", estimate: p.reachability_failures_per_run, color: blue },
+            Bar { group: "total", label: "without", estimate: w.failures_per_run, color: grey },
+            Bar { group: "total", label: "with", estimate: p.failures_per_run, color: blue },
+        ],
+    ));
+    s.push_str("</div><h2>Tables</h2>");
+    s.push_str(&summary_table("Averages without projection", w));
+    s.push_str(&summary_table("Averages with projection", p));
+    let first = &report.first_with;
+    let _ = write!(
+        s,
+        "<h2>Base poses of one run with projection (seed {})</h2>",
+        first.seed
+    );
+    let mut poses = run_poses(first);
+    poses.extend(
+        base_poses(&report.first_without.tree, PoseSource::Reality)
+            .into_iter()
+            .filter(|x| x.outcome != "reached"),
+    );
+    s.push_str(&scene_map(world, &poses));
+    let _ = write!(
+        s,
+        "<p>{} base poses: {} sampled in rollouts, {} driven to, {} chosen; failed runs without projection add their failed poses as squares.</p>",
+        poses.len(),
+        poses.iter().filter(|x| x.source == PoseSource::Rollout).count(),
+        poses.iter().filter(|x| x.source == PoseSource::Reality).count(),
+        poses.iter().filter(|x| x.source == PoseSource::Chosen).count(),
+    );
+    let _ = write!(s, "<h2>Task tree of that run ({} tasks)</h2>", first.tree.len());
+    s.push_str(&tree_html(&first.tree));
+    s.push_str("</body></html>\n");
+    s
+}
