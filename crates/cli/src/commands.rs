@@ -197,7 +197,11 @@ fn project(a: ProjectArgs) -> Result<()> {
         .get_designator("target")
         .context("transport designator has no target")?;
     let settings = settings_of(&a.projection);
-    let open = a.record.as_deref().map(crate::record::Open::create).transpose()?;
+    let open = a
+        .record
+        .as_deref()
+        .map(crate::record::Open::create)
+        .transpose()?;
     let factory = open.as_ref().map(|o| {
         o.recording().environment(&belief);
         o.recording().rollouts(None)
@@ -437,9 +441,15 @@ fn record_runs(
         for projects in [false, true] {
             let label = format!(
                 "run_{i}_{}",
-                if projects { "with_projection" } else { "without_projection" }
+                if projects {
+                    "with_projection"
+                } else {
+                    "without_projection"
+                }
             );
-            let recorders = open.recording().scenario(Some(&label), &domain.scene.initial)?;
+            let recorders = open
+                .recording()
+                .scenario(Some(&label), &domain.scene.initial)?;
             run_scenario_recorded(
                 domain,
                 seed,

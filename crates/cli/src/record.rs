@@ -32,7 +32,10 @@ impl Open {
                 let active = ACTIVE.lock().unwrap_or_else(PoisonError::into_inner).take();
                 if let Some(r) = active {
                     let _ = r.close();
-                    eprintln!("interrupted: {} closed with what was recorded so far", r.path().display());
+                    eprintln!(
+                        "interrupted: {} closed with what was recorded so far",
+                        r.path().display()
+                    );
                 }
                 std::process::exit(130);
             });
@@ -88,7 +91,10 @@ fn load(path: &Path) -> Result<RecordingContents> {
     Ok(contents)
 }
 
-fn selected<'a>(c: &'a RecordingContents, filter: Option<&str>) -> Result<Vec<(&'a str, &'a TaskTree)>> {
+fn selected<'a>(
+    c: &'a RecordingContents,
+    filter: Option<&str>,
+) -> Result<Vec<(&'a str, &'a TaskTree)>> {
     let v: Vec<_> = c
         .ordered_trees()
         .into_iter()
@@ -144,14 +150,23 @@ fn write_node(out: &mut String, tree: &TaskTree, node: &TaskNode, depth: usize, 
     let label = if node.path.as_str().is_empty() {
         node.name.clone()
     } else {
-        node.path.as_str().rsplit('/').next().unwrap_or(&node.name).to_owned()
+        node.path
+            .as_str()
+            .rsplit('/')
+            .next()
+            .unwrap_or(&node.name)
+            .to_owned()
     };
     let time = node
         .ended
         .or(node.started)
         .map(|t| format!(" @{:.1}s", t.sim.as_secs_f64()))
         .unwrap_or_default();
-    out.push_str(&format!("{}{label} {}{time}", "  ".repeat(depth), paint(node.status, color)));
+    out.push_str(&format!(
+        "{}{label} {}{time}",
+        "  ".repeat(depth),
+        paint(node.status, color)
+    ));
     if let Some(f) = node.raised_failure() {
         let text = format!("{}: {}", f.class.name(), f.message);
         if color {
@@ -180,7 +195,10 @@ pub(crate) fn query(a: QueryArgs) -> Result<()> {
     if a.json {
         let mut v = serde_json::Map::new();
         for (name, tree) in trees {
-            v.insert(name.to_owned(), serde_json::to_value(prospect_introspect::query(tree, &a.query)?)?);
+            v.insert(
+                name.to_owned(),
+                serde_json::to_value(prospect_introspect::query(tree, &a.query)?)?,
+            );
         }
         return print_json(&serde_json::Value::Object(v));
     }

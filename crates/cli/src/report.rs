@@ -21,7 +21,8 @@ pub(crate) fn report(a: ReportArgs) -> Result<()> {
     let report = run_experiment(&domain, &config, &|| {})?;
     let title = format!("prospect: the {} experiment", domain.scene.name);
     let html = prospect_record::report::render(&title, &report, &domain.scene.initial);
-    std::fs::write(&a.output, html).with_context(|| format!("{}: cannot write the report", a.output.display()))?;
+    std::fs::write(&a.output, html)
+        .with_context(|| format!("{}: cannot write the report", a.output.display()))?;
     println!(
         "wrote {} ({} runs each way, success {:.1}% without and {:.1}% with projection)",
         a.output.display(),

@@ -209,7 +209,12 @@ impl ProcessModules for Recorded {
 
     fn look_at(&mut self, point: Point3<f64>) -> Result<Duration, Failure> {
         let r = self.inner.look_at(point);
-        self.tell(Motion::LookAt, &[Isometry3::translation(point.x, point.y, point.z)], r, |d| *d)
+        self.tell(
+            Motion::LookAt,
+            &[Isometry3::translation(point.x, point.y, point.z)],
+            r,
+            |d| *d,
+        )
     }
 
     fn detect(&mut self, object_type: &str) -> Result<(Vec<Detection>, Duration), Failure> {

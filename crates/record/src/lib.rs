@@ -15,11 +15,11 @@
 pub mod convert;
 pub mod error;
 pub mod loader;
+pub mod report;
 pub mod shapes;
 pub mod stream;
 pub mod task_status;
 pub mod topics;
-pub mod report;
 pub mod writer;
 
 pub use error::RecordError;

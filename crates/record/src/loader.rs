@@ -43,8 +43,14 @@ impl RecordingContents {
         let mut v: Vec<(&str, &TaskTree)> =
             self.trees.iter().map(|(k, t)| (k.as_str(), t)).collect();
         v.sort_by_key(|(k, _)| {
-            let s = StreamName { name: (*k).to_owned() };
-            (s.run().unwrap_or("").to_owned(), s.is_rollout(), rollout_order(k))
+            let s = StreamName {
+                name: (*k).to_owned(),
+            };
+            (
+                s.run().unwrap_or("").to_owned(),
+                s.is_rollout(),
+                rollout_order(k),
+            )
         });
         v
     }
@@ -82,13 +88,21 @@ pub fn read_recording(path: &Path) -> Result<RecordingContents, RecordError> {
             }
         };
         let channel = &message.channel;
-        let info = topics.entry(channel.topic.clone()).or_insert_with(|| TopicInfo {
-            schema: channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
-            encoding: channel.message_encoding.clone(),
-            messages: 0,
-        });
+        let info = topics
+            .entry(channel.topic.clone())
+            .or_insert_with(|| TopicInfo {
+                schema: channel
+                    .schema
+                    .as_ref()
+                    .map(|s| s.name.clone())
+                    .unwrap_or_default(),
+                encoding: channel.message_encoding.clone(),
+                messages: 0,
+            });
         info.messages += 1;
-        if StreamName::of_task_tree_topic(&channel.topic).is_some() && channel.topic.ends_with(TASK_TREE) {
+        if StreamName::of_task_tree_topic(&channel.topic).is_some()
+            && channel.topic.ends_with(TASK_TREE)
+        {
             let index = tree_counts.entry(channel.topic.clone()).or_default();
             let bad = |message: String| RecordError::TaskMessage {
                 path: path.to_owned(),

@@ -6,11 +6,11 @@
 
 use std::fmt::Write as _;
 
+use prospect_designators::Kind;
 use prospect_fetch_deliver::experiment::{ExperimentReport, Summary};
 use prospect_fetch_deliver::pose::base_of;
 use prospect_fetch_deliver::scenario::ScenarioRun;
 use prospect_fetch_deliver::stats::Estimate;
-use prospect_designators::Kind;
 use prospect_plan_core::{Status, TaskNode, TaskTree};
 use prospect_world::World;
 
@@ -81,7 +81,10 @@ pub fn base_poses(tree: &TaskTree, source: PoseSource) -> Vec<MapPose> {
         };
         let b = base_of(p);
         let outcome = match n.status {
-            Status::Failed => n.failure.as_ref().map_or("other failure".to_owned(), |f| legend_class(f.class.name())),
+            Status::Failed => n
+                .failure
+                .as_ref()
+                .map_or("other failure".to_owned(), |f| legend_class(f.class.name())),
             _ => after_navigation(tree, n),
         };
         out.push(MapPose {
@@ -96,7 +99,10 @@ pub fn base_poses(tree: &TaskTree, source: PoseSource) -> Vec<MapPose> {
 }
 
 fn after_navigation(tree: &TaskTree, going: &TaskNode) -> String {
-    let navigating = going.parent.and_then(|p| tree.get(p)).filter(|p| p.name == "navigating");
+    let navigating = going
+        .parent
+        .and_then(|p| tree.get(p))
+        .filter(|p| p.name == "navigating");
     let next = navigating.and_then(|n| tree.next_siblings(n.id).find(|s| s.is_action()));
     match next {
         Some(s) if s.status == Status::Failed => s
@@ -204,7 +210,10 @@ fn bar_chart(title: &str, unit: &str, scale: f64, bars: &[Bar<'_>]) -> String {
         let v = b.estimate.value * scale;
         let y = y_of(v);
         let cx = x + bw / 2.0;
-        let (lo, hi) = (y_of(b.estimate.ci_low * scale), y_of(b.estimate.ci_high * scale));
+        let (lo, hi) = (
+            y_of(b.estimate.ci_low * scale),
+            y_of(b.estimate.ci_high * scale),
+        );
         let _ = write!(
             s,
             r##"<rect class=bar x="{x:.1}" y="{y:.1}" width="{bw:.1}" height="{bh:.1}" fill="{c}"><title>{g} {l}: {v:.2}</title></rect><line class=whisker x1="{cx:.1}" x2="{cx:.1}" y1="{lo:.1}" y2="{hi:.1}" stroke="#222" stroke-width="1.5"/><line x1="{a:.1}" x2="{b2:.1}" y1="{lo:.1}" y2="{lo:.1}" stroke="#222"/><line x1="{a:.1}" x2="{b2:.1}" y1="{hi:.1}" y2="{hi:.1}" stroke="#222"/><text x="{cx:.1}" y="{vy:.1}" text-anchor="middle" class=value>{v:.1}</text><text x="{cx:.1}" y="{ly:.1}" text-anchor="middle" class=tick>{l}</text><text x="{cx:.1}" y="{gy:.1}" text-anchor="middle" class=tick>{g}</text>"##,
@@ -234,7 +243,12 @@ pub fn scene_map(world: &World, poses: &[MapPose]) -> String {
         if f64::from(mx.z) < 0.05 || f64::from(mn.z) > 2.0 {
             continue;
         }
-        let r = [f64::from(mn.x), f64::from(mn.y), f64::from(mx.x), f64::from(mx.y)];
+        let r = [
+            f64::from(mn.x),
+            f64::from(mn.y),
+            f64::from(mx.x),
+            f64::from(mx.y),
+        ];
         x0 = x0.min(r[0]);
         y0 = y0.min(r[1]);
         x1 = x1.max(r[2]);
@@ -335,7 +349,10 @@ pub fn scene_map(world: &World, poses: &[MapPose]) -> String {
     }
     s.push_str("</svg><figcaption>");
     for (o, c) in OUTCOME_COLORS {
-        let _ = write!(s, r#"<span class=key><span class=swatch style="background:{c}"></span>{o}</span> "#);
+        let _ = write!(
+            s,
+            r#"<span class=key><span class=swatch style="background:{c}"></span>{o}</span> "#
+        );
     }
     s.push_str("<br>dots: base poses sampled in rollouts; squares: driven to in the real execution; rings: chosen by projection. A pose's colour is the failure that made the robot leave it (its own, or the pick-up's or placing's from there).</figcaption></figure>");
     s
@@ -355,11 +372,22 @@ fn node_html(s: &mut String, tree: &TaskTree, n: &TaskNode) {
     let label = if n.path.as_str().is_empty() {
         n.name.clone()
     } else {
-        n.path.as_str().rsplit('/').next().unwrap_or(&n.name).to_owned()
+        n.path
+            .as_str()
+            .rsplit('/')
+            .next()
+            .unwrap_or(&n.name)
+            .to_owned()
     };
     let failure = n
         .raised_failure()
-        .map(|f| format!(" <span class=failure>{}: {}</span>", escape(f.class.name()), escape(&f.message)))
+        .map(|f| {
+            format!(
+                " <span class=failure>{}: {}</span>",
+                escape(f.class.name()),
+                escape(&f.message)
+            )
+        })
         .unwrap_or_default();
     let time = n
         .ended
@@ -374,7 +402,11 @@ fn node_html(s: &mut String, tree: &TaskTree, n: &TaskNode) {
         let _ = write!(s, "<div class=leaf>{head}</div>");
         return;
     }
-    let open = if n.status == Status::Failed || n.parent.is_none() { " open" } else { "" };
+    let open = if n.status == Status::Failed || n.parent.is_none() {
+        " open"
+    } else {
+        ""
+    };
     let _ = write!(s, "<details{open}><summary>{head}</summary>");
     for c in &n.children {
         if let Some(child) = tree.get(*c) {
@@ -385,7 +417,10 @@ fn node_html(s: &mut String, tree: &TaskTree, n: &TaskNode) {
 }
 
 fn summary_table(title: &str, w: &Summary) -> String {
-    let mut s = format!("<table><caption>{}</caption><tr><th>object</th><th>success rate [%]</th><th>collision failures / run</th><th>reachability failures / run</th><th>failures / run</th><th>runtime / run [s]</th></tr>", escape(title));
+    let mut s = format!(
+        "<table><caption>{}</caption><tr><th>object</th><th>success rate [%]</th><th>collision failures / run</th><th>reachability failures / run</th><th>failures / run</th><th>runtime / run [s]</th></tr>",
+        escape(title)
+    );
     let row = |name: &str, x: &Summary| {
         format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
@@ -428,7 +463,12 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
     let _ = write!(
         s,
         "<p>{} scenario runs without projection and {} with ({} rollouts per batch, cost function <code>{}</code>), seed {}; {:.1} s wall. Intervals are 95% confidence intervals (Wilson for rates, normal for means).</p>",
-        report.runs, report.runs, report.rollouts, escape(&report.cost), report.seed, report.wall_s
+        report.runs,
+        report.runs,
+        report.rollouts,
+        escape(&report.cost),
+        report.seed,
+        report.wall_s
     );
     s.push_str("<h2>Figure 7: without and with projection</h2><div class=charts>");
     let (grey, blue) = ("#9e9e9e", "#1f77b4");
@@ -437,8 +477,18 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
         "% of transports delivered",
         100.0,
         &[
-            Bar { group: "", label: "without", estimate: w.success_rate, color: grey },
-            Bar { group: "", label: "with", estimate: p.success_rate, color: blue },
+            Bar {
+                group: "",
+                label: "without",
+                estimate: w.success_rate,
+                color: grey,
+            },
+            Bar {
+                group: "",
+                label: "with",
+                estimate: p.success_rate,
+                color: blue,
+            },
         ],
     ));
     s.push_str(&bar_chart(
@@ -446,12 +496,42 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
         "failures per run",
         1.0,
         &[
-            Bar { group: "collision", label: "without", estimate: w.collision_failures_per_run, color: grey },
-            Bar { group: "collision", label: "with", estimate: p.collision_failures_per_run, color: blue },
-            Bar { group: "reachability", label: "without", estimate: w.reachability_failures_per_run, color: grey },
-            Bar { group: "reachability", label: "with", estimate: p.reachability_failures_per_run, color: blue },
-            Bar { group: "total", label: "without", estimate: w.failures_per_run, color: grey },
-            Bar { group: "total", label: "with", estimate: p.failures_per_run, color: blue },
+            Bar {
+                group: "collision",
+                label: "without",
+                estimate: w.collision_failures_per_run,
+                color: grey,
+            },
+            Bar {
+                group: "collision",
+                label: "with",
+                estimate: p.collision_failures_per_run,
+                color: blue,
+            },
+            Bar {
+                group: "reachability",
+                label: "without",
+                estimate: w.reachability_failures_per_run,
+                color: grey,
+            },
+            Bar {
+                group: "reachability",
+                label: "with",
+                estimate: p.reachability_failures_per_run,
+                color: blue,
+            },
+            Bar {
+                group: "total",
+                label: "without",
+                estimate: w.failures_per_run,
+                color: grey,
+            },
+            Bar {
+                group: "total",
+                label: "with",
+                estimate: p.failures_per_run,
+                color: blue,
+            },
         ],
     ));
     s.push_str("</div><h2>Tables</h2>");
@@ -474,11 +554,24 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
         s,
         "<p>{} base poses: {} sampled in rollouts, {} driven to, {} chosen; failed runs without projection add their failed poses as squares.</p>",
         poses.len(),
-        poses.iter().filter(|x| x.source == PoseSource::Rollout).count(),
-        poses.iter().filter(|x| x.source == PoseSource::Reality).count(),
-        poses.iter().filter(|x| x.source == PoseSource::Chosen).count(),
+        poses
+            .iter()
+            .filter(|x| x.source == PoseSource::Rollout)
+            .count(),
+        poses
+            .iter()
+            .filter(|x| x.source == PoseSource::Reality)
+            .count(),
+        poses
+            .iter()
+            .filter(|x| x.source == PoseSource::Chosen)
+            .count(),
     );
-    let _ = write!(s, "<h2>Task tree of that run ({} tasks)</h2>", first.tree.len());
+    let _ = write!(
+        s,
+        "<h2>Task tree of that run ({} tasks)</h2>",
+        first.tree.len()
+    );
     s.push_str(&tree_html(&first.tree));
     s.push_str("</body></html>\n");
     s

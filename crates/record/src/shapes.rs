@@ -55,7 +55,8 @@ pub fn add_shape(entity: &mut SceneEntity, shape: &SharedShape, at: &Isometry3<f
         });
     } else if let Some(c) = shape.as_cylinder() {
         // parry's cylinder stands on y, foxglove's on z.
-        let turn = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2);
+        let turn =
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), -std::f64::consts::FRAC_PI_2);
         let d = f64::from(c.radius) * 2.0;
         entity.cylinders.push(CylinderPrimitive {
             pose: Some(pose(&(at * turn))),
@@ -131,7 +132,11 @@ pub fn environment_entities(world: &World) -> Vec<SceneEntity> {
 
 /// The robot's collision shapes (one entity per link, in the link's frame
 /// of `stream`) and the objects (one per object, in its frame).
-pub fn robot_and_object_entities(world: &World, stream: &StreamName, robot: Color) -> Vec<SceneEntity> {
+pub fn robot_and_object_entities(
+    world: &World,
+    stream: &StreamName,
+    robot: Color,
+) -> Vec<SceneEntity> {
     let statics = world.statics();
     let r = statics.robot();
     let mut out = Vec::new();
@@ -144,7 +149,10 @@ pub fn robot_and_object_entities(world: &World, stream: &StreamName, robot: Colo
         out.push(e);
     }
     for o in statics.objects() {
-        let mut e = entity(format!("{}/object/{}", stream.name, o.name), stream.frame(&o.name));
+        let mut e = entity(
+            format!("{}/object/{}", stream.name, o.name),
+            stream.frame(&o.name),
+        );
         add_shape(&mut e, &o.shape, &o.shape_offset, object_color());
         out.push(e);
     }

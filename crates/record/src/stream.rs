@@ -19,7 +19,9 @@ use prospect_plan_core::{Failure, FailureClass, Observer, Status, TaskNode, Time
 use prospect_world::World;
 
 use crate::convert::{nanos, pose, quaternion, rgba, timestamp, vector};
-use crate::shapes::{collision_color, entity, link_in_world, object_in_world, robot_and_object_entities};
+use crate::shapes::{
+    collision_color, entity, link_in_world, object_in_world, robot_and_object_entities,
+};
 use crate::task_status::TaskStatusMessage;
 use crate::topics::{StreamName, WORLD_FRAME};
 use crate::writer::Recording;
@@ -167,7 +169,9 @@ impl StreamState {
 }
 
 fn text_color(class: FailureClass) -> Color {
-    if class.is_a(FailureClass::ManipulationGoalInCollision) || class.is_a(FailureClass::NavigationGoalInCollision) {
+    if class.is_a(FailureClass::ManipulationGoalInCollision)
+        || class.is_a(FailureClass::NavigationGoalInCollision)
+    {
         rgba(1.0, 0.2, 0.2, 1.0)
     } else {
         rgba(1.0, 0.6, 0.1, 1.0)
@@ -186,7 +190,8 @@ impl KeyPoseRecorder for KeyPoses {
     fn motion(&mut self, event: &MotionEvent<'_>) {
         let mut s = lock(&self.0);
         let start = s.at(s.now_ns);
-        let end = start.saturating_add(u64::try_from(event.duration.as_nanos()).unwrap_or(u64::MAX));
+        let end =
+            start.saturating_add(u64::try_from(event.duration.as_nanos()).unwrap_or(u64::MAX));
         match event.failure {
             None => s.transforms(event.world, end),
             Some(f) => {
@@ -206,7 +211,8 @@ impl Observer for TreeObserver {
         let t = s.at(s.now_ns);
         let message = TaskStatusMessage::of(&s.name.name, time, node, prev, new);
         if let Ok(bytes) = serde_json::to_vec(&message) {
-            s.tree.log_with_meta(&bytes, foxglove::PartialMetadata::with_log_time(t));
+            s.tree
+                .log_with_meta(&bytes, foxglove::PartialMetadata::with_log_time(t));
         }
         // Failures of plans (not of process modules, which the key-pose
         // recorder logs) as log lines.
@@ -241,7 +247,9 @@ pub fn open_stream(
 ) -> Result<RunRecorder, crate::RecordError> {
     let ctx = recording.context();
     let offset_ns = nanos(offset_s);
-    let scene = ctx.channel_builder(name.topic("scene")).build::<SceneUpdate>();
+    let scene = ctx
+        .channel_builder(name.topic("scene"))
+        .build::<SceneUpdate>();
     let mut entities: Vec<SceneEntity> = robot_and_object_entities(initial, &name, robot_color);
     for e in &mut entities {
         e.timestamp = Some(timestamp(offset_ns));

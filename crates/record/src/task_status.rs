@@ -111,7 +111,13 @@ fn one() -> u32 {
 
 impl TaskStatusMessage {
     /// The message of one observed change of `node`.
-    pub fn of(stream: &str, time: Timestamp, node: &TaskNode, prev: Option<Status>, new: Status) -> Self {
+    pub fn of(
+        stream: &str,
+        time: Timestamp,
+        node: &TaskNode,
+        prev: Option<Status>,
+        new: Status,
+    ) -> Self {
         let created = prev.is_none();
         TaskStatusMessage {
             version: SCHEMA_VERSION,
@@ -158,7 +164,10 @@ impl TreeBuilder {
     /// changed before it was created, a designator that does not parse).
     pub fn add(&mut self, m: &TaskStatusMessage) -> Result<(), String> {
         if m.version != SCHEMA_VERSION {
-            return Err(format!("schema version {} (this reader reads {SCHEMA_VERSION})", m.version));
+            return Err(format!(
+                "schema version {} (this reader reads {SCHEMA_VERSION})",
+                m.version
+            ));
         }
         let nodes = self.streams.entry(m.stream.clone()).or_default();
         let time = Timestamp {
@@ -255,9 +264,17 @@ mod tests {
     struct Sink(Rc<RefCell<Vec<String>>>);
 
     impl Observer for Sink {
-        fn on_status(&mut self, time: Timestamp, node: &TaskNode, prev: Option<Status>, new: Status) {
+        fn on_status(
+            &mut self,
+            time: Timestamp,
+            node: &TaskNode,
+            prev: Option<Status>,
+            new: Status,
+        ) {
             let m = TaskStatusMessage::of("reality", time, node, prev, new);
-            self.0.borrow_mut().push(serde_json::to_string(&m).unwrap_or_default());
+            self.0
+                .borrow_mut()
+                .push(serde_json::to_string(&m).unwrap_or_default());
         }
     }
 
@@ -265,7 +282,10 @@ mod tests {
     fn a_tree_survives_the_channel() {
         let sink = Sink::default();
         let t = Timestamp::default();
-        let later = Timestamp { sim: SimTime(2_000_000_000), wall_ns: 5 };
+        let later = Timestamp {
+            sim: SimTime(2_000_000_000),
+            wall_ns: 5,
+        };
         let mut b = TaskTreeBuilder::new("top-level", t, Some(Box::new(sink.clone())));
         let nav = b.create(
             NodeId::ROOT,
@@ -277,8 +297,23 @@ mod tests {
         );
         b.start(nav, t);
         b.set_grounded(nav, Designator::action("navigating").with("speed", 2.0));
-        b.fail(nav, Failure::new(FailureClass::NavigationGoalInCollision, "base goal in collision").with_collision("base_link", "wall"), later);
-        let nav2 = b.create(NodeId::ROOT, "navigating", Some(Kind::Action), "navigating", None, later);
+        b.fail(
+            nav,
+            Failure::new(
+                FailureClass::NavigationGoalInCollision,
+                "base goal in collision",
+            )
+            .with_collision("base_link", "wall"),
+            later,
+        );
+        let nav2 = b.create(
+            NodeId::ROOT,
+            "navigating",
+            Some(Kind::Action),
+            "navigating",
+            None,
+            later,
+        );
         b.start(nav2, later);
         b.succeed(nav2, None, later);
         b.succeed(NodeId::ROOT, None, later);
@@ -286,7 +321,8 @@ mod tests {
 
         let mut rebuilt = TreeBuilder::default();
         for line in sink.0.borrow().iter() {
-            let m: TaskStatusMessage = serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {line}"));
+            let m: TaskStatusMessage =
+                serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {line}"));
             rebuilt.add(&m).unwrap_or_else(|e| panic!("{e}"));
         }
         let trees = rebuilt.finish();
@@ -294,9 +330,18 @@ mod tests {
         assert_eq!(tree.to_text(), original.to_text());
         let n = tree.get(nav).unwrap();
         assert_eq!(n.status, Status::Failed);
-        assert_eq!(n.failure.as_ref().map(|f| f.class), Some(FailureClass::NavigationGoalInCollision));
-        assert_eq!(n.grounded.as_ref().and_then(|d| d.get_number("speed")), Some(2.0));
-        assert_eq!(n.given.as_ref().and_then(|d| d.get_number("speed")), Some(1.0));
+        assert_eq!(
+            n.failure.as_ref().map(|f| f.class),
+            Some(FailureClass::NavigationGoalInCollision)
+        );
+        assert_eq!(
+            n.grounded.as_ref().and_then(|d| d.get_number("speed")),
+            Some(2.0)
+        );
+        assert_eq!(
+            n.given.as_ref().and_then(|d| d.get_number("speed")),
+            Some(1.0)
+        );
         assert_eq!(n.ended.map(|e| e.sim), Some(SimTime(2_000_000_000)));
         assert_eq!(tree.get(nav2).unwrap().path.as_str(), "navigating#2");
     }

@@ -119,7 +119,10 @@ mod tests {
         assert!(r.is_rollout());
         let again = StreamName::rollout(Some("run_2"), "a b", 2, 0);
         assert_eq!(again.name, "run_2/projection/a_b_2/rollout_0");
-        assert_eq!(StreamName::reality(None).frame("base_link"), "reality/base_link");
+        assert_eq!(
+            StreamName::reality(None).frame("base_link"),
+            "reality/base_link"
+        );
         assert!(!StreamName::reality(Some("run_1")).is_rollout());
         assert_eq!(StreamName::reality(Some("run_1")).name, "run_1/reality");
         assert_eq!(StreamName::of_task_tree_topic("/tf"), None);

@@ -33,7 +33,9 @@ pub struct Recording {
 
 impl std::fmt::Debug for Recording {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Recording").field("path", &self.path).finish()
+        f.debug_struct("Recording")
+            .field("path", &self.path)
+            .finish()
     }
 }
 
@@ -76,7 +78,11 @@ impl Recording {
         self.context
             .channel_builder(topic)
             .message_encoding("json")
-            .schema(Schema::new(SCHEMA_NAME, "jsonschema", SCHEMA.as_bytes().to_vec()))
+            .schema(Schema::new(
+                SCHEMA_NAME,
+                "jsonschema",
+                SCHEMA.as_bytes().to_vec(),
+            ))
             .build_raw()
             .map_err(|e| RecordError::Write {
                 path: self.path.clone(),
@@ -87,11 +93,17 @@ impl Recording {
     /// Writes the environment of `world` on `/environment` (once per file;
     /// later calls do nothing).
     pub fn environment(&self, world: &World) {
-        let mut env = self.environment.lock().unwrap_or_else(PoisonError::into_inner);
+        let mut env = self
+            .environment
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
         if env.is_some() {
             return;
         }
-        let channel = self.context.channel_builder(ENVIRONMENT_TOPIC).build::<SceneUpdate>();
+        let channel = self
+            .context
+            .channel_builder(ENVIRONMENT_TOPIC)
+            .build::<SceneUpdate>();
         channel.log_with_time(
             &SceneUpdate {
                 deletions: Vec::new(),
@@ -103,10 +115,16 @@ impl Recording {
     }
 
     /// Writes metadata (`name` → key/value pairs), e.g. the command line.
-    pub fn metadata(&self, name: &str, values: BTreeMap<String, String>) -> Result<(), RecordError> {
+    pub fn metadata(
+        &self,
+        name: &str,
+        values: BTreeMap<String, String>,
+    ) -> Result<(), RecordError> {
         let handle = self.handle.lock().unwrap_or_else(PoisonError::into_inner);
         match handle.as_ref() {
-            Some(h) => h.write_metadata(name, values).map_err(|e| self.write_error(e)),
+            Some(h) => h
+                .write_metadata(name, values)
+                .map_err(|e| self.write_error(e)),
             None => Ok(()),
         }
     }
@@ -128,7 +146,13 @@ impl Recording {
     ) -> Result<ScenarioRecorders, RecordError> {
         self.environment(initial);
         Ok(ScenarioRecorders {
-            reality: open_stream(self, StreamName::reality(run), initial, 0.0, reality_color())?,
+            reality: open_stream(
+                self,
+                StreamName::reality(run),
+                initial,
+                0.0,
+                reality_color(),
+            )?,
             rollouts: self.rollouts(run),
         })
     }
@@ -177,7 +201,10 @@ impl RecorderFactory for Rollouts {
             if !seen.iter().any(|(i, _)| *i == projection.index) {
                 seen.push((projection.index, projection.object.clone()));
             }
-            let pos = seen.iter().position(|(i, _)| *i == projection.index).unwrap_or(0);
+            let pos = seen
+                .iter()
+                .position(|(i, _)| *i == projection.index)
+                .unwrap_or(0);
             seen.iter()
                 .take(pos + 1)
                 .filter(|(_, o)| *o == projection.object)
@@ -185,6 +212,13 @@ impl RecorderFactory for Rollouts {
         };
         self.recording.environment(belief);
         let name = StreamName::rollout(self.run.as_deref(), &projection.object, nth, index);
-        open_stream(&self.recording, name, belief, projection.sim_start_s, rollout_color()).ok()
+        open_stream(
+            &self.recording,
+            name,
+            belief,
+            projection.sim_start_s,
+            rollout_color(),
+        )
+        .ok()
     }
 }

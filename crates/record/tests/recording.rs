@@ -38,7 +38,11 @@ fn a_projection_recording_holds_every_rollout_tree() {
     let o = scene.object("milk").unwrap();
     let desig = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
     let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose("milk").unwrap());
-    let object = desig.get_designator("object").unwrap().clone().with("pose", pose);
+    let object = desig
+        .get_designator("object")
+        .unwrap()
+        .clone()
+        .with("pose", pose);
     let target = desig.get_designator("target").unwrap().clone();
     let path = temp("project.mcap");
     let recording = Recording::create(&path).unwrap();
@@ -59,7 +63,14 @@ fn a_projection_recording_holds_every_rollout_tree() {
     );
     recording.close().unwrap();
     // Recording changes nothing: the same projection unrecorded chooses the same.
-    let plain = prospect_fetch_deliver::projected::project(d, &scene.initial, &object, &target, &settings(), 7);
+    let plain = prospect_fetch_deliver::projected::project(
+        d,
+        &scene.initial,
+        &object,
+        &target,
+        &settings(),
+        7,
+    );
     assert_eq!(plain.chosen, record.chosen);
     let contents = read_recording(&path).unwrap();
     assert_eq!(contents.truncated, None);
@@ -87,7 +98,11 @@ fn a_scenario_recording_holds_the_execution_and_the_projections() {
     let run = run_scenario_recorded(d, 3, Some(settings()), Some(recorders)).unwrap();
     recording.close().unwrap();
     let plain = prospect_fetch_deliver::scenario::run_scenario(d, 3, Some(settings())).unwrap();
-    assert_eq!(plain.tree.to_text(), run.tree.to_text(), "recording changed the run");
+    assert_eq!(
+        plain.tree.to_text(),
+        run.tree.to_text(),
+        "recording changed the run"
+    );
     let contents = read_recording(&path).unwrap();
     assert_eq!(contents.trees["reality"].to_text(), run.tree.to_text());
     let rollouts: usize = run.projections.iter().map(|p| p.rollouts.len()).sum();
@@ -126,6 +141,9 @@ fn a_file_that_is_not_mcap_is_a_typed_error_naming_it() {
     assert!(matches!(e, RecordError::Mcap { .. }), "{e}");
     assert!(e.to_string().contains(&*path.to_string_lossy()), "{e}");
     let missing = temp("missing.mcap");
-    assert!(matches!(read_recording(&missing).unwrap_err(), RecordError::Io { .. }));
+    assert!(matches!(
+        read_recording(&missing).unwrap_err(),
+        RecordError::Io { .. }
+    ));
     let _ = std::fs::remove_file(&path);
 }
