@@ -2,6 +2,8 @@
 //! task trees rebuilt from the JSON channel are the runs' own trees, every
 //! rollout is there, and damaged files give typed errors naming the file.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a test that cannot load its assets fails
+
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
