@@ -173,6 +173,11 @@ pub struct ExperimentArgs {
     /// How many runs (each way) --record records.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1_000), requires = "record")]
     pub record_runs: u32,
+    /// Also run the same seeds with projection and the re-projection policy
+    /// (threshold --reproject, else 0.02 m) and report them as a third way,
+    /// beside the paper's policy.
+    #[arg(long)]
+    pub with_reprojection: bool,
 }
 
 /// How projection runs.
@@ -193,6 +198,11 @@ pub struct ProjectionArgs {
     /// than this many metres (or flipped its axis); off by default (the paper's policy).
     #[arg(long, value_name = "METRES", value_parser = metres)]
     pub reproject: Option<f64>,
+    /// Rollouts accept a key pose only if it stays reachable with the target
+    /// moved this many metres in each horizontal direction (the expected error
+    /// of perception and base placement); 0 accepts any reachable pose (the paper).
+    #[arg(long, value_name = "METRES", default_value_t = 0.05, value_parser = metres)]
+    pub pose_margin: f64,
 }
 
 /// Parses a distance: a finite number of metres, not negative.

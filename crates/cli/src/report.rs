@@ -17,6 +17,7 @@ pub(crate) fn report(a: ReportArgs) -> Result<()> {
         runs: a.runs as usize,
         seed: a.seed,
         projection: settings_of(&a.projection),
+        reprojection: None,
     };
     let report = run_experiment(&domain, &config, &|| {})?;
     let title = format!("prospect: the {} experiment", domain.scene.name);

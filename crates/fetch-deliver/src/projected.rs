@@ -148,11 +148,11 @@ pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
 fn run_rollout(
     domain: &Arc<Domain>,
     belief: World,
-    object: &Designator,
-    target: &Designator,
+    (object, target): (&Designator, &Designator),
     first: Option<(String, String)>,
     index: usize,
     seed: u64,
+    pose_margin_m: f64,
     recorder: Option<RunRecorder>,
 ) -> Rollout {
     let start = Instant::now();
@@ -161,7 +161,8 @@ fn run_rollout(
         domain.kinematics.clone(),
         domain.scene.timing.clone(),
         derive_seed(seed, 0),
-    );
+    )
+    .with_pose_margin(pose_margin_m);
     let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
         None => (Box::new(pm), None),
         Some(r) => (
@@ -279,11 +280,11 @@ pub fn project_recorded(
                 run_rollout(
                     domain,
                     fork,
-                    object,
-                    target,
+                    (object, target),
                     choice,
                     i,
                     derive_seed(seed, i as u64),
+                    settings.pose_margin_m,
                     recorder,
                 )
             })
