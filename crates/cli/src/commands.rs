@@ -1,5 +1,6 @@
 //! The subcommands.
 
+use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
