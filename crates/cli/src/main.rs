@@ -7,6 +7,8 @@ mod args;
 mod bench;
 mod commands;
 mod output;
+mod record;
+mod report;
 mod robot_check;
 
 use std::process::ExitCode;

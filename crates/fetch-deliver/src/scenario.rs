@@ -14,6 +14,7 @@ use crate::plans::transport_designator;
 use crate::process_module::ProcessModules;
 use crate::projected::{ProjectionRecord, paper_counts};
 use crate::reality::SimulatedReality;
+use crate::recording::{Recorded, ScenarioRecorders};
 use crate::seed::derive_seed;
 
 /// An object counts as delivered when the ground truth has it this close
@@ -106,6 +107,18 @@ pub fn run_scenario(
     seed: u64,
     projection: Option<ProjectionSettings>,
 ) -> Result<ScenarioRun, FetchDeliverError> {
+    run_scenario_recorded(domain, seed, projection, None)
+}
+
+/// [`run_scenario`], its reality and every rollout of its projections
+/// recorded by `recorders` (see [`crate::recording`]); with `None` it is
+/// [`run_scenario`].
+pub fn run_scenario_recorded(
+    domain: &Arc<Domain>,
+    seed: u64,
+    projection: Option<ProjectionSettings>,
+    recorders: Option<ScenarioRecorders>,
+) -> Result<ScenarioRun, FetchDeliverError> {
     let scene = &domain.scene;
     let reality = SimulatedReality::new(
         scene.initial.fork(),
@@ -114,7 +127,7 @@ pub fn run_scenario(
         scene.timing.clone(),
         derive_seed(scene.noise.seed, seed),
     );
-    run_scenario_on(domain, Box::new(reality), seed, projection)
+    run_scenario_on_recorded(domain, Box::new(reality), seed, projection, recorders)
 }
 
 /// Runs every transport of the domain's scene on the process modules `pm`
@@ -127,8 +140,26 @@ pub fn run_scenario_on(
     seed: u64,
     projection: Option<ProjectionSettings>,
 ) -> Result<ScenarioRun, FetchDeliverError> {
+    run_scenario_on_recorded(domain, pm, seed, projection, None)
+}
+
+/// [`run_scenario_on`], recorded by `recorders` when given.
+pub fn run_scenario_on_recorded(
+    domain: &Arc<Domain>,
+    pm: Box<dyn ProcessModules>,
+    seed: u64,
+    projection: Option<ProjectionSettings>,
+    recorders: Option<ScenarioRecorders>,
+) -> Result<ScenarioRun, FetchDeliverError> {
     let start = Instant::now();
     let scene = &domain.scene;
+    let (pm, observer): (Box<dyn ProcessModules>, _) = match recorders {
+        None => (pm, None),
+        Some(r) => (
+            Box::new(Recorded::new(pm, r.reality.key_poses, Some(r.rollouts))),
+            Some(r.reality.observer),
+        ),
+    };
     let mut agent = Agent::new(pm, domain.clone(), derive_seed(seed, 0x5eed));
     let projects = projection.is_some();
     agent.projection = projection;
@@ -139,7 +170,7 @@ pub fn run_scenario_on(
     }
     let config = RunConfig {
         root_name: scene.name.clone(),
-        observer: None,
+        observer,
     };
     let report = domain
         .program
