@@ -82,13 +82,17 @@ fn ring_stream(
         yaw_sigma: 0.15,
     };
     let mut left = count;
+    // The collision buffers live as long as the stream; the world is the
+    // belief at each sample (the robot and the objects move in between).
+    let mut scratch = None;
     Solutions::from_fn(move |agent: &mut Agent| {
         if left == 0 {
             return None;
         }
         left -= 1;
         let domain = agent.domain.clone();
-        let mut footprint = ParkedFootprint::new(agent);
+        let scratch = scratch.get_or_insert_with(|| domain.scene.statics.scratch());
+        let mut footprint = ParkedFootprint::new(agent, scratch);
         let b = ring.sample_where(
             &domain.floor_plan,
             domain.footprint,
@@ -103,25 +107,18 @@ fn ring_stream(
 /// The robot of the belief with its arms parked, as it drives: a costmap
 /// offers only base poses where these shapes touch neither the environment
 /// nor an object (the robot's footprint in the map, made exact).
-struct ParkedFootprint {
+struct ParkedFootprint<'s> {
     world: Option<prospect_world::World>,
-    scratch: prospect_world::CollisionScratch,
+    scratch: &'s mut prospect_world::CollisionScratch,
 }
 
-impl ParkedFootprint {
-    fn new(agent: &Agent) -> ParkedFootprint {
+impl<'s> ParkedFootprint<'s> {
+    fn new(agent: &Agent, scratch: &'s mut prospect_world::CollisionScratch) -> Self {
         let mut world = agent.pm.belief().fork();
         let mut state = world.state().clone();
-        for arm in &agent.domain.kinematics.arms {
-            for &(v, x) in &arm.park {
-                state.q[v] = x;
-            }
-        }
+        agent.domain.kinematics.park(&mut state);
         let world = world.set_state(state).ok().map(|()| world);
-        ParkedFootprint {
-            world,
-            scratch: agent.domain.scene.statics.scratch(),
-        }
+        ParkedFootprint { world, scratch }
     }
 
     /// Whether the parked robot at `b` is free; `true` when it cannot tell
@@ -139,7 +136,7 @@ impl ParkedFootprint {
             ..prospect_world::CollisionQuery::default()
         }
         .first_only();
-        world.check(&mut self.scratch, &query).is_ok_and(|hit| !hit)
+        world.check(self.scratch, &query).is_ok_and(|hit| !hit)
     }
 }
 

@@ -30,7 +30,7 @@ pub struct ArmKinematics {
     /// Robot links of the arm's gripper (they may touch what the arm grasps).
     gripper_links: Vec<usize>,
     /// The park pose as (tree variable, value).
-    pub(crate) park: Vec<(usize, f64)>,
+    park: Vec<(usize, f64)>,
 }
 
 /// What teleporting needs to know about a robot, built once per scene.
@@ -95,6 +95,18 @@ impl Kinematics {
     /// The arm called `name`.
     pub fn arm(&self, name: &str) -> Option<&ArmKinematics> {
         self.arms.iter().find(|a| a.name == name)
+    }
+
+    /// Puts every arm of `state` in its park pose; whether any joint moved.
+    pub fn park(&self, state: &mut prospect_world::WorldState) -> bool {
+        let mut moved = false;
+        for k in &self.arms {
+            for &(v, x) in &k.park {
+                moved |= (state.q[v] - x).abs() > 1e-6;
+                state.q[v] = x;
+            }
+        }
+        moved
     }
 }
 
@@ -500,13 +512,7 @@ impl Teleporter {
     /// anything moved.
     pub fn park(&mut self, world: &mut World) -> Result<bool, Failure> {
         let mut state = world.state().clone();
-        let mut moved = false;
-        for k in &self.kinematics.arms {
-            for &(v, x) in &k.park {
-                moved |= (state.q[v] - x).abs() > 1e-6;
-                state.q[v] = x;
-            }
-        }
+        let moved = self.kinematics.park(&mut state);
         if moved {
             world.set_state(state).map_err(world_failure)?;
         }
