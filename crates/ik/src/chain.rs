@@ -90,6 +90,65 @@ pub struct Chain {
     pub(crate) upper: Vec<Real>,
     reach_center: Vector3,
     max_reach: Real,
+    /// The wrist point, if the chain has one: see [`Chain::wrist`].
+    wrist: Option<Wrist>,
+}
+
+/// A point that the last revolute joints of a chain rotate about, fixed in
+/// the tip frame, and how far the joints before it can carry it from the
+/// reach centre: a reach test that also uses the target's orientation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wrist {
+    /// The index of the first joint (chain variable order) of the wrist.
+    pub first_joint: usize,
+    /// The wrist point in the tip frame.
+    pub in_tip: Vector3,
+    /// An upper bound of the distance from the reach centre to the wrist
+    /// point over all configurations.
+    pub max_reach: Real,
+}
+
+impl Wrist {
+    /// Finds the wrist of `joints` (tip offset `tip` after the last one):
+    /// the earliest joint `k` such that joints `k..` are revolute and every
+    /// joint after `k` sits at the origin of the one before it, so that all
+    /// of them rotate about the origin of joint `k`.
+    fn of(joints: &[ChainJoint], tip: &Frame, limits: &[Option<JointLimits>]) -> Option<Wrist> {
+        let revolute = |j: &ChainJoint| !matches!(j.motion, Motion::Trans(_));
+        let coincident = |j: &ChainJoint| j.origin.t[..3].iter().all(|x| x.abs() <= 1e-12);
+        let last = joints.len().checked_sub(1)?;
+        if !revolute(&joints[last]) {
+            return None;
+        }
+        let mut first = last;
+        while first > 0 && coincident(&joints[first]) && revolute(&joints[first - 1]) {
+            first -= 1;
+        }
+        // Between joint `first` and the tip there are only rotations about
+        // the wrist point and the tip offset `tip`: the point is at
+        // `-Rᵀ t` in the tip frame, with `tip = (R, t)`.
+        let t = Vector3::new(tip.t[0], tip.t[1], tip.t[2]);
+        let r = nalgebra::Matrix3::from_fn(|row, col| tip.r[col][row]);
+        let in_tip = -(r.transpose() * t);
+        let mut max_reach = 0.0;
+        for (i, j) in joints.iter().enumerate().take(first + 1) {
+            if i > 0 {
+                max_reach += Vector3::new(j.origin.t[0], j.origin.t[1], j.origin.t[2]).norm();
+            }
+            if i < first
+                && let Motion::Trans(_) = j.motion
+            {
+                let l = limits.get(j.var).copied().flatten();
+                let extent = l.map_or(Real::INFINITY, |l| l.lower.abs().max(l.upper.abs()));
+                max_reach += (j.scale * extent).abs() + j.offset.abs();
+            }
+        }
+        Some(Wrist {
+            first_joint: first,
+            in_tip,
+            max_reach,
+        })
+    }
 }
 
 impl Chain {
@@ -164,6 +223,7 @@ impl Chain {
                 (Vector3::new(t[0], t[1], t[2]), reach)
             }
         };
+        let wrist = Wrist::of(&joints, &acc, &limits);
         let start = joints.first().map_or(acc, |j| j.origin);
         let batch = Batch::of(&joints);
         let one_joint_per_variable = joints.len() == tree_variables.len()
@@ -185,6 +245,7 @@ impl Chain {
             upper,
             reach_center,
             max_reach,
+            wrist,
         }
     }
 
@@ -246,12 +307,38 @@ impl Chain {
         self.reach_center
     }
 
+    /// The chain's wrist point, if its last joints are revolute joints
+    /// whose axes meet in one point (at least the last joint's own origin
+    /// qualifies when it is revolute).
+    pub fn wrist(&self) -> Option<&Wrist> {
+        self.wrist.as_ref()
+    }
+
     /// A cheap necessary condition for reachability: `false` means no
     /// configuration (even ignoring limits) puts the tip at the target's
-    /// position, so IK need not be tried.
+    /// pose, so IK need not be tried. It checks the tip's position against
+    /// [`max_reach`](Self::max_reach) and, if the chain has a
+    /// [`wrist`](Self::wrist), where the target's orientation puts the wrist
+    /// point against the wrist's reach: most unreachable grasp poses fail the
+    /// second test, which the first cannot see.
     pub fn may_reach(&self, target: &Pose) -> bool {
-        (target.translation.vector - self.reach_center).norm()
-            <= self.max_reach * (1.0 + 1e-12) + 1e-12
+        self.reach_excess(target) <= 0.0
+    }
+
+    /// How far (metres) `target` lies beyond the reach bounds of
+    /// [`may_reach`](Self::may_reach): positive when it fails them, zero or
+    /// negative when it passes.
+    pub fn reach_excess(&self, target: &Pose) -> Real {
+        let slack = |bound: Real| bound * (1.0 + 1e-12) + 1e-12;
+        let tip = (target.translation.vector - self.reach_center).norm() - slack(self.max_reach);
+        match &self.wrist {
+            Some(w) => {
+                let point = target.transform_point(&w.in_tip.into());
+                let wrist = (point.coords - self.reach_center).norm() - slack(w.max_reach);
+                tip.max(wrist)
+            }
+            None => tip,
+        }
     }
 
     /// Pose of the tip in the root frame, allocation-free.

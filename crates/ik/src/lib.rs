@@ -17,7 +17,7 @@ mod solver;
 mod subset;
 mod tree;
 
-pub use chain::Chain;
+pub use chain::{Chain, Wrist};
 pub use error::IkError;
 pub use joint::{JointKind, JointLimits, JointSpec, MimicSpec};
 pub use math::{Jacobian, Pose, Real, Rotation, Translation, UnitVector3, Vector3};

@@ -386,6 +386,64 @@ impl KinematicTree {
         Ok(())
     }
 
+    /// World pose of the one link `link` for the tree configuration `q`,
+    /// with the root link at `root`: the product of the joints on the path
+    /// from the root, without computing any other link. Allocation-free.
+    /// Equal to entry `link` of [`fk_all`](Self::fk_all) up to rounding.
+    ///
+    /// Errors: `q` of the wrong length, a non-finite entry in `q` on the
+    /// path, or `link` not a link index.
+    ///
+    /// ```
+    /// use prospect_ik::{JointKind, JointSpec, KinematicTree, LinkSpec, Pose};
+    /// use nalgebra::{Unit, Vector3};
+    ///
+    /// let z = Unit::new_normalize(Vector3::z());
+    /// let tree = KinematicTree::new(vec![
+    ///     LinkSpec::root("base"),
+    ///     LinkSpec::child("arm", "base", JointSpec::movable("j", JointKind::Continuous, Pose::translation(0.0, 0.0, 0.5), z, None)),
+    ///     LinkSpec::child("tool", "arm", JointSpec::fixed("t", Pose::translation(1.0, 0.0, 0.0))),
+    /// ])?;
+    /// let tool = tree.link_index("tool").unwrap_or(0);
+    /// let pose = tree.fk_link(&[std::f64::consts::FRAC_PI_2], &Pose::identity(), tool)?;
+    /// assert!((pose.translation.vector - Vector3::new(0.0, 1.0, 0.5)).norm() < 1e-12);
+    /// # Ok::<(), prospect_ik::IkError>(())
+    /// ```
+    pub fn fk_link(&self, q: &[Real], root: &Pose, link: usize) -> Result<Pose, IkError> {
+        if q.len() != self.variables.len() {
+            return Err(IkError::DimensionMismatch {
+                what: "q",
+                expected: self.variables.len(),
+                actual: q.len(),
+            });
+        }
+        if link >= self.names.len() {
+            return Err(IkError::UnknownLink(format!(
+                "link index {link} (the tree has {} links)",
+                self.names.len()
+            )));
+        }
+        // From the link up to the root: `below` is the pose of `link` in the
+        // frame of the link reached so far.
+        let mut below = Pose::identity();
+        let mut at = link;
+        while let (Some(Some(j)), Some(Some(p))) = (self.joints.get(at), self.parent.get(at)) {
+            let mut local = j.origin;
+            if let Some(d) = j.drive {
+                let x = q[d.var];
+                if !x.is_finite() {
+                    return Err(IkError::NonFinite {
+                        what: format!("q[{}]", d.var),
+                    });
+                }
+                apply_motion::<false>(&mut local, j.kind, &j.axis, d, q);
+            }
+            below = local * below;
+            at = *p;
+        }
+        Ok(root * below)
+    }
+
     /// The chain from link `root_link` to link `tip_link` (which may be a
     /// frame reached through fixed joints). `root_link` must be an ancestor
     /// of `tip_link` (or the same link).

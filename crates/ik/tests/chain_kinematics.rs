@@ -290,6 +290,100 @@ fn reach_bounds_every_configuration() {
     );
 }
 
+/// The PR2 arm's wrist is where wrist flex and wrist roll meet, 18 cm
+/// behind the tool frame and at most 0.821 m (0.1 + 0.4 + 0.321) from the
+/// shoulder pan joint. The wrist test passes every pose the arm can have and
+/// rejects a pose whose position is within the tool's reach but whose
+/// orientation puts the wrist out of the wrist's reach.
+#[test]
+fn wrist_reach_bounds_every_configuration_and_uses_orientation() {
+    let chain = right_arm();
+    let w = *chain.wrist().unwrap();
+    assert_eq!(w.first_joint, 5, "wrist flex");
+    assert!((w.in_tip - Vector3::new(-0.18, 0.0, 0.0)).norm() < 1e-12);
+    assert!((w.max_reach - 0.821).abs() < 1e-12);
+    let mut rng = SplitMix64::new(6);
+    for _ in 0..2000 {
+        let q = random_configuration(&chain, &mut rng);
+        let pose = chain.fk(&q);
+        assert!(chain.may_reach(&pose), "{q:?}");
+        assert!(chain.reach_excess(&pose) <= 0.0);
+    }
+    // 0.95 m straight out from the shoulder: within the tool's 1.001 m.
+    let out = Vector3::new(0.95, -0.188, 0.0);
+    let pointing_out = Pose::from_parts(out.into(), Rotation::identity());
+    assert!(chain.may_reach(&pointing_out));
+    // The same position with the tool pointing back at the shoulder puts
+    // the wrist at 1.13 m.
+    let pointing_back = Pose::from_parts(
+        out.into(),
+        Rotation::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+    );
+    assert!(!chain.may_reach(&pointing_back));
+    assert!((chain.reach_excess(&pointing_back) - (1.13 - 0.821)).abs() < 1e-9);
+    // Without the wrist test only the tool's reach would be checked.
+    assert!((pointing_back.translation.vector - chain.reach_center()).norm() < chain.max_reach());
+}
+
+/// A chain that ends in a prismatic joint has no wrist; one whose last
+/// joint is revolute has at least that joint's origin as its wrist.
+#[test]
+fn wrist_of_chains_without_a_spherical_wrist() {
+    let lim = Some(JointLimits {
+        lower: -1.0,
+        upper: 1.0,
+    });
+    let z = unit(0.0, 0.0, 1.0);
+    let tree = KinematicTree::new(vec![
+        LinkSpec::root("base"),
+        LinkSpec::child(
+            "a",
+            "base",
+            JointSpec::movable("j0", JointKind::Revolute, Pose::identity(), z, lim),
+        ),
+        LinkSpec::child(
+            "b",
+            "a",
+            JointSpec::movable(
+                "j1",
+                JointKind::Revolute,
+                Pose::translation(1.0, 0.0, 0.0),
+                z,
+                lim,
+            ),
+        ),
+        LinkSpec::child(
+            "c",
+            "b",
+            JointSpec::movable(
+                "j2",
+                JointKind::Prismatic,
+                Pose::translation(0.5, 0.0, 0.0),
+                unit(1.0, 0.0, 0.0),
+                lim,
+            ),
+        ),
+        LinkSpec::child(
+            "tool",
+            "b",
+            JointSpec::fixed("t", Pose::translation(0.5, 0.0, 0.0)),
+        ),
+    ])
+    .unwrap();
+    assert!(tree.chain("base", "c").unwrap().wrist().is_none());
+    let planar = tree.chain("base", "tool").unwrap();
+    let w = *planar.wrist().unwrap();
+    assert_eq!(w.first_joint, 1);
+    assert!((w.in_tip - Vector3::new(-0.5, 0.0, 0.0)).norm() < 1e-12);
+    assert!((w.max_reach - 1.0).abs() < 1e-12);
+    // Tool at (1.5, 0) pointing along -x: the wrist would be at 2.0.
+    let back = Pose::from_parts(
+        nalgebra::Translation3::new(1.5, 0.0, 0.0),
+        Rotation::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+    );
+    assert!(!planar.may_reach(&back));
+}
+
 #[test]
 fn bad_inputs_give_errors_not_panics() {
     let chain = right_arm();
@@ -407,6 +501,51 @@ fn fk_subset_agrees_with_fk_all() {
         subset.fk(&bad, &root, &mut out),
         Err(IkError::NonFinite { .. })
     ));
+}
+
+/// The one-link FK equals `fk_all`'s entry for every link, and checks its
+/// inputs.
+#[test]
+fn fk_link_agrees_with_fk_all() {
+    let root = Pose::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.1, 0.2, 0.3));
+    for tree in [odd_tree(), crate::pr2_fixture::right_arm_tree()] {
+        let n = tree.link_count();
+        let mut rng = SplitMix64::new(12);
+        let mut all = vec![Pose::identity(); n];
+        for _ in 0..100 {
+            let q: Vec<f64> = tree
+                .variables()
+                .iter()
+                .map(|v| {
+                    v.limits
+                        .map_or(rng.uniform(-3.0, 3.0), |l| rng.uniform(l.lower, l.upper))
+                })
+                .collect();
+            tree.fk_all(&q, &root, &mut all).unwrap();
+            for (l, expected) in all.iter().enumerate() {
+                let one = tree.fk_link(&q, &root, l).unwrap();
+                let d = (expected.to_homogeneous() - one.to_homogeneous())
+                    .abs()
+                    .max();
+                assert!(d < 1e-13, "link {l}: {d:e}");
+            }
+        }
+        let q = vec![0.0; tree.variables().len()];
+        assert!(matches!(
+            tree.fk_link(&q, &root, n),
+            Err(IkError::UnknownLink(_))
+        ));
+        assert!(matches!(
+            tree.fk_link(&q[1..], &root, n - 1),
+            Err(IkError::DimensionMismatch { .. })
+        ));
+        let mut bad = q.clone();
+        bad[0] = f64::NAN;
+        assert!(matches!(
+            tree.fk_link(&bad, &root, n - 1),
+            Err(IkError::NonFinite { .. })
+        ));
+    }
 }
 
 fn is_ancestor(tree: &KinematicTree, a: usize, mut l: usize) -> bool {
