@@ -297,9 +297,8 @@ impl Teleporter {
             );
             let mount = base * arm_k.mount.fk(&self.mount_q);
             let local = mount.inv_mul(target);
-            if !chain.may_reach(&local) {
-                let beyond =
-                    (local.translation.vector - chain.reach_center()).norm() - chain.max_reach();
+            let beyond = chain.reach_excess(&local);
+            if beyond > 0.0 {
                 return Err(Failure::new(
                     FailureClass::ManipulationPoseUnreachable,
                     format!("key pose {k} is {beyond:.3} m beyond the arm's reach"),
@@ -447,16 +446,18 @@ impl Teleporter {
             // Whether a positive tilt looks down depends on the joint's
             // axis: take the sign that turns the optical axis to the point.
             let mut best = (f64::NEG_INFINITY, angle);
+            let mut q = world.state().q.clone();
+            for (name, value) in &joints {
+                robot
+                    .set_joint(&mut q, name, *value)
+                    .map_err(world_failure)?;
+            }
             for value in [angle, -angle] {
-                let mut trial = world.fork();
-                let mut set: Vec<(&str, f64)> =
-                    joints.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-                set.push((tilt.as_str(), value));
-                if trial.set_joints(&set).is_err() {
+                if robot.set_joint(&mut q, tilt, value).is_err() {
                     continue;
                 }
-                let c = trial
-                    .link_pose(robot.link_name(camera.link))
+                let c = world
+                    .link_pose_at(&q, robot.link_name(camera.link))
                     .map_err(world_failure)?;
                 let to = point.coords - c.translation.vector;
                 let facing = (c.rotation * nalgebra::Vector3::z()).dot(&to) / to.norm().max(1e-9);

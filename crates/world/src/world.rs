@@ -240,19 +240,24 @@ impl World {
 
     /// The world pose of link `name` in the current state.
     pub fn link_pose(&self, name: &str) -> Result<Isometry3<f64>, WorldError> {
+        self.link_pose_at(&self.state.q, name)
+    }
+
+    /// The world pose of robot link `name` if the robot's joints were at
+    /// `q` (one value per variable) and its base where it is now: for
+    /// trying a joint value without forking the world.
+    pub fn link_pose_at(&self, q: &[f64], name: &str) -> Result<Isometry3<f64>, WorldError> {
         let robot = &self.statics.robot;
         let l = robot.model().require_link(name)?;
-        let mut poses = vec![Isometry3::identity(); robot.model().links().len()];
         let root = iso_from_planar(self.state.base.x, self.state.base.y, self.state.base.yaw);
         robot
             .model()
             .tree()
-            .fk_all(&self.state.q, &root, &mut poses)
+            .fk_link(q, &root, l)
             .map_err(|e| WorldError::Kinematics {
                 file: robot.model().file().to_path_buf(),
                 message: e.to_string(),
-            })?;
-        Ok(poses[l])
+            })
     }
 
     /// The current world pose of object `name` (following its link if
