@@ -13,6 +13,13 @@ mod robot_check;
 
 use std::process::ExitCode;
 
+/// mimalloc instead of the system allocator: a rollout builds and drops many
+/// small task-tree nodes, designators and failures, and glibc's malloc spent
+/// about a quarter of a rollout's time on them (measured with perf on the
+/// breakfast scene).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::Parser;
 
 fn main() -> ExitCode {

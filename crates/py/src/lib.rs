@@ -28,6 +28,13 @@ pub mod world;
 
 use pyo3::prelude::*;
 
+/// mimalloc instead of the system allocator: a rollout builds and drops many
+/// small task-tree nodes, designators and failures, and glibc's malloc spent
+/// about a quarter of a rollout's time on them (measured with perf on the
+/// breakfast scene).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The native module `prospect._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
