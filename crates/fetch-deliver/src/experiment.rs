@@ -11,7 +11,7 @@ use serde::Serialize;
 
 use crate::domain::{Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
-use crate::scenario::{ScenarioRun, run_scenario};
+use crate::scenario::{ScenarioRun, TransportResult, run_scenario};
 use crate::seed::derive_seed;
 use crate::stats::Estimate;
 
@@ -94,10 +94,13 @@ pub struct ExperimentReport {
     pub first_with: ScenarioRun,
 }
 
-fn summarise(runs: &[ScenarioRun], object: Option<&str>) -> Summary {
-    let pick = |r: &ScenarioRun| -> Vec<crate::scenario::TransportResult> {
-        r.transports
-            .iter()
+/// One run as the experiment keeps it: its way, its transport results and,
+/// for the first run only, the whole run.
+type FinishedRun = (Way, Vec<TransportResult>, Option<ScenarioRun>);
+
+fn summarise(runs: &[Vec<TransportResult>], object: Option<&str>) -> Summary {
+    let pick = |r: &Vec<TransportResult>| -> Vec<TransportResult> {
+        r.iter()
             .filter(|t| object.is_none_or(|o| o == t.object))
             .cloned()
             .collect()
@@ -120,7 +123,7 @@ fn summarise(runs: &[ScenarioRun], object: Option<&str>) -> Summary {
     if object.is_none()
         && let Some(first) = runs.first()
     {
-        for t in &first.transports {
+        for t in first {
             per_object.insert(t.object.clone(), summarise(runs, Some(&t.object)));
         }
     }
@@ -187,33 +190,38 @@ pub fn run_experiment_until(
             ..config.projection.clone()
         }),
     };
-    let results: Result<Vec<(Way, ScenarioRun)>, FetchDeliverError> = jobs
+    // Each run keeps only its transport results: the task trees of a
+    // thousand runs with their rollouts would take gigabytes. The first
+    // run of each way is kept whole for the report.
+    let results: Result<Vec<FinishedRun>, FetchDeliverError> = jobs
         .par_iter()
         .map(|&(i, way)| {
             if stop() {
                 return Err(FetchDeliverError::Interrupted);
             }
-            let r = run_scenario(domain, derive_seed(config.seed, i as u64), settings(way));
+            let run = run_scenario(domain, derive_seed(config.seed, i as u64), settings(way))?;
             progress();
-            r.map(|r| (way, r))
+            let transports = run.transports.clone();
+            Ok((way, transports, (i == 0).then_some(run)))
         })
         .collect();
     let (mut without, mut with, mut reprojecting) = (Vec::new(), Vec::new(), Vec::new());
-    for (way, run) in results? {
+    let (mut first_without, mut first_with) = (None, None);
+    for (way, transports, full) in results? {
         match way {
-            Way::Without => without.push(run),
-            Way::With => with.push(run),
-            Way::Reprojecting => reprojecting.push(run),
+            Way::Without => {
+                without.push(transports);
+                first_without = first_without.or(full);
+            }
+            Way::With => {
+                with.push(transports);
+                first_with = first_with.or(full);
+            }
+            Way::Reprojecting => reprojecting.push(transports),
         }
     }
-    let first_without = without
-        .first()
-        .cloned()
-        .ok_or_else(|| FetchDeliverError::Invalid("no run".into()))?;
-    let first_with = with
-        .first()
-        .cloned()
-        .ok_or_else(|| FetchDeliverError::Invalid("no run".into()))?;
+    let first_without = first_without.ok_or_else(|| FetchDeliverError::Invalid("no run".into()))?;
+    let first_with = first_with.ok_or_else(|| FetchDeliverError::Invalid("no run".into()))?;
     Ok(ExperimentReport {
         runs: config.runs,
         seed: config.seed,
