@@ -10,14 +10,14 @@
 //! a failed rollout with its cause; the others go on.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use prospect_designators::{Designator, Pose};
 use prospect_introspect::{FailureStats, successful_fetch_and_deliver_params};
 use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig, TaskPath, TaskTree};
 use prospect_world::{BasePose, World};
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::domain::{Agent, Domain, ProjectionSettings};
@@ -99,6 +99,27 @@ pub struct Rollout {
     /// Its task tree.
     #[serde(skip)]
     pub tree: Option<TaskTree>,
+}
+
+impl Rollout {
+    /// A rollout that ended before it had a task tree (an authoring error,
+    /// a panic), with why.
+    fn failed(index: usize, seed: u64, outcome: String, wall_ms: f64) -> Rollout {
+        Rollout {
+            index,
+            seed,
+            success: false,
+            parameters: None,
+            failures: 0,
+            collision_failures: 0,
+            reachability_failures: 0,
+            outcome: Some(outcome),
+            cost: None,
+            sim_time_s: 0.0,
+            wall_ms,
+            tree: None,
+        }
+    }
 }
 
 /// What one projection did.
@@ -185,20 +206,7 @@ fn run_rollout(
         })
     }));
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let failed = |outcome: String| Rollout {
-        index,
-        seed,
-        success: false,
-        parameters: None,
-        failures: 0,
-        collision_failures: 0,
-        reachability_failures: 0,
-        outcome: Some(outcome),
-        cost: None,
-        sim_time_s: 0.0,
-        wall_ms,
-        tree: None,
-    };
+    let failed = |outcome: String| Rollout::failed(index, seed, outcome, wall_ms);
     let report = match run {
         Ok(Ok(r)) => r,
         Ok(Err(e)) => return failed(format!("authoring-error: {e}")),
@@ -271,25 +279,30 @@ pub fn project_recorded(
     while rollouts.len() < limit && (rollouts.is_empty() || !rollouts.iter().any(|r| r.success)) {
         let first = rollouts.len();
         let n = batch.min(limit - first);
-        let mut more: Vec<Rollout> = (first..first + n)
-            .into_par_iter()
-            .map(|i| {
-                let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
-                let fork = belief.fork();
-                let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
-                run_rollout(
-                    domain,
-                    fork,
-                    (object, target),
-                    choice,
-                    i,
-                    derive_seed(seed, i as u64),
-                    settings.pose_margin_m,
-                    recorder,
-                )
-            })
-            .collect();
-        rollouts.append(&mut more);
+        let more = self_scheduled(n, |k| {
+            let i = first + k;
+            let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
+            let fork = belief.fork();
+            let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
+            run_rollout(
+                domain,
+                fork,
+                (object, target),
+                choice,
+                i,
+                derive_seed(seed, i as u64),
+                settings.pose_margin_m,
+                recorder,
+            )
+        });
+        for (k, r) in more.into_iter().enumerate() {
+            let i = first + k;
+            let lost = || {
+                let why = "lost: its worker returned no result".to_owned();
+                Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
+            };
+            rollouts.push(r.unwrap_or_else(lost));
+        }
     }
     let mut chosen: Option<(usize, f64)> = None;
     for r in &mut rollouts {
@@ -324,6 +337,40 @@ pub fn project_recorded(
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
         cost_function: settings.cost.name().to_owned(),
     }
+}
+
+/// Runs `job(0..n)` on the current rayon pool, each worker taking the next
+/// index when it is free (greedy list scheduling in index order), and
+/// returns the results by index.
+///
+/// Rollouts differ in length by 10× (a first grasp that works against
+/// several relocations), and a batch has only a few of them: splitting the
+/// range in halves up front, as a parallel iterator does, can leave one
+/// core idle while the other runs two long rollouts. Taking them one at a
+/// time keeps both busy until the last one starts. The results do not
+/// depend on which worker ran what.
+fn self_scheduled<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let workers = rayon::current_num_threads().clamp(1, n.max(1));
+    rayon::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|_| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(slot) = slots.get(i) else { break };
+                    let r = job(i);
+                    if let Ok(mut g) = slot.lock() {
+                        *g = Some(r);
+                    }
+                }
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .map(|m| m.into_inner().ok().flatten())
+        .collect()
 }
 
 /// Every (arm, grasp) combination the object allows, in a seeded order: the
