@@ -10,9 +10,12 @@
 //! - a fork of the breakfast world;
 //! - transport rollouts (fetch and deliver of one object, with their
 //!   retries) on one core, the projection of 4 rollouts on the default
-//!   thread pool, and its parallel efficiency: the single-thread times of
-//!   the very same rollouts (same seeds, same first choices) over
-//!   `cores_used ×` the parallel wall time;
+//!   thread pool, and its parallel efficiency: the speed-up over the very
+//!   same projection (same seeds, same first choices, same outcomes) on one
+//!   thread, divided by `cores_used` (`T₁ / (p · Tₚ)`); also the share of
+//!   that in the rollouts alone (their single-thread times over
+//!   `cores_used ×` the parallel wall time, which leaves out the
+//!   projection's own work: forks, introspection, ranking);
 //! - scenario runs without and with projection.
 //!
 //! Every figure is a median of repeated measurements.
@@ -234,6 +237,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut per_object: Vec<(String, Vec<f64>)> = Vec::new();
     let mut parallel_ms = Vec::new();
     let mut efficiency = Vec::new();
+    let mut rollout_efficiency = Vec::new();
     let mut efficiency_bound = Vec::new();
     let mut deterministic = true;
     let mut successes = 0usize;
@@ -252,7 +256,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             rollouts_run += times.len();
             mine.extend(&times);
             parallel_ms.push(parallel.wall_ms);
-            efficiency.push(sum / (cores_used as f64 * parallel.wall_ms));
+            efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
+            rollout_efficiency.push(sum / (cores_used as f64 * parallel.wall_ms));
             // The best any schedule of these rollouts could do: the longest
             // one, or the work spread evenly, whichever is longer.
             let longest = times.iter().copied().fold(0.0, f64::max);
@@ -312,6 +317,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "rollouts_measured": rollouts_run,
         "projected_task_tree_4_wall_ms": parallel_median_ms,
         "parallel_efficiency": parallel_efficiency,
+        "parallel_efficiency_rollouts": median(rollout_efficiency),
         "parallel_efficiency_bound": median(efficiency_bound),
         "parallel_cores_used": cores_used,
         "parallel_same_outcomes": deterministic,
