@@ -223,6 +223,17 @@ def main() -> None:
     )
     print("FK all", fk_all, flush=True)
 
+    # ---- FK of all links into a preallocated buffer (Pinocchio's own form)
+    link_buffer = np.empty((len(robot.link_names), 4, 4))
+    fk_all_into = interleaved(
+        {
+            "prospect": lambda i: robot.fk_into(whole_vec[i], link_buffer),
+            "pinocchio": lambda i: pin.framesForwardKinematics(pn.model, pn.data, whole_pin[i]),
+        },
+        a.configs, a.passes,
+    )
+    print("FK all into a buffer", fk_all_into, flush=True)
+
     # ---- Jacobian
     jac = interleaved(
         {
@@ -368,7 +379,7 @@ def main() -> None:
         "args": {k: str(v) for k, v in vars(a).items()},
         "n_robot_geometries": n_geoms, "n_links": len(robot.link_names), "n_boxes": len(boxes),
         "fk_err": fk_err,
-        "fk_tool": fk_tool, "fk_all": fk_all, "jacobian": jac, "ik": ik, "ik_params": vars(prm), "prospect_max_restarts": prospect_restarts,
+        "fk_tool": fk_tool, "fk_all": fk_all, "fk_all_into": fk_all_into, "jacobian": jac, "ik": ik, "ik_params": vars(prm), "prospect_max_restarts": prospect_restarts,
         "collision": col_t, "collision_agreement": agreement, "collision_disagreements": disagreements, "colliding_fraction": colliding,
         "fork": fork, "native": native, "cli": cli, "wall_s": time.time() - started,
     }

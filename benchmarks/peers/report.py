@@ -21,7 +21,7 @@ PYTHON_CALL = (
 BEHIND: dict[str, str] = {
     "fk_all/pinocchio": (
         "Pinocchio's call fills its preallocated `data.oMf` and returns nothing, while prospect's `Robot.fk` returns a "
-        "new dict of every link's pose as a new 4x4 numpy array; with the same output, see the next row"
+        "new dict of every link's pose as a new 4x4 numpy array; with the same output, see the next row, and with a preallocated buffer as Pinocchio, the `Robot.fk_into` row"
     ),
     "fk_tool/pinocchio": PYTHON_CALL,
     "jacobian/pinocchio": PYTHON_CALL,
@@ -49,6 +49,7 @@ ROW_NOTES: dict[tuple[str, str], str] = {
 PY_ROWS = [
     ("fk_tool", "FK of the tool frame (right arm, 7 joints)", ["pinocchio", "pybullet"]),
     ("fk_all", "FK of all links (whole robot)", ["pinocchio", "pinocchio, as numpy", "pybullet"]),
+    ("fk_all_into", "FK of all links into a preallocated buffer", ["pinocchio"]),
     ("jacobian", "Jacobian of the right arm (6x7)", ["pinocchio", "pybullet"]),
     ("fork", "world fork", ["pinocchio + coal", "pinocchio, kinematics only", "pybullet"]),
 ]
@@ -59,6 +60,7 @@ PEER_API = {
     ("fk_all", "pinocchio"): "`framesForwardKinematics` (every frame into `data.oMf`)",
     ("fk_all", "pinocchio, as numpy"): "`framesForwardKinematics`, then `{name: data.oMf[id].homogeneous}` (prospect's output)",
     ("fk_all", "pybullet"): "`resetJointStatesMultiDof` + `getLinkStates(computeForwardKinematics=1)`",
+    ("fk_all_into", "pinocchio"): "`framesForwardKinematics` (every frame into its own `data.oMf`)",
     ("jacobian", "pinocchio"): "`computeFrameJacobian(..., LOCAL_WORLD_ALIGNED)` on the reduced arm",
     ("jacobian", "pybullet"): "`calculateJacobian`",
     ("fork", "pinocchio + coal"): "`data.copy()` + `geometry_data.copy()` (Pinocchio's mutable state)",
@@ -69,6 +71,7 @@ PEER_API = {
 PROSPECT_API = {
     "fk_tool": "`Chain.fk`",
     "fk_all": "`Robot.fk` (dict of numpy arrays)",
+    "fk_all_into": "`Robot.fk_into` (one (links, 4, 4) array)",
     "jacobian": "`Chain.jacobian`",
     "fork": "`World.fork`",
 }

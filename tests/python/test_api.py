@@ -56,6 +56,22 @@ def test_fk_conventions(pr2: prospect.Robot) -> None:
         assert not np.allclose(closed[link], opened[link])
 
 
+def test_fk_into_writes_the_poses_of_fk(pr2: prospect.Robot) -> None:
+    q = {"torso_lift_joint": 0.2, "r_elbow_flex_joint": -1.0, "r_gripper_l_finger_joint": 0.3}
+    poses = pr2.fk(q)
+    out = np.full((len(pr2.link_names), 4, 4), np.nan)
+    assert pr2.fk_into(q, out) is None
+    for k, name in enumerate(pr2.link_names):
+        assert np.array_equal(out[k], poses[name]), name
+    values = np.zeros(len(pr2.variable_names))
+    pr2.fk_into(values, out)
+    assert np.array_equal(out[0], pr2.fk()[pr2.link_names[0]])
+    with pytest.raises(prospect.KinematicsError, match=r"fk_into needs \(\d+, 4, 4\)"):
+        pr2.fk_into(q, np.zeros((3, 4, 4)))
+    with pytest.raises(TypeError):
+        pr2.fk_into(q, np.zeros((len(pr2.link_names), 4, 4), dtype=np.float32))
+
+
 def test_unknown_and_mimic_joints_are_clear_errors(pr2: prospect.Robot) -> None:
     with pytest.raises(prospect.KinematicsError, match='unknown joint "r_elbow"'):
         pr2.fk({"r_elbow": 0.1})

@@ -525,6 +525,35 @@ impl PyRobot {
         Ok(d)
     }
 
+    /// Writes the world pose (4, 4) of every link for `q` (as for `fk`) into
+    /// `out`, a float64 array of shape (len(link_names), 4, 4) in the order
+    /// of `link_names` (e.g. from `numpy.empty`), and returns nothing: the
+    /// form for loops that call FK often, with no dict and no new arrays.
+    fn fk_into(&self, q: &Bound<'_, PyAny>, out: &Bound<'_, PyArray3<f64>>) -> Result<(), Error> {
+        let q = tree_q(&self.robot, Some(q))?;
+        let tree = self.robot.model().tree();
+        let n = tree.link_count();
+        let mut write = out.try_readwrite().map_err(borrow_error)?;
+        let mut a = write.as_array_mut();
+        if a.shape() != [n, 4, 4] {
+            return Err(Error::Kinematics(format!(
+                "out has shape {:?}; fk_into needs ({n}, 4, 4), one pose per link of Robot.link_names",
+                a.shape()
+            )));
+        }
+        let mut poses = vec![Isometry3::identity(); n];
+        tree.fk_all(&q, &Isometry3::identity(), &mut poses)?;
+        for (k, pose) in poses.iter().enumerate() {
+            let m = pose.to_homogeneous();
+            for r in 0..4 {
+                for c in 0..4 {
+                    a[[k, r, c]] = m[(r, c)];
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The (6, dof) geometric Jacobian of `chain` at `q` (rows: linear then
     /// angular velocity of the tip, in the chain's root frame).
     fn jacobian<'py>(
