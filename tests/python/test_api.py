@@ -66,6 +66,11 @@ def test_fk_into_writes_the_poses_of_fk(pr2: prospect.Robot) -> None:
     values = np.zeros(len(pr2.variable_names))
     pr2.fk_into(values, out)
     assert np.array_equal(out[0], pr2.fk()[pr2.link_names[0]])
+    # A strided view (not C-contiguous) is written element by element.
+    wide = np.full((len(pr2.link_names), 4, 8), np.nan)
+    pr2.fk_into(q, wide[:, :, ::2])
+    for k, name in enumerate(pr2.link_names):
+        assert np.array_equal(wide[k, :, ::2], poses[name]), name
     with pytest.raises(prospect.KinematicsError, match=r"fk_into needs \(\d+, 4, 4\)"):
         pr2.fk_into(q, np.zeros((3, 4, 4)))
     with pytest.raises(TypeError):

@@ -543,11 +543,19 @@ impl PyRobot {
         }
         let mut poses = vec![Isometry3::identity(); n];
         tree.fk_all(&q, &Isometry3::identity(), &mut poses)?;
-        for (k, pose) in poses.iter().enumerate() {
-            let m = pose.to_homogeneous();
-            for r in 0..4 {
-                for c in 0..4 {
-                    a[[k, r, c]] = m[(r, c)];
+        if let Some(flat) = a.as_slice_mut() {
+            // C-contiguous (numpy.empty's layout): each pose's 16 values row
+            // by row, i.e. nalgebra's column-major storage of the transpose.
+            for (pose, block) in poses.iter().zip(flat.chunks_exact_mut(16)) {
+                block.copy_from_slice(pose.to_homogeneous().transpose().as_slice());
+            }
+        } else {
+            for (k, pose) in poses.iter().enumerate() {
+                let m = pose.to_homogeneous();
+                for r in 0..4 {
+                    for c in 0..4 {
+                        a[[k, r, c]] = m[(r, c)];
+                    }
                 }
             }
         }
