@@ -353,19 +353,23 @@ fn self_scheduled<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<Opt
     let next = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
     let workers = rayon::current_num_threads().clamp(1, n.max(1));
-    rayon::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|_| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(slot) = slots.get(i) else { break };
-                    let r = job(i);
-                    if let Ok(mut g) = slot.lock() {
-                        *g = Some(r);
-                    }
-                }
-            });
+    let work = || {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(slot) = slots.get(i) else { break };
+            let r = job(i);
+            if let Ok(mut g) = slot.lock() {
+                *g = Some(r);
+            }
         }
+    };
+    // The calling thread is one of the workers: it starts at once instead of
+    // waiting for a pool thread to wake up (and then for a second one).
+    rayon::in_place_scope(|s| {
+        for _ in 1..workers {
+            s.spawn(|_| work());
+        }
+        work();
     });
     slots
         .into_iter()
@@ -535,4 +539,35 @@ pub async fn with_projected_task_tree(
         });
     });
     fetch_and_deliver(ctx, object, target, &suggestion).await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::self_scheduled;
+
+    /// Every index runs exactly once and its result lands at its index, on
+    /// any number of threads, called from inside a pool or from outside.
+    #[test]
+    fn self_scheduled_returns_every_result_by_index() {
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for n in [0, 1, 2, 5, 17] {
+                let runs = std::sync::atomic::AtomicUsize::new(0);
+                let job = |i: usize| {
+                    runs.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    // Unequal lengths, as rollouts have.
+                    std::thread::sleep(std::time::Duration::from_micros((i % 3) as u64 * 200));
+                    i * i
+                };
+                let inside = pool.install(|| self_scheduled(n, job));
+                let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
+                assert_eq!(inside, expected, "{threads} threads, {n} jobs, in the pool");
+                assert_eq!(self_scheduled(n, job), expected, "{n} jobs, outside");
+                assert_eq!(runs.load(std::sync::atomic::Ordering::Relaxed), 2 * n);
+            }
+        }
+    }
 }
