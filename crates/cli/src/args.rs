@@ -226,6 +226,26 @@ pub struct ProjectionArgs {
     /// of perception and base placement); 0 accepts any reachable pose (the paper).
     #[arg(long, value_name = "METRES", default_value_t = 0.05, value_parser = metres)]
     pub pose_margin: f64,
+    /// A wall-clock budget for each projection, in milliseconds: rollouts
+    /// still running then stop at their next motion, and the best rollout
+    /// that succeeded in time is chosen (none: the plan reasons on its own).
+    /// Off by default: then the result depends on the seed only, not on the
+    /// machine.
+    #[arg(long, value_name = "MS", value_parser = milliseconds)]
+    pub deadline_ms: Option<f64>,
+}
+
+/// Parses a time budget: a finite number of milliseconds, not negative, at
+/// most a day.
+fn milliseconds(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|e| format!("{e}"))?;
+    if v.is_finite() && (0.0..=86_400_000.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{v} is not a time budget (a finite number of milliseconds, 0 to 86400000)"
+        ))
+    }
 }
 
 /// Parses a distance: a finite number of metres, not negative.

@@ -40,6 +40,9 @@ pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
         cost: cost_of(p.cost),
         reproject: p.reproject.map(|m| (m, 0.5)),
         pose_margin_m: p.pose_margin,
+        deadline: p
+            .deadline_ms
+            .map(|ms| std::time::Duration::from_secs_f64(ms / 1e3)),
     }
 }
 

@@ -64,6 +64,14 @@ pub struct ProjectionSettings {
     /// parameters survive it in reality. 0 accepts any reachable pose (the
     /// paper's projection).
     pub pose_margin_m: f64,
+    /// A wall-clock budget for the whole projection, for a robot that must
+    /// decide in time: a rollout still running when it passes fails at its
+    /// next motion (`plan-failure`: "the projection deadline passed"), a
+    /// rollout not yet started is not run, and the choice is the best of the
+    /// rollouts that succeeded in time. `None` (the default) makes the
+    /// projection a function of its inputs only; with a deadline, how many
+    /// rollouts finish depends on the machine.
+    pub deadline: Option<std::time::Duration>,
 }
 
 impl std::fmt::Debug for ProjectionSettings {
@@ -74,6 +82,7 @@ impl std::fmt::Debug for ProjectionSettings {
             .field("cost", &self.cost.name())
             .field("reproject", &self.reproject)
             .field("pose_margin_m", &self.pose_margin_m)
+            .field("deadline", &self.deadline)
             .finish()
     }
 }
@@ -86,6 +95,7 @@ impl Default for ProjectionSettings {
             cost: CostFunction::Distance,
             reproject: None,
             pose_margin_m: 0.05,
+            deadline: None,
         }
     }
 }

@@ -173,7 +173,7 @@ fn run_rollout(
     first: Option<(String, String)>,
     index: usize,
     seed: u64,
-    pose_margin_m: f64,
+    (pose_margin_m, deadline): (f64, Option<Instant>),
     recorder: Option<RunRecorder>,
 ) -> Rollout {
     let start = Instant::now();
@@ -183,7 +183,8 @@ fn run_rollout(
         domain.scene.timing.clone(),
         derive_seed(seed, 0),
     )
-    .with_pose_margin(pose_margin_m);
+    .with_pose_margin(pose_margin_m)
+    .with_deadline(deadline);
     let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
         None => (Box::new(pm), None),
         Some(r) => (
@@ -276,11 +277,21 @@ pub fn project_recorded(
     let batch = settings.rollouts.max(1);
     let limit = settings.max_rollouts.max(batch);
     let mut rollouts: Vec<Rollout> = Vec::new();
-    while rollouts.len() < limit && (rollouts.is_empty() || !rollouts.iter().any(|r| r.success)) {
+    let deadline = settings.deadline.map(|d| start + d);
+    let late = || deadline.is_some_and(|d| Instant::now() >= d);
+    // The first batch always runs (its rollouts record a passed deadline);
+    // another follows while none has succeeded and there is time.
+    while rollouts.len() < limit
+        && (rollouts.is_empty() || !(late() || rollouts.iter().any(|r| r.success)))
+    {
         let first = rollouts.len();
         let n = batch.min(limit - first);
         let more = self_scheduled(n, |k| {
             let i = first + k;
+            if late() {
+                let why = "not run: the projection deadline passed".to_owned();
+                return Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0);
+            }
             let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
             let fork = belief.fork();
             let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
@@ -291,7 +302,7 @@ pub fn project_recorded(
                 choice,
                 i,
                 derive_seed(seed, i as u64),
-                settings.pose_margin_m,
+                (settings.pose_margin_m, deadline),
                 recorder,
             )
         });

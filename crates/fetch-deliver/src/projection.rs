@@ -5,7 +5,7 @@
 //! use them.
 
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Point3};
 use prospect_plan_core::{Failure, FailureClass};
@@ -23,6 +23,7 @@ pub struct Projection {
     teleporter: Teleporter,
     timing: Timing,
     rng: Rng,
+    deadline: Option<Instant>,
 }
 
 /// The simulated time of driving from `from` to `to`: turn, drive, turn.
@@ -56,6 +57,26 @@ impl Projection {
             teleporter,
             timing,
             rng: Rng::new(seed),
+            deadline: None,
+        }
+    }
+
+    /// Fails every motion started after `deadline` with `plan-failure`
+    /// (see [`ProjectionSettings::deadline`](crate::ProjectionSettings::deadline));
+    /// `None` never does.
+    pub fn with_deadline(mut self, deadline: Option<Instant>) -> Projection {
+        self.deadline = deadline;
+        self
+    }
+
+    /// `Err` once the deadline has passed.
+    fn on_time(&self) -> Result<(), Failure> {
+        match self.deadline {
+            Some(d) if Instant::now() >= d => Err(Failure::new(
+                FailureClass::PlanFailure,
+                "the projection deadline passed",
+            )),
+            _ => Ok(()),
         }
     }
 
@@ -85,6 +106,7 @@ impl ProcessModules for Projection {
     }
 
     fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure> {
+        self.on_time()?;
         let from = self.world.state().base;
         self.teleporter
             .place_base(&mut self.world, goal.x, goal.y, goal.yaw)
@@ -96,6 +118,7 @@ impl ProcessModules for Projection {
     }
 
     fn park_arms(&mut self) -> Result<Duration, Failure> {
+        self.on_time()?;
         let moved = self.teleporter.park(&mut self.world)?;
         Ok(if moved {
             secs(self.timing.arm_key_pose_s)
@@ -105,16 +128,19 @@ impl ProcessModules for Projection {
     }
 
     fn move_torso(&mut self, height: f64) -> Result<Duration, Failure> {
+        self.on_time()?;
         let moved = self.teleporter.move_torso(&mut self.world, height)?;
         Ok(secs(moved / self.timing.torso_speed_mps))
     }
 
     fn look_at(&mut self, point: Point3<f64>) -> Result<Duration, Failure> {
+        self.on_time()?;
         self.teleporter.aim_camera(&mut self.world, &point)?;
         Ok(secs(self.timing.head_s))
     }
 
     fn detect(&mut self, object_type: &str) -> Result<(Vec<Detection>, Duration), Failure> {
+        self.on_time()?;
         let found = self
             .teleporter
             .visible_objects(&self.world, object_type)?
@@ -134,6 +160,7 @@ impl ProcessModules for Projection {
         key_poses: &[Isometry3<f64>],
         touching: Option<&str>,
     ) -> Result<Duration, Failure> {
+        self.on_time()?;
         let seed = self.rng.next_u64();
         self.teleporter
             .move_arm(&mut self.world, arm, key_poses, touching, seed)?;
@@ -141,6 +168,7 @@ impl ProcessModules for Projection {
     }
 
     fn set_gripper(&mut self, arm: &str, opening: f64) -> Result<Duration, Failure> {
+        self.on_time()?;
         self.teleporter
             .gripper(arm)?
             .open_to(&mut self.world, opening)?;
@@ -148,6 +176,7 @@ impl ProcessModules for Projection {
     }
 
     fn grip(&mut self, arm: &str, object: &str, _force: f64) -> Result<Duration, Failure> {
+        self.on_time()?;
         let g = self.teleporter.gripper(arm)?;
         self.world
             .attach(object, &g.tool)
@@ -156,6 +185,7 @@ impl ProcessModules for Projection {
     }
 
     fn release(&mut self, arm: &str) -> Result<Duration, Failure> {
+        self.on_time()?;
         let g = self.teleporter.gripper(arm)?;
         release_from(&mut self.world, &g.tool)?;
         g.open_to(&mut self.world, g.max_opening())?;

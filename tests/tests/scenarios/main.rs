@@ -8,6 +8,7 @@
 
 mod breakfast;
 mod common;
+mod deadline;
 mod determinism;
 mod fault_isolation;
 mod ground_truth;
