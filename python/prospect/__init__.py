@@ -146,6 +146,8 @@ def run(
     cost: Cost = "distance",
     reproject: Union[None, float, Tuple[float, float]] = None,
     backend: Any = None,
+    pose_margin: float = 0.05,
+    deadline_ms: Optional[float] = None,
 ) -> ScenarioRun:
     """One scenario run: every transport of `scene` (default: the breakfast
     scene), in order, in the simulated reality seeded with `seed`; with
@@ -153,6 +155,7 @@ def run(
     (`with_projected_task_tree`: `rollouts` per batch, up to `max_rollouts`,
     ranked by `cost`). `reproject` (metres, or (metres, radians)) projects
     again when re-perception moved the object by more than that.
+    `pose_margin` and `deadline_ms` are as for `project`.
 
     `backend` replaces the simulated reality with process modules written in
     Python: an object with any of the methods `navigate(x, y, yaw)`,
@@ -193,6 +196,8 @@ def run(
         cost_name=_cost_name(cost),
         reproject=reproject,
         backend=backend,
+        pose_margin=pose_margin,
+        deadline_ms=deadline_ms,
     )
     return ScenarioRun.from_native(native)
 
@@ -205,6 +210,8 @@ def project(
     rollouts: int = 4,
     max_rollouts: Optional[int] = None,
     cost: Cost = "distance",
+    pose_margin: float = 0.05,
+    deadline_ms: Optional[float] = None,
 ) -> ProjectionRecord:
     """One projection of fetching and delivering `object` of `scene`
     (default: the breakfast scene) to its target, from the scene's initial
@@ -214,6 +221,13 @@ def project(
     `rollout` is a `prospect.Rollout` (with its task tree) and `base` the
     robot's `(x, y, yaw)`. An exception in the callable fails that rollout,
     with the exception in its `outcome`; the others are still ranked.
+
+    A key pose counts as reachable only if it stays reachable with the
+    target moved `pose_margin` metres in each horizontal direction (0: the
+    paper's projection). `deadline_ms` bounds the projection's wall time:
+    rollouts still running then stop at their next motion and the best one
+    that succeeded in time is chosen (the default, None, keeps the result a
+    function of the seed alone).
 
     >>> def fewest_failures_then_right_arm(rollout, base):
     ...     p = rollout.parameters
@@ -230,6 +244,8 @@ def project(
         max_rollouts=max_rollouts,
         cost=_native_cost(cost),
         cost_name=_cost_name(cost),
+        pose_margin=pose_margin,
+        deadline_ms=deadline_ms,
     )
     return ProjectionRecord.from_native(native)
 

@@ -344,6 +344,8 @@ def run(
     cost_name: Optional[str] = None,
     reproject: Union[None, float, tuple[float, float]] = None,
     backend: Optional[Any] = None,
+    pose_margin: float = 0.05,
+    deadline_ms: Optional[float] = None,
 ) -> _NativeRun: ...
 def project(
     scene: Scene,
@@ -354,6 +356,8 @@ def project(
     max_rollouts: Optional[int] = None,
     cost: Optional[_NativeCost] = None,
     cost_name: Optional[str] = None,
+    pose_margin: float = 0.05,
+    deadline_ms: Optional[float] = None,
 ) -> _NativeRecord: ...
 def experiment(
     scene: Scene,

@@ -88,6 +88,24 @@ def test_project(scene: prospect.Scene) -> None:
         prospect.project(scene, "milk", cost="cheapest")
 
 
+def test_project_pose_margin_and_deadline(scene: prospect.Scene) -> None:
+    # A passed deadline runs no rollout; a run with it falls back to the plans' own reasoning.
+    late = prospect.project(scene, "milk", seed=4, deadline_ms=0)
+    assert late.chosen is None
+    assert {r.outcome for r in late.rollouts} == {"not run: the projection deadline passed"}
+    assert len(prospect.run(scene, seed=4, project=True, deadline_ms=0).transports) == 5
+    # A deadline nothing reaches, and the default margin spelt out, change nothing.
+    same = prospect.project(scene, "milk", seed=4, deadline_ms=3_600_000, pose_margin=0.05)
+    plain = prospect.project(scene, "milk", seed=4)
+    assert [(r.success, r.parameters) for r in same.rollouts] == [(r.success, r.parameters) for r in plain.rollouts]
+    assert prospect.project(scene, "milk", seed=4, pose_margin=0.0).chosen is not None  # the paper's projection
+    for ms in (-1.0, float("nan")):
+        with pytest.raises(ValueError, match="deadline_ms"):
+            prospect.project(scene, "milk", deadline_ms=ms)
+    with pytest.raises(ValueError, match="pose_margin"):
+        prospect.project(scene, "milk", pose_margin=float("inf"))
+
+
 def test_experiment(scene: prospect.Scene) -> None:
     seen: list[tuple[int, int]] = []
     report = prospect.experiment(scene, runs=3, seed=5, threads=2, progress=lambda done, total: seen.append((done, total)))

@@ -141,6 +141,36 @@ fn settings(
     })
 }
 
+/// `s` with the pose margin (metres) and the wall-clock deadline
+/// (milliseconds) of `run` and `project`, checked.
+fn with_budget(
+    s: ProjectionSettings,
+    pose_margin: f64,
+    deadline_ms: Option<f64>,
+) -> Result<ProjectionSettings, Error> {
+    if !(pose_margin.is_finite() && pose_margin >= 0.0) {
+        return Err(Error::Value(format!(
+            "pose_margin must be a finite distance >= 0 (metres), got {pose_margin}"
+        )));
+    }
+    let deadline = match deadline_ms {
+        None => None,
+        Some(ms) if ms.is_finite() && (0.0..=86_400_000.0).contains(&ms) => {
+            Some(std::time::Duration::from_secs_f64(ms / 1e3))
+        }
+        Some(ms) => {
+            return Err(Error::Value(format!(
+                "deadline_ms must be a finite time budget from 0 to 86400000 ms, got {ms}"
+            )));
+        }
+    };
+    Ok(ProjectionSettings {
+        pose_margin_m: pose_margin,
+        deadline,
+        ..s
+    })
+}
+
 /// A `reproject` argument: metres, or (metres, radians); the angle
 /// defaults to 0.5 rad as in the CLI.
 fn reproject_of(value: Option<&Bound<'_, PyAny>>) -> Result<Option<(f64, f64)>, Error> {
@@ -195,7 +225,7 @@ fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
 /// fetch when `project` is true. Returns `(run dict, task tree,
 /// projections)`.
 #[pyfunction]
-#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None))]
+#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None, pose_margin=0.05, deadline_ms=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
@@ -208,6 +238,8 @@ pub fn run(
     cost_name: Option<String>,
     reproject: Option<&Bound<'_, PyAny>>,
     backend: Option<Py<PyAny>>,
+    pose_margin: f64,
+    deadline_ms: Option<f64>,
 ) -> Result<PyRun, Error> {
     let fatal = Fatal::default();
     let distance = pyo3::types::PyString::new(py, "distance").into_any();
@@ -220,6 +252,7 @@ pub fn run(
         reproject_of(reproject)?,
         &fatal,
     )?;
+    let s = with_budget(s, pose_margin, deadline_ms)?;
     let domain = scene.domain.clone();
     let f = fatal.clone();
     let result = py.detach(move || -> Result<ScenarioRun, FetchDeliverError> {
@@ -246,7 +279,7 @@ pub fn run(
 /// the belief a search would leave (the scene's initial state). Returns
 /// `(record dict, [(rollout dict, task tree or None), ...])`.
 #[pyfunction]
-#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None))]
+#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, pose_margin=0.05, deadline_ms=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn project(
     py: Python<'_>,
@@ -257,11 +290,14 @@ pub fn project(
     max_rollouts: Option<usize>,
     cost: Option<&Bound<'_, PyAny>>,
     cost_name: Option<String>,
+    pose_margin: f64,
+    deadline_ms: Option<f64>,
 ) -> Result<PyRecord, Error> {
     let fatal = Fatal::default();
     let distance = pyo3::types::PyString::new(py, "distance").into_any();
     let cost = cost.unwrap_or(&distance);
     let s = settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?;
+    let s = with_budget(s, pose_margin, deadline_ms)?;
     let domain = scene.domain.clone();
     let sc = &domain.scene;
     let transport = sc.transport(object)?;
