@@ -92,23 +92,8 @@ fn transports(domain: &Domain) -> Result<Vec<(String, Transport)>> {
     let scene = &domain.scene;
     let mut out = Vec::new();
     for t in &scene.transports {
-        let o = scene.object(&t.object)?;
-        let d = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
-        let obj = d
-            .get_designator("object")
-            .context("transport designator has no object")?;
-        let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(&t.object)?);
-        let target = d
-            .get_designator("target")
-            .context("transport designator has no target")?
-            .clone();
-        out.push((
-            t.object.clone(),
-            Transport {
-                object: obj.clone().with("pose", pose),
-                target,
-            },
-        ));
+        let (object, target) = prospect_fetch_deliver::plans::projection_inputs(scene, &t.object)?;
+        out.push((t.object.clone(), Transport { object, target }));
     }
     Ok(out)
 }

@@ -184,21 +184,11 @@ fn print_run(r: &ScenarioRun) {
 fn project(a: ProjectArgs) -> Result<()> {
     let domain = load_domain(&a.scene)?;
     let scene = &domain.scene;
-    let transport = scene.transport(&a.object)?;
-    let object = scene.object(&a.object)?;
     // Projection from the belief a search would leave: the robot where the
     // scene puts it, the object where it truly is (projection-only runs have
     // no perception noise).
     let belief = scene.initial.fork();
-    let d = prospect_fetch_deliver::plans::transport_designator(transport, &object.object_type);
-    let obj = d
-        .get_designator("object")
-        .context("transport designator has no object")?;
-    let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(&a.object)?);
-    let obj = obj.clone().with("pose", pose);
-    let target = d
-        .get_designator("target")
-        .context("transport designator has no target")?;
+    let (obj, target) = prospect_fetch_deliver::plans::projection_inputs(scene, &a.object)?;
     let settings = settings_of(&a.projection);
     let open = a
         .record
@@ -218,7 +208,7 @@ fn project(a: ProjectArgs) -> Result<()> {
         &domain,
         &belief,
         &obj,
-        target,
+        &target,
         &settings,
         a.scene.seed,
         factory.as_deref().map(|f| (f, &context)),

@@ -40,17 +40,7 @@ fn domain() -> &'static Arc<Domain> {
 /// The projection inputs of transporting `name`, as `prospect project`
 /// builds them: the object where the scene puts it.
 fn inputs(name: &str) -> (Designator, Designator) {
-    let scene = &domain().scene;
-    let t = scene.transport(name).unwrap();
-    let o = scene.object(name).unwrap();
-    let d = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
-    let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose(name).unwrap());
-    let object = d
-        .get_designator("object")
-        .unwrap()
-        .clone()
-        .with("pose", pose);
-    (object, d.get_designator("target").unwrap().clone())
+    prospect_fetch_deliver::plans::projection_inputs(&domain().scene, name).unwrap()
 }
 
 fn settings(rollouts: usize) -> ProjectionSettings {

@@ -746,6 +746,28 @@ async fn transporting(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     }
 }
 
+/// What projecting the transport of `object` in `scene` starts from, as
+/// `prospect project` does: the object designator with the pose the scene's
+/// initial belief gives it (projection without perception noise), and the
+/// target location designator.
+pub fn projection_inputs(
+    scene: &crate::scene::Scene,
+    object: &str,
+) -> Result<(Designator, Designator), crate::error::FetchDeliverError> {
+    let transport = scene.transport(object)?;
+    let o = scene.object(object)?;
+    let pose = to_desig(&scene.initial.object_pose(object)?);
+    let d = transport_designator(transport, &o.object_type);
+    let part = |key: &str| {
+        d.get_designator(key).cloned().ok_or_else(|| {
+            crate::error::FetchDeliverError::Invalid(format!(
+                "the transport designator of \"{object}\" has no {key}"
+            ))
+        })
+    };
+    Ok((part("object")?.with("pose", pose), part("target")?))
+}
+
 /// The designator of the transport of `object` in a scene.
 pub fn transport_designator(t: &crate::scene::Transport, object_type: &str) -> Designator {
     Designator::action("transporting")

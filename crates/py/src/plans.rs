@@ -21,8 +21,7 @@ use std::time::Duration;
 
 use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment_until};
-use prospect_fetch_deliver::plans::transport_designator;
-use prospect_fetch_deliver::pose::to_desig;
+use prospect_fetch_deliver::plans::projection_inputs;
 use prospect_fetch_deliver::projected::{ProjectionRecord, Rollout, project as project_rust};
 use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_on};
 use prospect_fetch_deliver::seed::derive_seed;
@@ -300,19 +299,7 @@ pub fn project(
     let s = with_budget(s, pose_margin, deadline_ms)?;
     let domain = scene.domain.clone();
     let sc = &domain.scene;
-    let transport = sc.transport(object)?;
-    let o = sc.object(object)?;
-    let d = transport_designator(transport, &o.object_type);
-    let missing = |key: &str| Error::Value(format!("the transport designator has no {key}"));
-    let obj = d
-        .get_designator("object")
-        .ok_or_else(|| missing("object"))?
-        .clone()
-        .with("pose", to_desig(&sc.initial.object_pose(object)?));
-    let target = d
-        .get_designator("target")
-        .ok_or_else(|| missing("target"))?
-        .clone();
+    let (obj, target) = projection_inputs(sc, object)?;
     let dom = domain.clone();
     let record = py.detach(move || {
         let belief = dom.scene.initial.fork();

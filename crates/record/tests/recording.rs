@@ -36,16 +36,7 @@ fn settings() -> ProjectionSettings {
 fn a_projection_recording_holds_every_rollout_tree() {
     let d = domain();
     let scene = &d.scene;
-    let t = scene.transport("milk").unwrap();
-    let o = scene.object("milk").unwrap();
-    let desig = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
-    let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose("milk").unwrap());
-    let object = desig
-        .get_designator("object")
-        .unwrap()
-        .clone()
-        .with("pose", pose);
-    let target = desig.get_designator("target").unwrap().clone();
+    let (object, target) = prospect_fetch_deliver::plans::projection_inputs(scene, "milk").unwrap();
     let path = temp("project.mcap");
     let recording = Recording::create(&path).unwrap();
     let factory = recording.rollouts(None);

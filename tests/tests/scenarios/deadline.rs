@@ -6,6 +6,7 @@
 use std::sync::Arc;
 use std::time::Duration;
 
+use prospect_designators::Designator;
 use prospect_fetch_deliver::projected::project;
 use prospect_fetch_deliver::scenario::run_scenario;
 use prospect_fetch_deliver::{Domain, ProjectionSettings};
@@ -13,23 +14,8 @@ use serde_json::Value;
 
 use crate::common::{self, without_wall_times};
 
-fn milk(
-    domain: &Domain,
-) -> (
-    prospect_designators::Designator,
-    prospect_designators::Designator,
-) {
-    let scene = &domain.scene;
-    let t = scene.transport("milk").unwrap();
-    let o = scene.object("milk").unwrap();
-    let d = prospect_fetch_deliver::plans::transport_designator(t, &o.object_type);
-    let pose = prospect_fetch_deliver::pose::to_desig(&scene.initial.object_pose("milk").unwrap());
-    let object = d
-        .get_designator("object")
-        .unwrap()
-        .clone()
-        .with("pose", pose);
-    (object, d.get_designator("target").unwrap().clone())
+fn milk(domain: &Domain) -> (Designator, Designator) {
+    prospect_fetch_deliver::plans::projection_inputs(&domain.scene, "milk").unwrap()
 }
 
 #[test]
