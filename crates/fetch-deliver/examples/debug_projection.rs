@@ -1,5 +1,6 @@
 //! Prints the task tree of the first rollout of every failed projection of
-//! one scenario run (a debugging aid): `cargo run --example debug_projection -- SEED`.
+//! one scenario run (a debugging aid): `cargo run --example debug_projection -- SEED [SCENE]`
+//! (the built-in breakfast scene's file if no SCENE is given).
 use prospect_fetch_deliver::scenario::run_scenario;
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
@@ -8,8 +9,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml");
+    let path = std::env::args().nth(2).map_or_else(
+        || {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../assets/scenes/breakfast.toml")
+        },
+        std::path::PathBuf::from,
+    );
     let domain = Domain::new(Scene::load(&path)?)?;
     let run = run_scenario(&domain, seed, Some(ProjectionSettings::default()))?;
     for p in &run.projections {

@@ -1,6 +1,7 @@
 //! Why transports fail, with and without projection, over N runs of the
 //! built-in scene (a development aid):
-//! `cargo run --release --example failure_breakdown -- N`.
+//! `cargo run --release --example failure_breakdown -- N [SCENE]` (the breakfast
+//! scene's file if no SCENE is given).
 use std::collections::BTreeMap;
 
 use prospect_fetch_deliver::scenario::run_scenario;
@@ -12,8 +13,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(50);
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml");
+    let path = std::env::args().nth(2).map_or_else(
+        || {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../assets/scenes/breakfast.toml")
+        },
+        std::path::PathBuf::from,
+    );
     let domain = Domain::new(Scene::load(&path)?)?;
     for projects in [false, true] {
         let mut why: BTreeMap<String, usize> = BTreeMap::new();

@@ -353,7 +353,9 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         given_arm.as_ref().is_none_or(|x| x == a)
             && given_grasp.as_ref().is_none_or(|x| x == g.as_str())
     });
-    let object_pose = from_desig(&pose);
+    // Grasps are taken relative to the object's grasp frame.
+    let object_pose = from_desig(&pose) * object.grasp_frame;
+    let size = object.grasp_size();
     let base = d.clone().without("suggested-grasps");
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
@@ -365,7 +367,7 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
             .with("grasp", grasp.as_str())
             .with(
                 "gripper-opening",
-                grasp.gripper_opening(object.size, GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING),
+                grasp.gripper_opening(size, GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING),
             )
             .with(
                 "torso-height",
@@ -397,7 +399,8 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         return Solutions::empty();
     };
     // Let go a few millimetres above the surface.
-    let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target);
+    // The object is held as it was grasped: relative to its grasp frame.
+    let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target) * object.grasp_frame;
     let k = place_key_poses(&t, grasp, object.half_height);
     let torso = agent.domain.torso_range;
     let offset = torso_offset(agent);

@@ -33,6 +33,23 @@ pub struct SceneObject {
     pub half_height: f64,
     /// The extents of its bounding box in its own frame (x, y, z; metres).
     pub size: [f64; 3],
+    /// Where on the object its grasps are taken: a frame in the object's
+    /// frame (the scene's `grasp_frame`, identity by default). Every grasp
+    /// is the tool's pose relative to it: a grasp frame at a bowl's rim
+    /// makes a top grasp take the rim, one raised above the centre makes
+    /// a side grasp take a box higher up.
+    pub grasp_frame: Isometry3<f64>,
+}
+
+impl SceneObject {
+    /// The extents of its bounding box along the axes of its grasp frame
+    /// (x, y, z; metres): what the gripper's fingers close across.
+    pub fn grasp_size(&self) -> [f64; 3] {
+        let r = self.grasp_frame.rotation.to_rotation_matrix();
+        let size = nalgebra::Vector3::from(self.size);
+        let along = r.matrix().abs().transpose() * size;
+        [along.x, along.y, along.z]
+    }
 }
 
 /// One transport of a scene: search an object, fetch it, deliver it.
@@ -112,6 +129,8 @@ struct ObjectEntry {
     model: PathBuf,
     pose: PoseEntry,
     grasps: Vec<String>,
+    #[serde(default)]
+    grasp_frame: Option<PoseEntry>,
 }
 
 #[derive(Deserialize)]
@@ -278,6 +297,16 @@ impl Scene {
                 f64::from(extents.y),
                 f64::from(extents.z),
             ];
+            let grasp_frame = match &o.grasp_frame {
+                Some(g) if !all_finite(&g.xyz) || !all_finite(&g.rpy) => {
+                    return Err(bad(
+                        element,
+                        "grasp_frame: every number must be finite".into(),
+                    ));
+                }
+                Some(g) => pose_of(g.xyz, g.rpy),
+                None => Isometry3::identity(),
+            };
             models.push(model);
             poses.push(pose_of(o.pose.xyz, o.pose.rpy));
             objects.push(SceneObject {
@@ -286,6 +315,7 @@ impl Scene {
                 grasps,
                 half_height,
                 size,
+                grasp_frame,
             });
         }
 
@@ -650,6 +680,42 @@ target = {{ surface = "dining_table_surface", xyz = [-0.86, -0.95, 0.84] }}
         let scene = Scene::load(&file);
         std::fs::remove_dir_all(&dir).unwrap();
         scene
+    }
+
+    #[test]
+    fn grasp_frames_are_read_and_checked() {
+        let grasps = "grasps = [\"front\"]";
+        let plain = load_edited("plain", &[]).unwrap();
+        assert_eq!(plain.objects[0].grasp_frame, Isometry3::identity());
+        assert_eq!(plain.objects[0].grasp_size(), plain.objects[0].size);
+        let turned = load_edited(
+            "frame",
+            &[(
+                grasps,
+                "grasps = [\"front\"]\ngrasp_frame = { xyz = [0.0, 0.0, 0.04], rpy = [0, 0, 1.5707963267948966] }",
+            )],
+        )
+        .unwrap();
+        let o = &turned.objects[0];
+        assert!((o.grasp_frame.translation.z - 0.04).abs() < 1e-12);
+        // A quarter turn about z swaps the extents along x and y.
+        let (s, g) = (o.size, o.grasp_size());
+        assert!(
+            (g[0] - s[1]).abs() < 1e-6 && (g[1] - s[0]).abs() < 1e-6 && (g[2] - s[2]).abs() < 1e-6
+        );
+        let e = load_edited(
+            "nan",
+            &[(
+                grasps,
+                "grasps = [\"front\"]\ngrasp_frame = { xyz = [nan, 0.0, 0.0] }",
+            )],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("[[objects]] \"milk\": grasp_frame: every number must be finite"),
+            "{e}"
+        );
     }
 
     #[test]
