@@ -38,10 +38,10 @@ fn tiago_runs_the_breakfast_experiment() {
     let Some(scene) = installed_scene("breakfast_tiago") else {
         return;
     };
-    let objects = scene.transports.len();
+    let objects: Vec<String> = scene.transports.iter().map(|t| t.object.clone()).collect();
     let domain = Domain::new(scene).unwrap();
     let config = ExperimentConfig {
-        runs: 3,
+        runs: 6,
         seed: 2019,
         projection: ProjectionSettings::default(),
         reprojection: None,
@@ -56,25 +56,39 @@ fn tiago_runs_the_breakfast_experiment() {
         without.failures_per_run.value,
         with.failures_per_run.value
     );
-    for s in [without, with] {
-        assert_eq!(s.success_rate.n, config.runs * objects);
-        assert_eq!(s.per_object.len(), objects);
+    for (object, s) in &with.per_object {
+        eprintln!(
+            "  {object}: {:.0}% without projection, {:.0}% with",
+            100.0 * without.per_object[object].success_rate.value,
+            100.0 * s.success_rate.value
+        );
     }
-    // Sane: rates are shares of the transports, something arrives, and
-    // whatever arrived was carried by the robot's one arm (TIAGo reaches the
-    // counter's objects with side grasps; top grasps from above mostly fail
-    // its IK, see docs/adding-a-robot.md).
     for s in [without, with] {
-        assert!((0.0..=1.0).contains(&s.success_rate.value));
+        assert_eq!(s.success_rate.n, config.runs * objects.len());
+        assert_eq!(s.per_object.len(), objects.len());
         assert!(s.failures_per_run.value.is_finite());
     }
-    let delivered =
-        (without.success_rate.value + with.success_rate.value) * (config.runs * objects) as f64;
-    assert!(
-        delivered >= 1.0,
-        "TIAGo delivered nothing in {} runs each way",
-        config.runs
-    );
+    // Sane: with the Hey5 hand's palm grasps and grasp frames
+    // (docs/adding-a-robot.md), TIAGo delivers about two thirds of the
+    // transports either way over 200 runs (67% without projection, 70%
+    // with). Before them it delivered 19% / 22%, never the cereal, the
+    // bowl or the spoon: these bounds fail on that.
+    for (name, s) in [("without", without), ("with", with)] {
+        assert!(
+            s.success_rate.value >= 0.4,
+            "TIAGo delivered only {:.1}% {name} projection",
+            100.0 * s.success_rate.value
+        );
+    }
+    for object in &objects {
+        let delivered = without.per_object[object].success_rate.value
+            + with.per_object[object].success_rate.value;
+        assert!(
+            delivered > 0.0,
+            "TIAGo never delivered the {object} in {} runs each way",
+            config.runs
+        );
+    }
     // The one arm did all the work.
     for t in &report.first_with.transports {
         if t.success {
