@@ -10,14 +10,14 @@
 //! a failed rollout with its cause; the others go on.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use prospect_designators::{Designator, Pose};
 use prospect_introspect::{FailureStats, successful_fetch_and_deliver_params};
 use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig, TaskPath, TaskTree};
 use prospect_world::{BasePose, World};
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::domain::{Agent, Domain, ProjectionSettings};
@@ -101,6 +101,27 @@ pub struct Rollout {
     pub tree: Option<TaskTree>,
 }
 
+impl Rollout {
+    /// A rollout that ended before it had a task tree (an authoring error,
+    /// a panic), with why.
+    fn failed(index: usize, seed: u64, outcome: String, wall_ms: f64) -> Rollout {
+        Rollout {
+            index,
+            seed,
+            success: false,
+            parameters: None,
+            failures: 0,
+            collision_failures: 0,
+            reachability_failures: 0,
+            outcome: Some(outcome),
+            cost: None,
+            sim_time_s: 0.0,
+            wall_ms,
+            tree: None,
+        }
+    }
+}
+
 /// What one projection did.
 #[derive(Debug, Clone, Serialize)]
 pub struct ProjectionRecord {
@@ -152,7 +173,7 @@ fn run_rollout(
     first: Option<(String, String)>,
     index: usize,
     seed: u64,
-    pose_margin_m: f64,
+    (pose_margin_m, deadline): (f64, Option<Instant>),
     recorder: Option<RunRecorder>,
 ) -> Rollout {
     let start = Instant::now();
@@ -162,7 +183,8 @@ fn run_rollout(
         domain.scene.timing.clone(),
         derive_seed(seed, 0),
     )
-    .with_pose_margin(pose_margin_m);
+    .with_pose_margin(pose_margin_m)
+    .with_deadline(deadline);
     let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
         None => (Box::new(pm), None),
         Some(r) => (
@@ -185,20 +207,7 @@ fn run_rollout(
         })
     }));
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let failed = |outcome: String| Rollout {
-        index,
-        seed,
-        success: false,
-        parameters: None,
-        failures: 0,
-        collision_failures: 0,
-        reachability_failures: 0,
-        outcome: Some(outcome),
-        cost: None,
-        sim_time_s: 0.0,
-        wall_ms,
-        tree: None,
-    };
+    let failed = |outcome: String| Rollout::failed(index, seed, outcome, wall_ms);
     let report = match run {
         Ok(Ok(r)) => r,
         Ok(Err(e)) => return failed(format!("authoring-error: {e}")),
@@ -268,28 +277,43 @@ pub fn project_recorded(
     let batch = settings.rollouts.max(1);
     let limit = settings.max_rollouts.max(batch);
     let mut rollouts: Vec<Rollout> = Vec::new();
-    while rollouts.len() < limit && (rollouts.is_empty() || !rollouts.iter().any(|r| r.success)) {
+    let deadline = settings.deadline.map(|d| start + d);
+    let late = || deadline.is_some_and(|d| Instant::now() >= d);
+    // The first batch always runs (its rollouts record a passed deadline);
+    // another follows while none has succeeded and there is time.
+    while rollouts.len() < limit
+        && (rollouts.is_empty() || !(late() || rollouts.iter().any(|r| r.success)))
+    {
         let first = rollouts.len();
         let n = batch.min(limit - first);
-        let mut more: Vec<Rollout> = (first..first + n)
-            .into_par_iter()
-            .map(|i| {
-                let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
-                let fork = belief.fork();
-                let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
-                run_rollout(
-                    domain,
-                    fork,
-                    (object, target),
-                    choice,
-                    i,
-                    derive_seed(seed, i as u64),
-                    settings.pose_margin_m,
-                    recorder,
-                )
-            })
-            .collect();
-        rollouts.append(&mut more);
+        let more = self_scheduled(n, |k| {
+            let i = first + k;
+            if late() {
+                let why = "not run: the projection deadline passed".to_owned();
+                return Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0);
+            }
+            let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
+            let fork = belief.fork();
+            let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
+            run_rollout(
+                domain,
+                fork,
+                (object, target),
+                choice,
+                i,
+                derive_seed(seed, i as u64),
+                (settings.pose_margin_m, deadline),
+                recorder,
+            )
+        });
+        for (k, r) in more.into_iter().enumerate() {
+            let i = first + k;
+            let lost = || {
+                let why = "lost: its worker returned no result".to_owned();
+                Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
+            };
+            rollouts.push(r.unwrap_or_else(lost));
+        }
     }
     let mut chosen: Option<(usize, f64)> = None;
     for r in &mut rollouts {
@@ -324,6 +348,44 @@ pub fn project_recorded(
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
         cost_function: settings.cost.name().to_owned(),
     }
+}
+
+/// Runs `job(0..n)` on the current rayon pool, each worker taking the next
+/// index when it is free (greedy list scheduling in index order), and
+/// returns the results by index.
+///
+/// Rollouts differ in length by 10× (a first grasp that works against
+/// several relocations), and a batch has only a few of them: splitting the
+/// range in halves up front, as a parallel iterator does, can leave one
+/// core idle while the other runs two long rollouts. Taking them one at a
+/// time keeps both busy until the last one starts. The results do not
+/// depend on which worker ran what.
+fn self_scheduled<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let workers = rayon::current_num_threads().clamp(1, n.max(1));
+    let work = || {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(slot) = slots.get(i) else { break };
+            let r = job(i);
+            if let Ok(mut g) = slot.lock() {
+                *g = Some(r);
+            }
+        }
+    };
+    // The calling thread is one of the workers: it starts at once instead of
+    // waiting for a pool thread to wake up (and then for a second one).
+    rayon::in_place_scope(|s| {
+        for _ in 1..workers {
+            s.spawn(|_| work());
+        }
+        work();
+    });
+    slots
+        .into_iter()
+        .map(|m| m.into_inner().ok().flatten())
+        .collect()
 }
 
 /// Every (arm, grasp) combination the object allows, in a seeded order: the
@@ -488,4 +550,35 @@ pub async fn with_projected_task_tree(
         });
     });
     fetch_and_deliver(ctx, object, target, &suggestion).await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::self_scheduled;
+
+    /// Every index runs exactly once and its result lands at its index, on
+    /// any number of threads, called from inside a pool or from outside.
+    #[test]
+    fn self_scheduled_returns_every_result_by_index() {
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for n in [0, 1, 2, 5, 17] {
+                let runs = std::sync::atomic::AtomicUsize::new(0);
+                let job = |i: usize| {
+                    runs.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    // Unequal lengths, as rollouts have.
+                    std::thread::sleep(std::time::Duration::from_micros((i % 3) as u64 * 200));
+                    i * i
+                };
+                let inside = pool.install(|| self_scheduled(n, job));
+                let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
+                assert_eq!(inside, expected, "{threads} threads, {n} jobs, in the pool");
+                assert_eq!(self_scheduled(n, job), expected, "{n} jobs, outside");
+                assert_eq!(runs.load(std::sync::atomic::Ordering::Relaxed), 2 * n);
+            }
+        }
+    }
 }
