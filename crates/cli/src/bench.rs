@@ -15,7 +15,10 @@
 //!   thread, divided by `cores_used` (`T₁ / (p · Tₚ)`); also the share of
 //!   that in the rollouts alone (their single-thread times over
 //!   `cores_used ×` the parallel wall time, which leaves out the
-//!   projection's own work: forks, introspection, ranking);
+//!   projection's own work: forks, introspection, ranking); and what
+//!   limits it: the best any assignment of whole rollouts to the cores
+//!   could do, what taking them in index order gives, and how much longer
+//!   the rollouts take when they run beside each other;
 //! - scenario runs without and with projection.
 //!
 //! Every figure is a median of repeated measurements.
@@ -96,6 +99,50 @@ fn transports(domain: &Domain) -> Result<Vec<(String, Transport)>> {
         out.push((t.object.clone(), Transport { object, target }));
     }
     Ok(out)
+}
+
+/// The shortest makespan of the jobs `times` on `cores` machines, whole
+/// jobs only: every assignment is tried for up to 12 jobs, beyond that the
+/// longest-first greedy one.
+fn best_makespan(times: &[f64], cores: usize) -> f64 {
+    let cores = cores.max(1);
+    if times.len() > 12 {
+        let mut sorted = times.to_vec();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        return greedy_makespan(&sorted, cores);
+    }
+    let mut best = f64::INFINITY;
+    let mut load = vec![0.0; cores];
+    fn assign(times: &[f64], load: &mut [f64], best: &mut f64) {
+        let Some((&t, rest)) = times.split_first() else {
+            *best = best.min(load.iter().copied().fold(0.0, f64::max));
+            return;
+        };
+        for k in 0..load.len() {
+            load[k] += t;
+            if load[k] < *best {
+                assign(rest, load, best);
+            }
+            load[k] -= t;
+            if load[k] == 0.0 {
+                break; // the other empty cores are the same
+            }
+        }
+    }
+    assign(times, &mut load, &mut best);
+    best
+}
+
+/// The makespan of taking the jobs `times` in order, each by the core that
+/// is free first.
+fn greedy_makespan(times: &[f64], cores: usize) -> f64 {
+    let mut free = vec![0.0f64; cores.max(1)];
+    for &t in times {
+        if let Some(k) = (0..free.len()).min_by(|&a, &b| free[a].total_cmp(&free[b])) {
+            free[k] += t;
+        }
+    }
+    free.iter().copied().fold(0.0, f64::max)
 }
 
 fn settings(rollouts: usize) -> ProjectionSettings {
@@ -224,6 +271,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut efficiency = Vec::new();
     let mut rollout_efficiency = Vec::new();
     let mut efficiency_bound = Vec::new();
+    let (mut schedule_bound, mut greedy_bound, mut slowdown) = (Vec::new(), Vec::new(), Vec::new());
     let mut deterministic = true;
     let mut successes = 0usize;
     let mut rollouts_run = 0usize;
@@ -248,6 +296,16 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             let longest = times.iter().copied().fold(0.0, f64::max);
             let makespan = longest.max(sum / cores_used as f64);
             efficiency_bound.push(sum / (cores_used as f64 * makespan));
+            // Whole rollouts cannot be split: the best any assignment of
+            // them to the cores could do, and what taking them in index
+            // order (as projection does) gives.
+            let p = cores_used as f64;
+            schedule_bound.push(sum / (p * best_makespan(&times, cores_used)));
+            greedy_bound.push(sum / (p * greedy_makespan(&times, cores_used)));
+            // How much longer the same rollouts take when they share the
+            // machine with each other.
+            let together: f64 = parallel.rollouts.iter().map(|r| r.wall_ms).sum();
+            slowdown.push(together / sum.max(f64::MIN_POSITIVE));
         }
         rollout_ms.extend(&mine);
         per_object.push((name.clone(), mine));
@@ -304,6 +362,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "parallel_efficiency": parallel_efficiency,
         "parallel_efficiency_rollouts": median(rollout_efficiency),
         "parallel_efficiency_bound": median(efficiency_bound),
+        "parallel_efficiency_schedule_bound": median(schedule_bound),
+        "parallel_efficiency_in_order_bound": median(greedy_bound),
+        "parallel_rollout_slowdown": median(slowdown),
         "parallel_cores_used": cores_used,
         "parallel_same_outcomes": deterministic,
         "scenario_run_ms": scenario_ms,
@@ -425,4 +486,23 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         println!("\nwarning: the rollouts had different outcomes on one thread and on the pool");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{best_makespan, greedy_makespan};
+
+    #[test]
+    fn makespans_of_whole_jobs() {
+        // In order: [1, 1] then 1 and 3 -> 1+3 = 4; best: 3 | 1+1+1 = 3.
+        let jobs = [1.0, 1.0, 1.0, 3.0];
+        assert_eq!(greedy_makespan(&jobs, 2), 4.0);
+        assert_eq!(best_makespan(&jobs, 2), 3.0);
+        assert_eq!(best_makespan(&[1.5, 1.0, 1.0, 0.5], 2), 2.0);
+        assert_eq!(best_makespan(&[2.0], 2), 2.0);
+        assert_eq!(best_makespan(&[], 2), 0.0);
+        assert_eq!(greedy_makespan(&jobs, 1), 6.0);
+        let many: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert_eq!(best_makespan(&many, 2), 105.0);
+    }
 }
