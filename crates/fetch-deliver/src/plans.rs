@@ -361,12 +361,22 @@ async fn picking_up(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             .with("force", force),
     )
     .await?;
-    ctx.perform(
-        Designator::action("lifting")
-            .with("arm", arm.as_str())
-            .with("motion", tcp(lift)),
-    )
-    .await?;
+    let lifted = ctx
+        .perform(
+            Designator::action("lifting")
+                .with("arm", arm.as_str())
+                .with("motion", tcp(lift)),
+        )
+        .await;
+    if let Err(failure) = lifted {
+        // Let go of what could not be lifted before the caller tries again
+        // from elsewhere: a hand that keeps it can grasp nothing else. The
+        // lifting failure is what the caller handles.
+        let _ = ctx
+            .perform(Designator::motion("releasing").with("arm", arm.as_str()))
+            .await;
+        return Err(failure);
+    }
     Ok(Some(Value::Designator(
         object
             .with("arm", arm.as_str())

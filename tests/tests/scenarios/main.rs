@@ -12,6 +12,7 @@ mod deadline;
 mod determinism;
 mod fault_isolation;
 mod ground_truth;
+mod lift_release;
 mod other_robots;
 mod recovery;
 mod robustness;
