@@ -46,10 +46,14 @@ type PyRun = (Py<PyAny>, PyTaskTree, Vec<PyRecord>);
 /// The cost function of a `cost` argument: "distance", "failures" or a
 /// Python callable (named `cost_name`, default its `__name__`).
 fn cost_function(
-    cost: &Bound<'_, PyAny>,
+    cost: Option<&Bound<'_, PyAny>>,
     cost_name: Option<String>,
     fatal: &Fatal,
 ) -> Result<CostFunction, Error> {
+    // No cost given: the paper's distance heuristic.
+    let Some(cost) = cost else {
+        return Ok(CostFunction::Distance);
+    };
     if let Ok(name) = cost.extract::<String>() {
         return match name.as_str() {
             "distance" => Ok(CostFunction::Distance),
@@ -110,7 +114,7 @@ fn cost_function(
 fn settings(
     rollouts: usize,
     max_rollouts: Option<usize>,
-    cost: &Bound<'_, PyAny>,
+    cost: Option<&Bound<'_, PyAny>>,
     cost_name: Option<String>,
     reproject: Option<(f64, f64)>,
     fatal: &Fatal,
@@ -241,8 +245,6 @@ pub fn run(
     deadline_ms: Option<f64>,
 ) -> Result<PyRun, Error> {
     let fatal = Fatal::default();
-    let distance = pyo3::types::PyString::new(py, "distance").into_any();
-    let cost = cost.unwrap_or(&distance);
     let s = settings(
         rollouts,
         max_rollouts,
@@ -293,8 +295,6 @@ pub fn project(
     deadline_ms: Option<f64>,
 ) -> Result<PyRecord, Error> {
     let fatal = Fatal::default();
-    let distance = pyo3::types::PyString::new(py, "distance").into_any();
-    let cost = cost.unwrap_or(&distance);
     let s = settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?;
     let s = with_budget(s, pose_margin, deadline_ms)?;
     let domain = scene.domain.clone();
@@ -338,8 +338,6 @@ pub fn experiment(
         return Err(Error::Value("threads must be at least 1".into()));
     }
     let fatal = Fatal::default();
-    let distance = pyo3::types::PyString::new(py, "distance").into_any();
-    let cost = cost.unwrap_or(&distance);
     // As in the CLI: "with projection" is the paper's policy; re-projection
     // (if asked for) is a third way of running.
     let config = ExperimentConfig {
@@ -464,8 +462,6 @@ pub fn scenario_runs(
         return Err(Error::Value("threads must be at least 1".into()));
     }
     let fatal = Fatal::default();
-    let distance = pyo3::types::PyString::new(py, "distance").into_any();
-    let cost = cost.unwrap_or(&distance);
     let s = settings(
         rollouts,
         max_rollouts,
