@@ -272,6 +272,11 @@ pub struct BenchArgs {
     /// Seed of the generated inputs.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Projections of 4 rollouts per breakfast object, each timed on one
+    /// thread and on the pool: more give tighter medians of the rollout and
+    /// parallel figures.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub projections: u32,
 }
 
 /// The cost functions the CLI offers (Rust and Python users can pass any).

@@ -264,7 +264,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         one_thread.install(|| project(&domain, breakfast, &t.object, &t.target, &four, 0));
         project(&domain, breakfast, &t.object, &t.target, &four, 0);
     }
-    let seeds_per_object = 8u64;
+    let seeds_per_object = u64::from(a.projections);
     let mut rollout_ms = Vec::new();
     let mut per_object: Vec<(String, Vec<f64>)> = Vec::new();
     let mut parallel_ms = Vec::new();

@@ -495,16 +495,19 @@ impl Teleporter {
             &Default::default(),
         )
         .map_err(world_failure)?;
+        // The visibility query left the camera's and the object's poses in
+        // the scratch.
         let robot = self.statics.robot();
-        let distance = match robot.camera() {
-            Some(c) => {
-                let cam = world
-                    .link_pose(robot.link_name(c.link))
-                    .map_err(world_failure)?;
-                let o = world.object_pose(object).map_err(world_failure)?;
-                (cam.translation.vector - o.translation.vector).norm()
-            }
-            None => f64::INFINITY,
+        let o = self.statics.object_index(object).map_err(world_failure)?;
+        let distance = match (robot.camera(), self.scratch.object_poses().get(o)) {
+            (Some(c), Some(o)) => self
+                .scratch
+                .link_poses()
+                .get(c.link)
+                .map_or(f64::INFINITY, |cam| {
+                    (cam.translation.vector - o.translation.vector).norm()
+                }),
+            _ => f64::INFINITY,
         };
         Ok((v.visible, distance))
     }

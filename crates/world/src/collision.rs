@@ -381,6 +381,39 @@ impl CollisionScratch {
     pub fn pairs(&self) -> &[CollisionPair] {
         &self.pairs
     }
+
+    /// Number of robot bodies the scratch was sized for.
+    pub(crate) fn bodies(&self) -> usize {
+        self.body_poses.len()
+    }
+
+    /// Index of the first shape of body `b` in the scratch's shape order
+    /// (bodies in order, each body's shapes in order).
+    pub(crate) fn first_shape(&self, b: usize) -> usize {
+        self.shape_start.get(b).map_or(0, |&s| s as usize)
+    }
+
+    /// Number of robot shapes of all bodies.
+    pub(crate) fn shapes(&self) -> usize {
+        self.shape_poses.len()
+    }
+
+    /// A cube that contains body `b`'s world bounding box after the last
+    /// update, loosened by `margin` (no shape pose needed).
+    pub(crate) fn body_bound(&self, b: usize, margin: f32) -> Aabb {
+        self.body_cube(b, margin)
+    }
+
+    /// World poses of the objects' parry shapes (object pose times shape
+    /// offset) after the last update.
+    pub(crate) fn object_shape_poses(&self) -> &[Pose] {
+        &self.object_poses
+    }
+
+    /// World bounding boxes of the objects after the last update.
+    pub(crate) fn object_bounds(&self) -> &[Aabb] {
+        &self.object_aabbs
+    }
 }
 
 /// Whether two posed shapes collide (see the module docs).

@@ -9,6 +9,7 @@
 //! of its samples are seen.
 
 use nalgebra::Point3;
+use parry3d::bounding_volume::BoundingVolume;
 use parry3d::query::{Ray, RayCast};
 
 use crate::collision::{Body, CollisionScratch};
@@ -45,6 +46,13 @@ pub struct Visibility {
 }
 
 /// How well the robot's camera sees object `object` in `world`.
+///
+/// Only samples inside the field of view cast rays, and each ray meets a
+/// robot shape only if it passes through the shape's body bound first, so
+/// an object out of view costs one forward-kinematics update and nine
+/// frustum tests. Whether a robot shape contains the camera (its own
+/// housing, which cannot occlude) is decided once per call, for the shapes
+/// a ray hits.
 pub fn object_visibility(
     world: &World,
     scratch: &mut CollisionScratch,
@@ -68,31 +76,16 @@ pub fn object_visibility(
         (d.horizontal_fov_deg.to_radians() / 2.0).tan(),
         (d.vertical_fov_deg.to_radians() / 2.0).tan(),
     );
-    let model = &statics.objects()[target];
     let opose = scratch.object_poses()[target];
-    let (mins, maxs) = (model.local_aabb.mins, model.local_aabb.maxs);
-    let c = (mins + maxs) * 0.5;
-    let mut samples = vec![Point3::new(f64::from(c.x), f64::from(c.y), f64::from(c.z))];
-    for k in 0..8 {
-        let x = if k & 1 == 0 { mins.x } else { maxs.x };
-        let y = if k & 2 == 0 { mins.y } else { maxs.y };
-        let z = if k & 4 == 0 { mins.z } else { maxs.z };
-        let p = c + (parry3d::math::Vector::new(x, y, z) - c) * 0.8;
-        samples.push(Point3::new(f64::from(p.x), f64::from(p.y), f64::from(p.z)));
-    }
+    let samples = sample_points(&statics.objects()[target].local_aabb);
+    let n = samples.len() as f64;
     let origin = vec_from_na(&cam.translation.vector);
     let env = statics.environment();
     let (mut in_view, mut seen) = (0usize, 0usize);
     let mut occluders: Vec<Body> = Vec::new();
-    // Robot shapes that contain the camera (its own housing) cannot occlude.
-    let mut robot_shapes = Vec::new();
-    for (b, body) in robot.bodies().iter().enumerate() {
-        for (s, pose) in body.shapes.iter().zip(scratch.body_shape_poses(robot, b)) {
-            if !s.shape.contains_point(pose, origin) {
-                robot_shapes.push((body.link, *pose, s.shape.clone()));
-            }
-        }
-    }
+    // Per robot shape: 0 not yet known, HOUSING if it contains the camera,
+    // OUTSIDE if not. Sized on the first ray that reaches the robot.
+    let mut housing: Vec<u8> = Vec::new();
     for p in &samples {
         let world_p = opose * p;
         let local = cam.inverse_transform_point(&world_p);
@@ -123,21 +116,20 @@ pub fn object_visibility(
         }
         if hit.is_none() {
             for (i, o) in statics.objects().iter().enumerate() {
-                let pose =
-                    crate::convert::pose_from_iso(&(scratch.object_poses()[i] * o.shape_offset));
-                if i != target && o.shape.intersects_ray(&pose, &ray, max) {
+                if i != target
+                    && scratch.object_bounds()[i]
+                        .loosened(BOUND_MARGIN)
+                        .intersects_local_ray(&ray, max)
+                    && o.shape
+                        .intersects_ray(&scratch.object_shape_poses()[i], &ray, max)
+                {
                     hit = Some(Body::Object(i));
                     break;
                 }
             }
         }
         if hit.is_none() {
-            for (link, pose, shape) in &robot_shapes {
-                if shape.intersects_ray(pose, &ray, max) {
-                    hit = Some(Body::RobotLink(*link));
-                    break;
-                }
-            }
+            hit = robot_occluder(world, scratch, &ray, max, &mut housing).map(Body::RobotLink);
         }
         match hit {
             None => seen += 1,
@@ -148,7 +140,6 @@ pub fn object_visibility(
             }
         }
     }
-    let n = samples.len() as f64;
     let visible_fraction = seen as f64 / n;
     Ok(Visibility {
         visible: seen > 0 && visible_fraction >= config.min_visible_fraction,
@@ -156,4 +147,71 @@ pub fn object_visibility(
         visible_fraction,
         occluders,
     })
+}
+
+/// Slack of the bounds a ray must pass before its shapes are tested: far
+/// above the f32 rounding of the bounds, so no hit is missed.
+const BOUND_MARGIN: f32 = 1e-3;
+/// `housing` entry: the shape contains the camera.
+const HOUSING: u8 = 1;
+/// `housing` entry: the shape does not contain the camera.
+const OUTSIDE: u8 = 2;
+
+/// The samples of an object with bounding box `aabb` (object frame): its
+/// centre and the box's eight corners pulled 20% towards it.
+fn sample_points(aabb: &parry3d::bounding_volume::Aabb) -> [Point3<f64>; 9] {
+    let (mins, maxs) = (aabb.mins, aabb.maxs);
+    let c = (mins + maxs) * 0.5;
+    let mut samples = [Point3::new(f64::from(c.x), f64::from(c.y), f64::from(c.z)); 9];
+    for (k, s) in samples.iter_mut().skip(1).enumerate() {
+        let x = if k & 1 == 0 { mins.x } else { maxs.x };
+        let y = if k & 2 == 0 { mins.y } else { maxs.y };
+        let z = if k & 4 == 0 { mins.z } else { maxs.z };
+        let p = c + (parry3d::math::Vector::new(x, y, z) - c) * 0.8;
+        *s = Point3::new(f64::from(p.x), f64::from(p.y), f64::from(p.z));
+    }
+    samples
+}
+
+/// The link of the first robot shape (bodies in order, each body's shapes
+/// in order) that `ray` hits within `max`, leaving out shapes that contain
+/// the ray's origin (the camera's own housing).
+fn robot_occluder(
+    world: &World,
+    scratch: &mut CollisionScratch,
+    ray: &Ray,
+    max: f32,
+    housing: &mut Vec<u8>,
+) -> Option<usize> {
+    let robot = world.statics().robot();
+    if housing.is_empty() {
+        housing.resize(scratch.shapes(), 0);
+    }
+    for (b, body) in robot.bodies().iter().enumerate().take(scratch.bodies()) {
+        if !scratch
+            .body_bound(b, BOUND_MARGIN)
+            .intersects_local_ray(ray, max)
+        {
+            continue;
+        }
+        let first = scratch.first_shape(b);
+        let poses = scratch.body_shape_poses(robot, b);
+        for (k, (s, pose)) in body.shapes.iter().zip(poses).enumerate() {
+            if !s.shape.intersects_ray(pose, ray, max) {
+                continue;
+            }
+            let known = housing.get_mut(first + k)?;
+            if *known == 0 {
+                *known = if s.shape.contains_point(pose, ray.origin) {
+                    HOUSING
+                } else {
+                    OUTSIDE
+                };
+            }
+            if *known == OUTSIDE {
+                return Some(body.link);
+            }
+        }
+    }
+    None
 }
