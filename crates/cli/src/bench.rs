@@ -27,7 +27,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use prospect_fetch_deliver::projected::{ProjectionRecord, project};
+use prospect_fetch_deliver::projected::{ProjectionRecord, first_batch_order, project};
 use prospect_fetch_deliver::scenario::run_scenario;
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_ik::IkConfig;
@@ -272,6 +272,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut rollout_efficiency = Vec::new();
     let mut efficiency_bound = Vec::new();
     let (mut schedule_bound, mut greedy_bound, mut slowdown) = (Vec::new(), Vec::new(), Vec::new());
+    let mut order_bound = Vec::new();
+    let (mut second_start, mut after_last) = (Vec::new(), Vec::new());
     let mut deterministic = true;
     let mut successes = 0usize;
     let mut rollouts_run = 0usize;
@@ -279,9 +281,13 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         let mut mine = Vec::new();
         for k in 0..seeds_per_object {
             let seed = a.seed.wrapping_mul(1_000).wrapping_add(k);
+            // The pool first: the projection orders its rollouts by how long
+            // earlier ones took, and the one-thread run of this very
+            // projection must not be among them.
+            let order = first_batch_order(&domain, &t.object, &four, seed);
+            let parallel = project(&domain, breakfast, &t.object, &t.target, &four, seed);
             let single = one_thread
                 .install(|| project(&domain, breakfast, &t.object, &t.target, &four, seed));
-            let parallel = project(&domain, breakfast, &t.object, &t.target, &four, seed);
             deterministic &= outcomes(&single) == outcomes(&parallel);
             let times: Vec<f64> = single.rollouts.iter().map(|r| r.wall_ms).collect();
             let sum: f64 = times.iter().sum();
@@ -302,9 +308,32 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             let p = cores_used as f64;
             schedule_bound.push(sum / (p * best_makespan(&times, cores_used)));
             greedy_bound.push(sum / (p * greedy_makespan(&times, cores_used)));
+            let ordered: Vec<f64> = order
+                .iter()
+                .filter_map(|&k| times.get(k).copied())
+                .collect();
+            order_bound.push(sum / (p * greedy_makespan(&ordered, cores_used)));
             // How much longer the same rollouts take when they share the
             // machine with each other.
             let together: f64 = parallel.rollouts.iter().map(|r| r.wall_ms).sum();
+            // Where the rest of the parallel wall time goes: waiting for a
+            // pool thread to wake up and take its first rollout, and what
+            // follows the last rollout's end.
+            if let Some(woke) = parallel
+                .rollouts
+                .iter()
+                .filter(|r| r.wall_thread.is_some())
+                .map(|r| r.wall_start_ms)
+                .min_by(f64::total_cmp)
+            {
+                second_start.push(woke);
+            }
+            let last_end = parallel
+                .rollouts
+                .iter()
+                .map(|r| r.wall_start_ms + r.wall_ms)
+                .fold(0.0, f64::max);
+            after_last.push(parallel.wall_ms - last_end);
             slowdown.push(together / sum.max(f64::MIN_POSITIVE));
         }
         rollout_ms.extend(&mine);
@@ -364,6 +393,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "parallel_efficiency_bound": median(efficiency_bound),
         "parallel_efficiency_schedule_bound": median(schedule_bound),
         "parallel_efficiency_in_order_bound": median(greedy_bound),
+        "parallel_efficiency_order_bound": median(order_bound),
+        "parallel_second_worker_start_ms": median(second_start),
+        "parallel_after_last_rollout_ms": median(after_last),
         "parallel_rollout_slowdown": median(slowdown),
         "parallel_cores_used": cores_used,
         "parallel_same_outcomes": deterministic,

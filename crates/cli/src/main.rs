@@ -3,6 +3,8 @@
 //! exit codes: 0 on success, 2 for bad input (with a one-line `error: ...`),
 //! 1 for anything else.
 
+#![recursion_limit = "256"] // the bench's one json! of every figure
+
 mod args;
 mod bench;
 mod commands;

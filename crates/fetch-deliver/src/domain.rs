@@ -1,6 +1,7 @@
 //! The domain of one scene, built once and shared by every run and rollout
-//! (`Arc`, read-only), and the [`Agent`]: the state one run owns, which its
-//! plans reach through their `Ctx`.
+//! (`Arc`, read-only but for the rollout durations that order projection
+//! work), and the [`Agent`]: the state one run owns, which its plans reach
+//! through their `Ctx`.
 
 use std::sync::Arc;
 
@@ -11,6 +12,7 @@ use crate::costmap::FloorPlan;
 use crate::error::FetchDeliverError;
 use crate::process_module::ProcessModules;
 use crate::random::Rng;
+use crate::rollout_order::RolloutDurations;
 use crate::scene::Scene;
 use crate::teleport::Kinematics;
 
@@ -116,6 +118,10 @@ pub struct Domain {
     pub torso_range: Option<(f64, f64)>,
     /// The plans and reasoning rules.
     pub program: Program<Agent>,
+    /// How long earlier rollouts took, by object type and first choice:
+    /// projections start the longest expected first. It orders the work
+    /// only; no result depends on it.
+    pub rollout_durations: RolloutDurations,
 }
 
 impl std::fmt::Debug for Domain {
@@ -172,6 +178,7 @@ impl Domain {
             retries,
             torso_range,
             program: crate::plans::program(),
+            rollout_durations: RolloutDurations::default(),
         }))
     }
 }

@@ -20,6 +20,7 @@ pub mod projection;
 pub mod random;
 pub mod reality;
 pub mod recording;
+pub mod rollout_order;
 pub mod rules;
 pub mod scenario;
 pub mod scene;

@@ -96,6 +96,12 @@ pub struct Rollout {
     pub sim_time_s: f64,
     /// Wall time of the rollout (milliseconds).
     pub wall_ms: f64,
+    /// When it started, in milliseconds after the projection started.
+    pub wall_start_ms: f64,
+    /// The rayon thread that ran it; `None` for the thread that called the
+    /// projection (from outside the pool). Like the wall times, it depends
+    /// on scheduling, not on the seed.
+    pub wall_thread: Option<usize>,
     /// Its task tree.
     #[serde(skip)]
     pub tree: Option<TaskTree>,
@@ -117,6 +123,8 @@ impl Rollout {
             cost: None,
             sim_time_s: 0.0,
             wall_ms,
+            wall_start_ms: 0.0,
+            wall_thread: None,
             tree: None,
         }
     }
@@ -236,6 +244,8 @@ fn run_rollout(
         cost: None,
         sim_time_s: report.end.sim.as_secs_f64(),
         wall_ms,
+        wall_start_ms: 0.0,
+        wall_thread: None,
         tree: Some(report.tree),
     }
 }
@@ -274,6 +284,7 @@ pub fn project_recorded(
     let start = Instant::now();
     let from = belief.state().base;
     let combos = first_choices(domain, object, seed);
+    let object_type = object.get_symbol("type").unwrap_or_default().to_owned();
     let batch = settings.rollouts.max(1);
     let limit = settings.max_rollouts.max(batch);
     let mut rollouts: Vec<Rollout> = Vec::new();
@@ -286,28 +297,39 @@ pub fn project_recorded(
     {
         let first = rollouts.len();
         let n = batch.min(limit - first);
-        let more = self_scheduled(n, |k| {
+        let choices = batch_choices(&combos, first, n);
+        let order = batch_order(domain, &object_type, &choices, settings);
+        let more = self_scheduled(&order, |k| {
             let i = first + k;
-            if late() {
+            let wall_start_ms = start.elapsed().as_secs_f64() * 1e3;
+            let mut r = if late() {
                 let why = "not run: the projection deadline passed".to_owned();
-                return Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0);
-            }
-            let choice = (!combos.is_empty()).then(|| combos[i % combos.len()].clone());
-            let fork = belief.fork();
-            let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
-            run_rollout(
-                domain,
-                fork,
-                (object, target),
-                choice,
-                i,
-                derive_seed(seed, i as u64),
-                (settings.pose_margin_m, deadline),
-                recorder,
-            )
+                Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
+            } else {
+                let fork = belief.fork();
+                let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
+                run_rollout(
+                    domain,
+                    fork,
+                    (object, target),
+                    choices[k].clone(),
+                    i,
+                    derive_seed(seed, i as u64),
+                    (settings.pose_margin_m, deadline),
+                    recorder,
+                )
+            };
+            r.wall_start_ms = wall_start_ms;
+            r.wall_thread = rayon::current_thread_index();
+            r
         });
         for (k, r) in more.into_iter().enumerate() {
             let i = first + k;
+            if let Some(r) = r.as_ref().filter(|r| r.tree.is_some()) {
+                domain
+                    .rollout_durations
+                    .record(&object_type, &choices[k], r.wall_ms);
+            }
             let lost = || {
                 let why = "lost: its worker returned no result".to_owned();
                 Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
@@ -350,9 +372,10 @@ pub fn project_recorded(
     }
 }
 
-/// Runs `job(0..n)` on the current rayon pool, each worker taking the next
-/// index when it is free (greedy list scheduling in index order), and
-/// returns the results by index.
+/// Runs `job(k)` for every `k` in `order` on the current rayon pool, each
+/// worker taking the next one in `order` when it is free (greedy list
+/// scheduling), and returns the results by `k` (`order` is a permutation of
+/// `0..order.len()`; a `k` out of range has no result).
 ///
 /// Rollouts differ in length by 10× (a first grasp that works against
 /// several relocations), and a batch has only a few of them: splitting the
@@ -360,15 +383,18 @@ pub fn project_recorded(
 /// core idle while the other runs two long rollouts. Taking them one at a
 /// time keeps both busy until the last one starts. The results do not
 /// depend on which worker ran what.
-fn self_scheduled<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
+fn self_scheduled<T: Send>(order: &[usize], job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
+    let n = order.len();
     let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
     let workers = rayon::current_num_threads().clamp(1, n.max(1));
     let work = || {
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            let Some(slot) = slots.get(i) else { break };
-            let r = job(i);
+        while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+            // Counted even if the job unwinds, so no one waits for it forever.
+            let _done = Finished(&finished);
+            let Some(slot) = slots.get(k) else { continue };
+            let r = job(k);
             if let Ok(mut g) = slot.lock() {
                 *g = Some(r);
             }
@@ -381,11 +407,75 @@ fn self_scheduled<T: Send>(n: usize, job: impl Fn(usize) -> T + Sync) -> Vec<Opt
             s.spawn(|_| work());
         }
         work();
+        // Every job is taken now, each by a thread that is running it. A
+        // caller outside the pool would sleep in the scope until they
+        // finish, and a sleeping thread takes 50-200 µs to wake on a
+        // virtual machine: the length of a short rollout. It waits awake
+        // instead, yielding its core to any other thread that wants it. A
+        // pool thread leaves the waiting to rayon, which steals other work
+        // meanwhile.
+        if rayon::current_thread_index().is_none() {
+            while finished.load(Ordering::Acquire) < n {
+                std::thread::yield_now();
+            }
+        }
     });
     slots
         .into_iter()
         .map(|m| m.into_inner().ok().flatten())
         .collect()
+}
+
+/// Counts one finished job of [`self_scheduled`] when dropped.
+struct Finished<'a>(&'a AtomicUsize);
+
+impl Drop for Finished<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Ordering::Release);
+    }
+}
+
+/// The first choice of rollouts `first..first + n`: the combinations in
+/// turn.
+fn batch_choices(
+    combos: &[(String, String)],
+    first: usize,
+    n: usize,
+) -> Vec<Option<(String, String)>> {
+    (first..first + n)
+        .map(|i| (!combos.is_empty()).then(|| combos[i % combos.len()].clone()))
+        .collect()
+}
+
+/// The order in which a batch whose rollouts make `choices` first is
+/// started: longest expected first, which keeps the cores busy to the end;
+/// under a deadline, index order, so that which rollouts run in time does
+/// not depend on what earlier projections took.
+fn batch_order(
+    domain: &Domain,
+    object_type: &str,
+    choices: &[Option<(String, String)>],
+    settings: &ProjectionSettings,
+) -> Vec<usize> {
+    match settings.deadline {
+        None => domain.rollout_durations.longest_first(object_type, choices),
+        Some(_) => (0..choices.len()).collect(),
+    }
+}
+
+/// The order in which [`project`] with these arguments would start the
+/// rollouts of its first batch now (indices into the batch): what the
+/// bench compares with the best order in hindsight.
+pub fn first_batch_order(
+    domain: &Domain,
+    object: &Designator,
+    settings: &ProjectionSettings,
+    seed: u64,
+) -> Vec<usize> {
+    let combos = first_choices(domain, object, seed);
+    let object_type = object.get_symbol("type").unwrap_or_default();
+    let n = settings.rollouts.max(1).min(settings.max_rollouts.max(1));
+    batch_order(domain, object_type, &batch_choices(&combos, 0, n), settings)
 }
 
 /// Every (arm, grasp) combination the object allows, in a seeded order: the
@@ -557,7 +647,8 @@ mod tests {
     use super::self_scheduled;
 
     /// Every index runs exactly once and its result lands at its index, on
-    /// any number of threads, called from inside a pool or from outside.
+    /// any number of threads, in any order, called from inside a pool or
+    /// from outside.
     #[test]
     fn self_scheduled_returns_every_result_by_index() {
         for threads in [1, 2, 3] {
@@ -566,19 +657,50 @@ mod tests {
                 .build()
                 .unwrap();
             for n in [0, 1, 2, 5, 17] {
-                let runs = std::sync::atomic::AtomicUsize::new(0);
-                let job = |i: usize| {
-                    runs.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    // Unequal lengths, as rollouts have.
-                    std::thread::sleep(std::time::Duration::from_micros((i % 3) as u64 * 200));
-                    i * i
-                };
-                let inside = pool.install(|| self_scheduled(n, job));
-                let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
-                assert_eq!(inside, expected, "{threads} threads, {n} jobs, in the pool");
-                assert_eq!(self_scheduled(n, job), expected, "{n} jobs, outside");
-                assert_eq!(runs.load(std::sync::atomic::Ordering::Relaxed), 2 * n);
+                let in_order: Vec<usize> = (0..n).collect();
+                let reversed: Vec<usize> = (0..n).rev().collect();
+                for order in [in_order, reversed] {
+                    let runs = std::sync::atomic::AtomicUsize::new(0);
+                    let job = |i: usize| {
+                        runs.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        // Unequal lengths, as rollouts have.
+                        std::thread::sleep(std::time::Duration::from_micros((i % 3) as u64 * 200));
+                        i * i
+                    };
+                    let inside = pool.install(|| self_scheduled(&order, job));
+                    let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
+                    assert_eq!(
+                        inside, expected,
+                        "{threads} threads, {order:?}, in the pool"
+                    );
+                    assert_eq!(self_scheduled(&order, job), expected, "{order:?}, outside");
+                    assert_eq!(runs.load(std::sync::atomic::Ordering::Relaxed), 2 * n);
+                }
             }
+        }
+    }
+
+    /// A job that panics on a pool thread does not leave a caller from
+    /// outside the pool waiting for it forever: the call returns (rayon
+    /// re-raises the panic at the end of the scope).
+    #[test]
+    fn self_scheduled_returns_when_a_pool_job_panics() {
+        let on_pool = std::sync::atomic::AtomicBool::new(false);
+        let order: Vec<usize> = (0..8).collect();
+        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self_scheduled(&order, |i| {
+                if rayon::current_thread_index().is_some() {
+                    on_pool.store(true, std::sync::atomic::Ordering::Relaxed);
+                    panic!("job {i} fails");
+                }
+                std::thread::sleep(std::time::Duration::from_micros(300));
+                i
+            })
+        }));
+        if on_pool.load(std::sync::atomic::Ordering::Relaxed) {
+            assert!(out.is_err(), "the panic is re-raised");
+        } else {
+            assert_eq!(out.ok(), Some((0..8).map(Some).collect::<Vec<_>>()));
         }
     }
 }
