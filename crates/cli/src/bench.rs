@@ -17,8 +17,11 @@
 //!   `cores_used ×` the parallel wall time, which leaves out the
 //!   projection's own work: forks, introspection, ranking); and what
 //!   limits it: the best any assignment of whole rollouts to the cores
-//!   could do, what taking them in index order gives, and how much longer
-//!   the rollouts take when they run beside each other;
+//!   could do, what taking them in index order gives, what the order the
+//!   projection chose (longest expected first) gives, how much longer the
+//!   rollouts take when they run beside each other (on the calling thread
+//!   and on a pool thread), when the pool thread starts its first rollout
+//!   and what follows the last one;
 //! - scenario runs without and with projection.
 //!
 //! Every figure is a median of repeated measurements.
@@ -274,6 +277,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let (mut schedule_bound, mut greedy_bound, mut slowdown) = (Vec::new(), Vec::new(), Vec::new());
     let mut order_bound = Vec::new();
     let (mut second_start, mut after_last) = (Vec::new(), Vec::new());
+    let (mut caller_slowdown, mut worker_slowdown) = (Vec::new(), Vec::new());
     let mut deterministic = true;
     let mut successes = 0usize;
     let mut rollouts_run = 0usize;
@@ -335,6 +339,18 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
                 .fold(0.0, f64::max);
             after_last.push(parallel.wall_ms - last_end);
             slowdown.push(together / sum.max(f64::MIN_POSITIVE));
+            // The same, per rollout, split by the thread that ran it in
+            // parallel: the calling thread (warm: it just ran a projection)
+            // or a pool thread that had to wake up.
+            for (r, &alone) in parallel.rollouts.iter().zip(&times) {
+                if alone > 0.0 {
+                    let ratio = r.wall_ms / alone;
+                    match r.wall_thread {
+                        None => caller_slowdown.push(ratio),
+                        Some(_) => worker_slowdown.push(ratio),
+                    }
+                }
+            }
         }
         rollout_ms.extend(&mine);
         per_object.push((name.clone(), mine));
@@ -397,6 +413,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "parallel_second_worker_start_ms": median(second_start),
         "parallel_after_last_rollout_ms": median(after_last),
         "parallel_rollout_slowdown": median(slowdown),
+        "parallel_rollout_slowdown_calling_thread": median(caller_slowdown),
+        "parallel_rollout_slowdown_pool_thread": median(worker_slowdown),
         "parallel_cores_used": cores_used,
         "parallel_same_outcomes": deterministic,
         "scenario_run_ms": scenario_ms,
@@ -511,6 +529,22 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "parallel_efficiency",
         format!("{} on {cores_used} cores", f(parallel_efficiency, 2)),
     );
+    // What limits the parallel efficiency (see the module docs).
+    for (name, digits) in [
+        ("parallel_efficiency_schedule_bound", 2),
+        ("parallel_efficiency_in_order_bound", 2),
+        ("parallel_efficiency_order_bound", 2),
+        ("parallel_rollout_slowdown_calling_thread", 2),
+        ("parallel_rollout_slowdown_pool_thread", 2),
+        ("parallel_second_worker_start_ms", 3),
+        ("parallel_after_last_rollout_ms", 3),
+    ] {
+        let value = figures
+            .get(name)
+            .and_then(Value::as_f64)
+            .unwrap_or(f64::NAN);
+        row(&format!("  {name}"), f(value, digits));
+    }
     row("scenario_run_ms", f(scenario_ms, 2));
     row("scenario_run_projection_ms", f(scenario_projection_ms, 2));
     print!("{}", t.render());
