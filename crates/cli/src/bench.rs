@@ -12,7 +12,10 @@
 //!   retries) on one core, the projection of 4 rollouts on the default
 //!   thread pool, and its parallel efficiency: the speed-up over the very
 //!   same projection (same seeds, same first choices, same outcomes) on one
-//!   thread, divided by `cores_used` (`T₁ / (p · Tₚ)`); also the share of
+//!   thread, divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right
+//!   after an untimed run of the same projection the same way (warm
+//!   caches), and the same with the pool's first run after it slept
+//!   (`parallel_efficiency_cold_pool`); also the share of
 //!   that in the rollouts alone (their single-thread times over
 //!   `cores_used ×` the parallel wall time, which leaves out the
 //!   projection's own work: forks, introspection, ranking); and what
@@ -278,6 +281,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut order_bound = Vec::new();
     let (mut second_start, mut after_last) = (Vec::new(), Vec::new());
     let (mut caller_slowdown, mut worker_slowdown) = (Vec::new(), Vec::new());
+    let mut cold_efficiency = Vec::new();
     let mut deterministic = true;
     let mut successes = 0usize;
     let mut rollouts_run = 0usize;
@@ -285,14 +289,30 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         let mut mine = Vec::new();
         for k in 0..seeds_per_object {
             let seed = a.seed.wrapping_mul(1_000).wrapping_add(k);
-            // The pool first: the projection orders its rollouts by how long
-            // earlier ones took, and the one-thread run of this very
-            // projection must not be among them.
+            // The projection orders its rollouts by how long earlier ones
+            // took: every run of this seed sees the same history, none of
+            // them its own.
+            let history = domain.rollout_durations.snapshot();
             let order = first_batch_order(&domain, &t.object, &four, seed);
-            let parallel = project(&domain, breakfast, &t.object, &t.target, &four, seed);
-            let single = one_thread
-                .install(|| project(&domain, breakfast, &t.object, &t.target, &four, seed));
+            let run = |pool: Option<&rayon::ThreadPool>| {
+                domain.rollout_durations.restore(&history);
+                let go = || project(&domain, breakfast, &t.object, &t.target, &four, seed);
+                match pool {
+                    Some(p) => p.install(go),
+                    None => go(),
+                }
+            };
+            // Each way is timed warm, right after an untimed run of the same
+            // projection, as benchmarks do. The first run on the pool comes
+            // after the one-thread runs, while its threads slept: that is
+            // the cold figure.
+            run(Some(&one_thread));
+            let single = run(Some(&one_thread));
+            let cold = run(None);
+            let parallel = run(None);
             deterministic &= outcomes(&single) == outcomes(&parallel);
+            deterministic &= outcomes(&single) == outcomes(&cold);
+            cold_efficiency.push(single.wall_ms / (cores_used as f64 * cold.wall_ms));
             let times: Vec<f64> = single.rollouts.iter().map(|r| r.wall_ms).collect();
             let sum: f64 = times.iter().sum();
             successes += single.rollouts.iter().filter(|r| r.success).count();
@@ -340,8 +360,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             after_last.push(parallel.wall_ms - last_end);
             slowdown.push(together / sum.max(f64::MIN_POSITIVE));
             // The same, per rollout, split by the thread that ran it in
-            // parallel: the calling thread (warm: it just ran a projection)
-            // or a pool thread that had to wake up.
+            // parallel: the calling thread or a pool thread.
             for (r, &alone) in parallel.rollouts.iter().zip(&times) {
                 if alone > 0.0 {
                     let ratio = r.wall_ms / alone;
@@ -405,6 +424,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "rollouts_measured": rollouts_run,
         "projected_task_tree_4_wall_ms": parallel_median_ms,
         "parallel_efficiency": parallel_efficiency,
+        "parallel_efficiency_cold_pool": median(cold_efficiency),
         "parallel_efficiency_rollouts": median(rollout_efficiency),
         "parallel_efficiency_bound": median(efficiency_bound),
         "parallel_efficiency_schedule_bound": median(schedule_bound),
@@ -531,6 +551,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     );
     // What limits the parallel efficiency (see the module docs).
     for (name, digits) in [
+        ("parallel_efficiency_cold_pool", 2),
         ("parallel_efficiency_schedule_bound", 2),
         ("parallel_efficiency_in_order_bound", 2),
         ("parallel_efficiency_order_bound", 2),

@@ -67,6 +67,32 @@ impl RolloutDurations {
             .or_insert(wall_ms);
     }
 
+    /// A copy of what is remembered now, for [`restore`](Self::restore): a
+    /// benchmark that times the same projection several ways gives each
+    /// the same history.
+    pub fn snapshot(&self) -> RolloutDurations {
+        let map = self
+            .expected_ms
+            .lock()
+            .map(|m| m.clone())
+            .unwrap_or_default();
+        RolloutDurations {
+            expected_ms: Mutex::new(map),
+        }
+    }
+
+    /// Replaces what is remembered with the contents of `from`.
+    pub fn restore(&self, from: &RolloutDurations) {
+        let map = from
+            .expected_ms
+            .lock()
+            .map(|m| m.clone())
+            .unwrap_or_default();
+        if let Ok(mut mine) = self.expected_ms.lock() {
+            *mine = map;
+        }
+    }
+
     /// The indices of `firsts` (each rollout's first choice) in the order
     /// to start them: longest expected first. A first choice never seen
     /// counts as the mean of those seen for the type (or as equal to all
@@ -126,6 +152,19 @@ mod tests {
         assert_eq!(d.longest_first("milk", &firsts), vec![2, 1, 0]);
         // Types are kept apart.
         assert_eq!(d.longest_first("cup", &firsts), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn a_restored_snapshot_forgets_what_came_after_it() {
+        let d = RolloutDurations::default();
+        let (a, b) = (choice("left", "top"), choice("right", "top"));
+        d.record("cup", &a, 1.0);
+        let snap = d.snapshot();
+        d.record("cup", &b, 9.0);
+        d.record("cup", &a, 100.0);
+        d.restore(&snap);
+        assert_eq!(d.expected_ms("cup", &a), Some(1.0));
+        assert_eq!(d.expected_ms("cup", &b), None);
     }
 
     #[test]
