@@ -266,7 +266,14 @@ def headline(rep: dict[str, Any]) -> str:
         for p in peers:
             d = rep[key]
             if d.get(p) is not None and d[p] < d["prospect"]:
-                behind.append(f"{TITLES[key]} vs {p} from Python ({d['prospect'] / d[p]:.1f}× slower)")
+                why = ""
+                into = rep.get("fk_all_into", {})
+                if key == "fk_all" and into.get(p) and into.get("prospect"):
+                    # The same work with the same output form: both into a buffer.
+                    how = "faster" if into[p] >= into["prospect"] else "slower"
+                    ratio = max(into[p], into["prospect"]) / min(into[p], into["prospect"])
+                    why = f"; into a preallocated buffer as {p} does, `Robot.fk_into`, {ratio:.1f}× {how}"
+                behind.append(f"{TITLES[key]} vs {p} from Python ({d['prospect'] / d[p]:.1f}× slower, as a dict of new arrays{why})")
     tail = ("; behind on " + ", ".join(behind) + " (BENCHMARKS.md says why, row by row)") if behind else ""
     return (
         f"Beside its peers ([BENCHMARKS.md](BENCHMARKS.md), `./scripts/bench-peers`, one run on the same seeded inputs, real PR2; "
