@@ -478,9 +478,10 @@ pub fn first_batch_order(
     batch_order(domain, object_type, &batch_choices(&combos, 0, n), settings)
 }
 
-/// Every (arm, grasp) combination the object allows, in a seeded order: the
-/// first choice of each rollout.
-fn first_choices(domain: &Domain, object: &Designator, seed: u64) -> Vec<(String, String)> {
+/// Every (arm, grasp) combination the object allows, in a seeded order:
+/// rollout `i` of a projection with `seed` tries combination
+/// `i % len` first.
+pub fn first_choices(domain: &Domain, object: &Designator, seed: u64) -> Vec<(String, String)> {
     let name = object.get_symbol("name").unwrap_or_default();
     let Some(o) = domain.scene.objects.iter().find(|o| o.name == name) else {
         return Vec::new();

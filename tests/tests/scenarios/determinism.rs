@@ -107,6 +107,61 @@ fn an_experiment_report_is_the_same_on_one_thread_and_on_two() {
     );
 }
 
+/// The rollout durations a domain remembers order the work, never the
+/// result: a projection whose rollouts start in the opposite order (a
+/// memory that says the last ones are the longest) gives the same record,
+/// on one thread and on two.
+#[test]
+fn a_projection_is_the_same_whatever_order_its_rollouts_start_in() {
+    use prospect_fetch_deliver::plans::projection_inputs;
+    use prospect_fetch_deliver::projected::{first_batch_order, first_choices, project};
+    let fresh = breakfast();
+    let reordered = breakfast();
+    let (object, target) = projection_inputs(&fresh.scene, "cup").unwrap();
+    let four = ProjectionSettings {
+        rollouts: 4,
+        max_rollouts: 4,
+        ..ProjectionSettings::default()
+    };
+    let seed = 3;
+    assert_eq!(
+        first_batch_order(&fresh, &object, &four, seed),
+        vec![0, 1, 2, 3]
+    );
+    // Teach the second domain that the later a rollout, the longer it takes.
+    let firsts = first_choices(&reordered, &object, seed);
+    assert!(firsts.len() >= 4, "{firsts:?}");
+    for (k, first) in firsts.iter().take(4).enumerate() {
+        reordered
+            .rollout_durations
+            .record("cup", &Some(first.clone()), 10.0 * (k + 1) as f64);
+    }
+    assert_eq!(
+        first_batch_order(&reordered, &object, &four, seed),
+        vec![3, 2, 1, 0],
+        "the memory reverses the order"
+    );
+    let record = |domain: &Arc<Domain>, threads| {
+        let r = on_threads(threads, || {
+            project(domain, &domain.scene.initial, &object, &target, &four, seed)
+        });
+        let trees: Vec<Value> = r
+            .rollouts
+            .iter()
+            .map(|x| serde_json::to_value(&x.tree).unwrap())
+            .collect();
+        without_wall_times(json!({ "record": r, "trees": trees }))
+    };
+    let expected = record(&fresh, 1);
+    // Each run starts from the reversed memory (a run records its own
+    // durations).
+    let taught = reordered.rollout_durations.snapshot();
+    for threads in [1, 2] {
+        reordered.rollout_durations.restore(&taught);
+        assert_eq!(record(&reordered, threads), expected, "{threads} threads");
+    }
+}
+
 #[test]
 fn different_seeds_give_different_runs() {
     // Otherwise the tests above would pass on a run that ignores its seed.
