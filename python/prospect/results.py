@@ -105,6 +105,10 @@ class Rollout(_Result):
     cost: Optional[float]
     sim_time_s: float
     wall_ms: float
+    #: When it started, in milliseconds after the projection started.
+    wall_start_ms: float
+    #: The rayon thread that ran it (`None`: the thread that called the projection).
+    wall_thread: Optional[int]
     tree: Optional[TaskTree] = field(default=None, metadata={"json": False}, compare=False)
 
     @staticmethod
@@ -122,6 +126,8 @@ class Rollout(_Result):
             cost=d.get("cost"),
             sim_time_s=d["sim_time_s"],
             wall_ms=d["wall_ms"],
+            wall_start_ms=d["wall_start_ms"],
+            wall_thread=d.get("wall_thread"),
             tree=tree,
         )
 
