@@ -275,7 +275,7 @@ pub struct BenchArgs {
     /// Projections of 4 rollouts per breakfast object, each timed on one
     /// thread and on the pool: more give tighter medians of the rollout and
     /// parallel figures.
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub projections: u32,
 }
 
