@@ -9,8 +9,9 @@
 //!   scene (kitchen, five objects, itself);
 //! - a fork of the breakfast world;
 //! - transport rollouts (fetch and deliver of one object, with their
-//!   retries) on one core, the projection of 4 rollouts on the default
-//!   thread pool, and its parallel efficiency: the speed-up over the very
+//!   retries) on one core, the projection of 4 rollouts called from the
+//!   main thread (it and its helpers, one thread per core: see
+//!   `rollout_workers`), and its parallel efficiency: the speed-up over the very
 //!   same projection (same seeds, same first choices, same outcomes) on one
 //!   thread, divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right
 //!   after an untimed run of the same projection the same way (warm
@@ -23,7 +24,7 @@
 //!   could do, what taking them in index order gives, what the order the
 //!   projection chose (longest expected first) gives, how much longer the
 //!   rollouts take when they run beside each other (on the calling thread
-//!   and on a pool thread), when the pool thread starts its first rollout
+//!   and on a helper thread), when the helper thread starts its first rollout
 //!   and what follows the last one;
 //! - scenario runs without and with projection.
 //!
@@ -261,7 +262,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         .num_threads(1)
         .build()
         .context("cannot build a one-thread pool")?;
-    let threads = rayon::current_num_threads();
+    let threads = prospect_fetch_deliver::rollout_workers::threads();
     let cores_used = threads.min(4);
     let transports = transports(&domain)?;
     let four = settings(4);

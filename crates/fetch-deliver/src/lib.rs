@@ -21,6 +21,7 @@ pub mod random;
 pub mod reality;
 pub mod recording;
 pub mod rollout_order;
+pub mod rollout_workers;
 pub mod rules;
 pub mod scenario;
 pub mod scene;

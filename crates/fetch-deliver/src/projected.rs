@@ -3,15 +3,14 @@
 //! back from its task tree by introspection, rank them with a cost function,
 //! and run the segment for real with the best ones suggested.
 //!
-//! Rollouts run concurrently on rayon. Each has its own fork, process
+//! Rollouts run concurrently on rayon (see [`crate::rollout_workers`]). Each has its own fork, process
 //! modules, RNG (seeded from the run seed and the rollout index) and task
 //! tree; nothing mutable is shared, so the choice is the same on any number
 //! of threads. A rollout that panics (a bug, a user callback) is recorded as
 //! a failed rollout with its cause; the others go on.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::time::Instant;
 
 use prospect_designators::{Designator, Pose};
@@ -26,6 +25,7 @@ use crate::pose::base_of;
 use crate::process_module::ProcessModules;
 use crate::projection::Projection;
 use crate::recording::{ProjectionContext, Recorded, RecorderFactory, RunRecorder};
+use crate::rollout_workers::self_scheduled;
 use crate::seed::derive_seed;
 
 /// The parameters projection chooses: the paper's four.
@@ -98,9 +98,10 @@ pub struct Rollout {
     pub wall_ms: f64,
     /// When it started, in milliseconds after the projection started.
     pub wall_start_ms: f64,
-    /// The rayon thread that ran it; `None` for the thread that called the
-    /// projection (from outside the pool). Like the wall times, it depends
-    /// on scheduling, not on the seed.
+    /// The index of the rayon thread that ran it, in its pool (the caller's
+    /// pool, or the helpers of [`crate::rollout_workers`]); `None` for the
+    /// thread that called the projection from outside any pool. Like the
+    /// wall times, it depends on scheduling, not on the seed.
     pub wall_thread: Option<usize>,
     /// Its task tree.
     #[serde(skip)]
@@ -372,69 +373,6 @@ pub fn project_recorded(
     }
 }
 
-/// Runs `job(k)` for every `k` in `order` on the current rayon pool, each
-/// worker taking the next one in `order` when it is free (greedy list
-/// scheduling), and returns the results by `k` (`order` is a permutation of
-/// `0..order.len()`; a `k` out of range has no result).
-///
-/// Rollouts differ in length by 10× (a first grasp that works against
-/// several relocations), and a batch has only a few of them: splitting the
-/// range in halves up front, as a parallel iterator does, can leave one
-/// core idle while the other runs two long rollouts. Taking them one at a
-/// time keeps both busy until the last one starts. The results do not
-/// depend on which worker ran what.
-fn self_scheduled<T: Send>(order: &[usize], job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
-    let n = order.len();
-    let next = AtomicUsize::new(0);
-    let finished = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
-    let workers = rayon::current_num_threads().clamp(1, n.max(1));
-    let work = || {
-        while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
-            // Counted even if the job unwinds, so no one waits for it forever.
-            let _done = Finished(&finished);
-            let Some(slot) = slots.get(k) else { continue };
-            let r = job(k);
-            if let Ok(mut g) = slot.lock() {
-                *g = Some(r);
-            }
-        }
-    };
-    // The calling thread is one of the workers: it starts at once instead of
-    // waiting for a pool thread to wake up (and then for a second one).
-    rayon::in_place_scope(|s| {
-        for _ in 1..workers {
-            s.spawn(|_| work());
-        }
-        work();
-        // Every job is taken now, each by a thread that is running it. A
-        // caller outside the pool would sleep in the scope until they
-        // finish, and a sleeping thread takes 50-200 µs to wake on a
-        // virtual machine: the length of a short rollout. It waits awake
-        // instead, yielding its core to any other thread that wants it. A
-        // pool thread leaves the waiting to rayon, which steals other work
-        // meanwhile.
-        if rayon::current_thread_index().is_none() {
-            while finished.load(Ordering::Acquire) < n {
-                std::thread::yield_now();
-            }
-        }
-    });
-    slots
-        .into_iter()
-        .map(|m| m.into_inner().ok().flatten())
-        .collect()
-}
-
-/// Counts one finished job of [`self_scheduled`] when dropped.
-struct Finished<'a>(&'a AtomicUsize);
-
-impl Drop for Finished<'_> {
-    fn drop(&mut self) {
-        self.0.fetch_add(1, Ordering::Release);
-    }
-}
-
 /// The first choice of rollouts `first..first + n`: the combinations in
 /// turn.
 fn batch_choices(
@@ -641,67 +579,4 @@ pub async fn with_projected_task_tree(
         });
     });
     fetch_and_deliver(ctx, object, target, &suggestion).await
-}
-
-#[cfg(test)]
-mod tests {
-    use super::self_scheduled;
-
-    /// Every index runs exactly once and its result lands at its index, on
-    /// any number of threads, in any order, called from inside a pool or
-    /// from outside.
-    #[test]
-    fn self_scheduled_returns_every_result_by_index() {
-        for threads in [1, 2, 3] {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            for n in [0, 1, 2, 5, 17] {
-                let in_order: Vec<usize> = (0..n).collect();
-                let reversed: Vec<usize> = (0..n).rev().collect();
-                for order in [in_order, reversed] {
-                    let runs = std::sync::atomic::AtomicUsize::new(0);
-                    let job = |i: usize| {
-                        runs.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        // Unequal lengths, as rollouts have.
-                        std::thread::sleep(std::time::Duration::from_micros((i % 3) as u64 * 200));
-                        i * i
-                    };
-                    let inside = pool.install(|| self_scheduled(&order, job));
-                    let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
-                    assert_eq!(
-                        inside, expected,
-                        "{threads} threads, {order:?}, in the pool"
-                    );
-                    assert_eq!(self_scheduled(&order, job), expected, "{order:?}, outside");
-                    assert_eq!(runs.load(std::sync::atomic::Ordering::Relaxed), 2 * n);
-                }
-            }
-        }
-    }
-
-    /// A job that panics on a pool thread does not leave a caller from
-    /// outside the pool waiting for it forever: the call returns (rayon
-    /// re-raises the panic at the end of the scope).
-    #[test]
-    fn self_scheduled_returns_when_a_pool_job_panics() {
-        let on_pool = std::sync::atomic::AtomicBool::new(false);
-        let order: Vec<usize> = (0..8).collect();
-        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            self_scheduled(&order, |i| {
-                if rayon::current_thread_index().is_some() {
-                    on_pool.store(true, std::sync::atomic::Ordering::Relaxed);
-                    panic!("job {i} fails");
-                }
-                std::thread::sleep(std::time::Duration::from_micros(300));
-                i
-            })
-        }));
-        if on_pool.load(std::sync::atomic::Ordering::Relaxed) {
-            assert!(out.is_err(), "the panic is re-raised");
-        } else {
-            assert_eq!(out.ok(), Some((0..8).map(Some).collect::<Vec<_>>()));
-        }
-    }
 }

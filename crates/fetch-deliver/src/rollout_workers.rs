@@ -1,0 +1,226 @@
+//! Who runs a batch of rollouts: the calling thread and as many more
+//! threads as there are cores besides it, each taking the next rollout when
+//! it is free.
+//!
+//! A batch has only a few rollouts, and they differ in length by 10× (a
+//! first grasp that works against several relocations). Two things decide
+//! how well it uses the cores:
+//!
+//! - **Whole rollouts, one at a time.** Splitting the batch in halves up
+//!   front, as a parallel iterator does, can leave one core idle while the
+//!   other runs two long rollouts. Taking them one at a time keeps every
+//!   core busy until the last one starts ([`self_scheduled`]).
+//! - **One thread per core, the caller included.** A caller from outside any
+//!   rayon pool works too: it starts at once instead of waiting for a pool
+//!   thread to wake. Its helpers are then a pool of one thread fewer than
+//!   the cores (`helpers`), not rayon's global pool: with the global
+//!   pool's threads and the caller there is one thread more than cores, and
+//!   an idle pool thread that wakes to look for work takes a core from a
+//!   rollout. On the breakfast bench (2 cores, 4 rollouts) the parallel
+//!   efficiency was 0.86–0.87 with the global pool and 0.90–0.91 with the
+//!   helpers, in alternating runs. A caller inside a rayon pool (the
+//!   experiment's runs, a user's `pool.install`) shares that pool's threads
+//!   as before.
+//!
+//! Which thread runs what changes no result: every job is a function of its
+//! index, and results come back by index.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
+
+/// The threads that help a caller from outside any rayon pool: a pool of
+/// one thread fewer than rayon's global pool has (so `RAYON_NUM_THREADS` and
+/// a global pool the user built are respected), built on first use. `None`
+/// on one core, or if the pool cannot be built (then the global pool helps,
+/// as it would without this).
+fn helpers() -> Option<&'static rayon::ThreadPool> {
+    static HELPERS: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
+    HELPERS
+        .get_or_init(|| {
+            let others = rayon::current_num_threads().saturating_sub(1);
+            if others == 0 {
+                return None;
+            }
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(others)
+                .thread_name(|i| format!("prospect-rollout-{i}"))
+                .build()
+                .ok()
+        })
+        .as_ref()
+}
+
+/// The number of threads that run a batch of rollouts called from here: the
+/// current pool's when called from inside one, otherwise the caller and its
+/// helpers.
+pub fn threads() -> usize {
+    match rayon::current_thread_index() {
+        Some(_) => rayon::current_num_threads(),
+        None => helpers().map_or(rayon::current_num_threads(), |h| {
+            h.current_num_threads() + 1
+        }),
+    }
+}
+
+/// Runs `job(k)` for every `k` in `order`, each worker taking the next one
+/// in `order` when it is free (greedy list scheduling), and returns the
+/// results by `k` (`order` is a permutation of `0..order.len()`; a `k` out
+/// of range has no result). The workers are the calling thread and, up to
+/// one per job, the threads of [`threads`].
+pub fn self_scheduled<T: Send>(order: &[usize], job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
+    let n = order.len();
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let work = || {
+        while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
+            // Counted even if the job unwinds, so no one waits for it forever.
+            let _done = Finished(&finished);
+            let Some(slot) = slots.get(k) else { continue };
+            let r = job(k);
+            if let Ok(mut g) = slot.lock() {
+                *g = Some(r);
+            }
+        }
+    };
+    let outside = rayon::current_thread_index().is_none();
+    let workers = threads().clamp(1, n.max(1));
+    let all_done = || {
+        // Every job is taken now, each by a thread that is running it. A
+        // caller outside the pool would sleep in the scope until they
+        // finish, and a sleeping thread takes 50-200 µs to wake on a
+        // virtual machine: the length of a short rollout. It waits awake
+        // instead, yielding its core to any other thread that wants it. A
+        // pool thread leaves the waiting to rayon, which steals other work
+        // meanwhile.
+        if outside {
+            while finished.load(Ordering::Acquire) < n {
+                std::thread::yield_now();
+            }
+        }
+    };
+    match helpers().filter(|_| outside && workers > 1) {
+        Some(pool) => pool.in_place_scope(|s| {
+            spawn_workers(s, workers - 1, &work);
+            work();
+            all_done();
+        }),
+        None => rayon::in_place_scope(|s| {
+            spawn_workers(s, workers - 1, &work);
+            work();
+            all_done();
+        }),
+    }
+    slots
+        .into_iter()
+        .map(|m| m.into_inner().ok().flatten())
+        .collect()
+}
+
+/// Spawns `count` more workers running `work` in the scope `s`.
+fn spawn_workers<'scope>(s: &rayon::Scope<'scope>, count: usize, work: &'scope (dyn Fn() + Sync)) {
+    for _ in 0..count {
+        s.spawn(move |_| work());
+    }
+}
+
+/// Counts one finished job of [`self_scheduled`] when dropped.
+struct Finished<'a>(&'a AtomicUsize);
+
+impl Drop for Finished<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Ordering::Release);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::time::Duration;
+
+    use super::{self_scheduled, threads};
+
+    /// Every index runs exactly once and its result lands at its index, on
+    /// any number of threads, in any order, called from inside a pool or
+    /// from outside.
+    #[test]
+    fn self_scheduled_returns_every_result_by_index() {
+        for pool_threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(pool_threads)
+                .build()
+                .unwrap();
+            for n in [0, 1, 2, 5, 17] {
+                let in_order: Vec<usize> = (0..n).collect();
+                let reversed: Vec<usize> = (0..n).rev().collect();
+                for order in [in_order, reversed] {
+                    let runs = AtomicUsize::new(0);
+                    let job = |i: usize| {
+                        runs.fetch_add(1, Ordering::Relaxed);
+                        // Unequal lengths, as rollouts have.
+                        std::thread::sleep(Duration::from_micros((i % 3) as u64 * 200));
+                        i * i
+                    };
+                    let inside = pool.install(|| self_scheduled(&order, job));
+                    let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
+                    assert_eq!(
+                        inside, expected,
+                        "{pool_threads} threads, {order:?}, in the pool"
+                    );
+                    assert_eq!(self_scheduled(&order, job), expected, "{order:?}, outside");
+                    assert_eq!(runs.load(Ordering::Relaxed), 2 * n);
+                }
+            }
+        }
+    }
+
+    /// From outside any pool, the caller and its helpers are as many threads
+    /// as rayon's global pool has, and the helpers are not the global
+    /// pool's threads; from inside a pool, they are that pool's threads.
+    #[test]
+    fn a_caller_outside_any_pool_is_one_of_the_workers() {
+        assert_eq!(threads(), rayon::current_num_threads());
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap();
+        assert_eq!(pool.install(threads), 3);
+        let caller = std::thread::current().id();
+        let order: Vec<usize> = (0..6).collect();
+        let ran_on = self_scheduled(&order, |_| {
+            std::thread::sleep(Duration::from_millis(2));
+            let me = std::thread::current();
+            (me.id(), me.name().map(str::to_owned))
+        });
+        for (id, name) in ran_on.into_iter().flatten() {
+            let helper = name
+                .as_deref()
+                .is_some_and(|n| n.starts_with("prospect-rollout-"));
+            assert!(id == caller || helper, "a job ran on {name:?}");
+        }
+    }
+
+    /// A job that panics on a helper thread does not leave a caller from
+    /// outside the pool waiting for it forever: the call returns (rayon
+    /// re-raises the panic at the end of the scope).
+    #[test]
+    fn self_scheduled_returns_when_a_pool_job_panics() {
+        let on_pool = AtomicBool::new(false);
+        let order: Vec<usize> = (0..8).collect();
+        let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self_scheduled(&order, |i| {
+                if rayon::current_thread_index().is_some() {
+                    on_pool.store(true, Ordering::Relaxed);
+                    panic!("job {i} fails");
+                }
+                std::thread::sleep(Duration::from_micros(300));
+                i
+            })
+        }));
+        if on_pool.load(Ordering::Relaxed) {
+            assert!(out.is_err(), "the panic is re-raised");
+        } else {
+            assert_eq!(out.ok(), Some((0..8).map(Some).collect::<Vec<_>>()));
+        }
+    }
+}
