@@ -12,8 +12,8 @@
 //!   retries) on one core, the projection of 4 rollouts called from the
 //!   main thread (it and its helpers, one thread per core: see
 //!   `rollout_workers`), and its parallel efficiency: the speed-up over the very
-//!   same projection (same seeds, same first choices, same outcomes) on one
-//!   thread, divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right
+//!   same projection (same seeds, same first choices, same outcomes) with
+//!   every rollout on the main thread (`threads: Some(1)`), divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right
 //!   after an untimed run of the same projection the same way (warm
 //!   caches), and the same with the pool's first run after it slept
 //!   (`parallel_efficiency_cold_pool`); also the share of
@@ -258,17 +258,21 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let fork = wb::time_fork(breakfast, 200, 1000);
 
     // ---- Rollouts and the projection of 4 ----
-    let one_thread = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .context("cannot build a one-thread pool")?;
     let threads = prospect_fetch_deliver::rollout_workers::threads();
     let cores_used = threads.min(4);
     let transports = transports(&domain)?;
     let four = settings(4);
+    // The one-thread figure: the same projection, every rollout on this
+    // thread. (Not a one-thread pool: the records of rollouts run there are
+    // freed here, and that alone made them about 20% slower under
+    // mimalloc, which flattered the parallel efficiency.)
+    let alone = ProjectionSettings {
+        threads: Some(1),
+        ..settings(4)
+    };
     // Warm-up: one projection of each object both ways.
     for (_, t) in &transports {
-        one_thread.install(|| project(&domain, breakfast, &t.object, &t.target, &four, 0));
+        project(&domain, breakfast, &t.object, &t.target, &alone, 0);
         project(&domain, breakfast, &t.object, &t.target, &four, 0);
     }
     let seeds_per_object = u64::from(a.projections);
@@ -295,22 +299,18 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             // them its own.
             let history = domain.rollout_durations.snapshot();
             let order = first_batch_order(&domain, &t.object, &four, seed);
-            let run = |pool: Option<&rayon::ThreadPool>| {
+            let run = |settings: &ProjectionSettings| {
                 domain.rollout_durations.restore(&history);
-                let go = || project(&domain, breakfast, &t.object, &t.target, &four, seed);
-                match pool {
-                    Some(p) => p.install(go),
-                    None => go(),
-                }
+                project(&domain, breakfast, &t.object, &t.target, settings, seed)
             };
             // Each way is timed warm, right after an untimed run of the same
             // projection, as benchmarks do. The first run on the pool comes
             // after the one-thread runs, while its threads slept: that is
             // the cold figure.
-            run(Some(&one_thread));
-            let single = run(Some(&one_thread));
-            let cold = run(None);
-            let parallel = run(None);
+            run(&alone);
+            let single = run(&alone);
+            let cold = run(&four);
+            let parallel = run(&four);
             deterministic &= outcomes(&single) == outcomes(&parallel);
             deterministic &= outcomes(&single) == outcomes(&cold);
             cold_efficiency.push(single.wall_ms / (cores_used as f64 * cold.wall_ms));

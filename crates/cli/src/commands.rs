@@ -43,6 +43,7 @@ pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
         deadline: p
             .deadline_ms
             .map(|ms| std::time::Duration::from_secs_f64(ms / 1e3)),
+        threads: p.threads.map(|t| t as usize),
     }
 }
 

@@ -3,8 +3,8 @@
 //!
 //! - `rollout`: one transport rollout (fetch and deliver of one object with
 //!   their internal retries) on one core, per object, over cycling seeds;
-//! - `projection_4`: the projection of 4 rollouts (one batch) on the default
-//!   rayon pool, per object;
+//! - `projection_4`: the projection of 4 rollouts (one batch) on the calling
+//!   thread and its helpers (one thread per core), per object;
 //! - `scenario_run`: one scenario run in simulated reality (all five
 //!   transports), without and with projection.
 //!
@@ -51,24 +51,23 @@ fn settings(rollouts: usize) -> ProjectionSettings {
     }
 }
 
-/// One transport rollout on one core (a rayon pool of one thread).
+/// One transport rollout on one core (the calling thread).
 #[divan::bench(args = OBJECTS, sample_count = 50, sample_size = 1)]
 fn rollout(bencher: divan::Bencher, name: &str) {
     let domain = domain();
     let (object, target) = inputs(name);
-    let one = settings(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
+    let one = ProjectionSettings {
+        threads: Some(1),
+        ..settings(1)
+    };
     let mut seed = 0u64;
     bencher.bench_local(|| {
         seed += 1;
-        pool.install(|| project(domain, &domain.scene.initial, &object, &target, &one, seed))
+        project(domain, &domain.scene.initial, &object, &target, &one, seed)
     });
 }
 
-/// The projection of 4 rollouts on the default pool.
+/// The projection of 4 rollouts, one thread per core.
 #[divan::bench(args = OBJECTS, sample_count = 30, sample_size = 1)]
 fn projection_4(bencher: divan::Bencher, name: &str) {
     let domain = domain();

@@ -74,6 +74,12 @@ pub struct ProjectionSettings {
     /// projection a function of its inputs only; with a deadline, how many
     /// rollouts finish depends on the machine.
     pub deadline: Option<std::time::Duration>,
+    /// At most this many threads run a batch of rollouts, the calling
+    /// thread included; `None` (the default) uses one per core (see
+    /// [`crate::rollout_workers`]). `Some(1)` runs every rollout on the
+    /// calling thread, leaving the other cores to the rest of the robot.
+    /// No result depends on it.
+    pub threads: Option<usize>,
 }
 
 impl std::fmt::Debug for ProjectionSettings {
@@ -85,6 +91,7 @@ impl std::fmt::Debug for ProjectionSettings {
             .field("reproject", &self.reproject)
             .field("pose_margin_m", &self.pose_margin_m)
             .field("deadline", &self.deadline)
+            .field("threads", &self.threads)
             .finish()
     }
 }
@@ -98,6 +105,7 @@ impl Default for ProjectionSettings {
             reproject: None,
             pose_margin_m: 0.05,
             deadline: None,
+            threads: None,
         }
     }
 }

@@ -300,7 +300,7 @@ pub fn project_recorded(
         let n = batch.min(limit - first);
         let choices = batch_choices(&combos, first, n);
         let order = batch_order(domain, &object_type, &choices, settings);
-        let more = self_scheduled(&order, |k| {
+        let more = self_scheduled(&order, settings.threads, |k| {
             let i = first + k;
             let wall_start_ms = start.elapsed().as_secs_f64() * 1e3;
             let mut r = if late() {

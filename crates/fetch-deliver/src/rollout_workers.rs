@@ -66,8 +66,13 @@ pub fn threads() -> usize {
 /// in `order` when it is free (greedy list scheduling), and returns the
 /// results by `k` (`order` is a permutation of `0..order.len()`; a `k` out
 /// of range has no result). The workers are the calling thread and, up to
-/// one per job, the threads of [`threads`].
-pub fn self_scheduled<T: Send>(order: &[usize], job: impl Fn(usize) -> T + Sync) -> Vec<Option<T>> {
+/// one per job and `max_threads` in all, the threads of [`threads`]. With
+/// one worker every job runs on the calling thread, in `order`.
+pub fn self_scheduled<T: Send>(
+    order: &[usize],
+    max_threads: Option<usize>,
+    job: impl Fn(usize) -> T + Sync,
+) -> Vec<Option<T>> {
     let n = order.len();
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
@@ -84,7 +89,9 @@ pub fn self_scheduled<T: Send>(order: &[usize], job: impl Fn(usize) -> T + Sync)
         }
     };
     let outside = rayon::current_thread_index().is_none();
-    let workers = threads().clamp(1, n.max(1));
+    let workers = threads()
+        .min(max_threads.unwrap_or(usize::MAX))
+        .clamp(1, n.max(1));
     let all_done = || {
         // Every job is taken now, each by a thread that is running it. A
         // caller outside the pool would sleep in the scope until they
@@ -100,6 +107,7 @@ pub fn self_scheduled<T: Send>(order: &[usize], job: impl Fn(usize) -> T + Sync)
         }
     };
     match helpers().filter(|_| outside && workers > 1) {
+        _ if workers == 1 => work(),
         Some(pool) => pool.in_place_scope(|s| {
             spawn_workers(s, workers - 1, &work);
             work();
@@ -161,13 +169,17 @@ mod tests {
                         std::thread::sleep(Duration::from_micros((i % 3) as u64 * 200));
                         i * i
                     };
-                    let inside = pool.install(|| self_scheduled(&order, job));
+                    let inside = pool.install(|| self_scheduled(&order, None, job));
                     let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
                     assert_eq!(
                         inside, expected,
                         "{pool_threads} threads, {order:?}, in the pool"
                     );
-                    assert_eq!(self_scheduled(&order, job), expected, "{order:?}, outside");
+                    assert_eq!(
+                        self_scheduled(&order, None, job),
+                        expected,
+                        "{order:?}, outside"
+                    );
                     assert_eq!(runs.load(Ordering::Relaxed), 2 * n);
                 }
             }
@@ -187,7 +199,7 @@ mod tests {
         assert_eq!(pool.install(threads), 3);
         let caller = std::thread::current().id();
         let order: Vec<usize> = (0..6).collect();
-        let ran_on = self_scheduled(&order, |_| {
+        let ran_on = self_scheduled(&order, None, |_| {
             std::thread::sleep(Duration::from_millis(2));
             let me = std::thread::current();
             (me.id(), me.name().map(str::to_owned))
@@ -200,6 +212,23 @@ mod tests {
         }
     }
 
+    /// With one thread at most, every job runs on the calling thread, in
+    /// the order given.
+    #[test]
+    fn one_thread_runs_every_job_on_the_caller_in_order() {
+        let caller = std::thread::current().id();
+        let started = std::sync::Mutex::new(Vec::new());
+        let order = [2, 0, 3, 1];
+        let ran_on = self_scheduled(&order, Some(1), |k| {
+            if let Ok(mut s) = started.lock() {
+                s.push(k);
+            }
+            std::thread::current().id()
+        });
+        assert!(ran_on.iter().all(|t| *t == Some(caller)));
+        assert_eq!(started.into_inner().unwrap(), order);
+    }
+
     /// A job that panics on a helper thread does not leave a caller from
     /// outside the pool waiting for it forever: the call returns (rayon
     /// re-raises the panic at the end of the scope).
@@ -208,7 +237,7 @@ mod tests {
         let on_pool = AtomicBool::new(false);
         let order: Vec<usize> = (0..8).collect();
         let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            self_scheduled(&order, |i| {
+            self_scheduled(&order, None, |i| {
                 if rayon::current_thread_index().is_some() {
                     on_pool.store(true, Ordering::Relaxed);
                     panic!("job {i} fails");
