@@ -28,10 +28,11 @@ pub mod world;
 
 use pyo3::prelude::*;
 
-/// mimalloc instead of the system allocator: a rollout builds and drops many
-/// small task-tree nodes, designators and failures, and glibc's malloc spent
-/// about a quarter of a rollout's time on them (measured with perf on the
-/// breakfast scene).
+/// mimalloc (version 2) instead of the system allocator: a rollout builds
+/// and drops many small task-tree nodes, designators and failures, and
+/// glibc's malloc spent about a quarter of a rollout's time on them
+/// (measured with perf on the breakfast scene). ARCHITECTURE.md,
+/// "Allocation", says why version 2.
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
