@@ -16,9 +16,11 @@
 //!   the cores (`helpers`), not rayon's global pool: with the global
 //!   pool's threads and the caller there is one thread more than cores, and
 //!   an idle pool thread that wakes to look for work takes a core from a
-//!   rollout. On the breakfast bench (2 cores, 4 rollouts) the parallel
-//!   efficiency was 0.86–0.87 with the global pool and 0.90–0.91 with the
-//!   helpers, in alternating runs. A caller inside a rayon pool (the
+//!   rollout. On the breakfast bench (2 cores, 4 rollouts, alternating
+//!   runs) the projection took 1.25–1.27 ms with the global pool's threads
+//!   as helpers and 1.16–1.21 ms with these (parallel efficiency 0.77–0.79
+//!   and 0.80–0.82); rollouts on the helper ran 1.13–1.17× as long as
+//!   alone, and 1.10×. A caller inside a rayon pool (the
 //!   experiment's runs, a user's `pool.install`) shares that pool's threads
 //!   as before.
 //!
