@@ -162,6 +162,62 @@ fn a_projection_is_the_same_whatever_order_its_rollouts_start_in() {
     }
 }
 
+/// Called from outside any pool, a projection runs on the calling thread
+/// and its helpers; capped to one thread, on the calling thread alone.
+/// Either way the record and the trees are those of a one-thread pool.
+#[test]
+fn a_projection_is_the_same_on_the_calling_thread_and_its_helpers() {
+    use prospect_fetch_deliver::plans::projection_inputs;
+    use prospect_fetch_deliver::projected::project;
+    let domain = breakfast();
+    let (object, target) = projection_inputs(&domain.scene, "breakfast_cereal").unwrap();
+    let record = |settings: &ProjectionSettings, pool: Option<usize>| {
+        let go = || {
+            project(
+                &domain,
+                &domain.scene.initial,
+                &object,
+                &target,
+                settings,
+                11,
+            )
+        };
+        let r = match pool {
+            Some(threads) => on_threads(threads, go),
+            None => go(),
+        };
+        let trees: Vec<Value> = r
+            .rollouts
+            .iter()
+            .map(|x| serde_json::to_value(&x.tree).unwrap())
+            .collect();
+        let on_caller = r
+            .rollouts
+            .iter()
+            .filter(|x| x.wall_thread.is_none())
+            .count();
+        (
+            without_wall_times(json!({ "record": r, "trees": trees })),
+            on_caller,
+        )
+    };
+    let (expected, _) = record(&settings(), Some(1));
+    for threads in [None, Some(1), Some(2), Some(64)] {
+        let capped = ProjectionSettings {
+            threads,
+            ..settings()
+        };
+        let (got, on_caller) = record(&capped, None);
+        assert_eq!(got, expected, "threads {threads:?}");
+        // Which thread ran what depends on timing, but with one thread the
+        // caller runs them all.
+        if threads == Some(1) {
+            let all = got["record"]["rollouts"].as_array().map_or(0, Vec::len);
+            assert_eq!(on_caller, all, "one thread: every rollout on the caller");
+        }
+    }
+}
+
 #[test]
 fn different_seeds_give_different_runs() {
     // Otherwise the tests above would pass on a run that ignores its seed.
