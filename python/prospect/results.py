@@ -107,7 +107,8 @@ class Rollout(_Result):
     wall_ms: float
     #: When it started, in milliseconds after the projection started.
     wall_start_ms: float
-    #: The rayon thread that ran it (`None`: the thread that called the projection).
+    #: The index of the worker thread that ran it, in its pool (the projection's helper threads, or
+    #: the pool the projection was called from); `None`: the thread that called the projection.
     wall_thread: Optional[int]
     tree: Optional[TaskTree] = field(default=None, metadata={"json": False}, compare=False)
 

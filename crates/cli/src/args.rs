@@ -234,8 +234,9 @@ pub struct ProjectionArgs {
     #[arg(long, value_name = "MS", value_parser = milliseconds)]
     pub deadline_ms: Option<f64>,
     /// At most this many threads run each projection's rollouts, this one
-    /// included (default: one per core). 1 runs them all on the calling
-    /// thread. No result depends on it.
+    /// included (default: one per core, or RAYON_NUM_THREADS). 1 runs them
+    /// all on the calling thread. Without --deadline-ms no result depends
+    /// on it.
     #[arg(long = "projection-threads", value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
 }

@@ -342,7 +342,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             // machine with each other.
             let together: f64 = parallel.rollouts.iter().map(|r| r.wall_ms).sum();
             // Where the rest of the parallel wall time goes: waiting for a
-            // pool thread to wake up and take its first rollout, and what
+            // helper thread to wake up and take its first rollout, and what
             // follows the last rollout's end.
             if let Some(woke) = parallel
                 .rollouts
@@ -361,7 +361,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             after_last.push(parallel.wall_ms - last_end);
             slowdown.push(together / sum.max(f64::MIN_POSITIVE));
             // The same, per rollout, split by the thread that ran it in
-            // parallel: the calling thread or a pool thread.
+            // parallel: the calling thread or a helper thread.
             for (r, &alone) in parallel.rollouts.iter().zip(&times) {
                 if alone > 0.0 {
                     let ratio = r.wall_ms / alone;

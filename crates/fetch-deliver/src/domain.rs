@@ -75,10 +75,12 @@ pub struct ProjectionSettings {
     /// rollouts finish depends on the machine.
     pub deadline: Option<std::time::Duration>,
     /// At most this many threads run a batch of rollouts, the calling
-    /// thread included; `None` (the default) uses one per core (see
-    /// [`crate::rollout_workers`]). `Some(1)` runs every rollout on the
-    /// calling thread, leaving the other cores to the rest of the robot.
-    /// No result depends on it.
+    /// thread included (0 counts as 1); `None` (the default) uses as many as
+    /// rayon's global pool has, one per core unless `RAYON_NUM_THREADS`
+    /// says otherwise (see [`crate::rollout_workers`]). `Some(1)` runs every
+    /// rollout on the calling thread, leaving the other cores to the rest of
+    /// the robot. Without a `deadline` no result depends on it; with one,
+    /// fewer threads finish fewer rollouts in time.
     pub threads: Option<usize>,
 }
 

@@ -16,11 +16,12 @@
 //!   the cores (`helpers`), not rayon's global pool: with the global
 //!   pool's threads and the caller there is one thread more than cores, and
 //!   an idle pool thread that wakes to look for work takes a core from a
-//!   rollout. On the breakfast bench (2 cores, 4 rollouts, alternating
-//!   runs) the projection took 1.25–1.27 ms with the global pool's threads
-//!   as helpers and 1.16–1.21 ms with these (parallel efficiency 0.77–0.79
-//!   and 0.80–0.82); rollouts on the helper ran 1.13–1.17× as long as
-//!   alone, and 1.10×. A caller inside a rayon pool (the
+//!   rollout. On the breakfast bench (2 cores, 4 rollouts, three
+//!   alternating pairs of runs) the projection took 1.25–1.27 ms with the
+//!   global pool's threads as helpers and 1.16–1.21 ms with these (parallel
+//!   efficiency 0.77–0.79 and 0.80–0.82); rollouts on a helper ran
+//!   1.13–1.17× as long as alone with the global pool, 1.10× with these. A
+//!   caller inside a rayon pool (the
 //!   experiment's runs, a user's `pool.install`) shares that pool's threads
 //!   as before.
 //!
@@ -32,11 +33,16 @@ use std::sync::{Mutex, OnceLock};
 
 /// The threads that help a caller from outside any rayon pool: a pool of
 /// one thread fewer than rayon's global pool has (so `RAYON_NUM_THREADS` and
-/// a global pool the user built are respected), built on first use. `None`
-/// on one core, or if the pool cannot be built (then the global pool helps,
-/// as it would without this).
+/// a global pool the user built are respected), built on the first call
+/// from outside any pool. `None` when called from inside a pool (whose size
+/// says nothing of the global one), on one core, or if the pool cannot be
+/// built (then the global pool helps, as it would without this; the library
+/// has nowhere to report why).
 fn helpers() -> Option<&'static rayon::ThreadPool> {
     static HELPERS: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
+    if rayon::current_thread_index().is_some() {
+        return None;
+    }
     HELPERS
         .get_or_init(|| {
             let others = rayon::current_num_threads().saturating_sub(1);
@@ -54,7 +60,8 @@ fn helpers() -> Option<&'static rayon::ThreadPool> {
 
 /// The number of threads that run a batch of rollouts called from here: the
 /// current pool's when called from inside one, otherwise the caller and its
-/// helpers.
+/// helpers (as many as rayon's global pool has threads: one per core unless
+/// `RAYON_NUM_THREADS` or the user's global pool says otherwise).
 pub fn threads() -> usize {
     match rayon::current_thread_index() {
         Some(_) => rayon::current_num_threads(),
@@ -68,9 +75,16 @@ pub fn threads() -> usize {
 /// in `order` when it is free (greedy list scheduling), and returns the
 /// results by `k` (`order` is a permutation of `0..order.len()`; a `k` out
 /// of range has no result). The workers are the calling thread and, up to
-/// one per job and `max_threads` in all, the threads of [`threads`]. With
-/// one worker every job runs on the calling thread, in `order`.
-pub fn self_scheduled<T: Send>(
+/// one per job and `max_threads` in all (0 counts as 1), the threads of
+/// [`threads`]. With one worker every job runs on the calling thread, in
+/// `order`.
+///
+/// Callers from several threads outside any pool share the helpers. That
+/// is safe (each caller runs its own jobs if no helper is free), but a
+/// caller's scope ends only once its helper jobs have been dequeued, which
+/// can be after another caller's rollouts: give such callers
+/// `max_threads = Some(1)` or pools of their own.
+pub(crate) fn self_scheduled<T: Send>(
     order: &[usize],
     max_threads: Option<usize>,
     job: impl Fn(usize) -> T + Sync,
@@ -108,7 +122,12 @@ pub fn self_scheduled<T: Send>(
             }
         }
     };
-    match helpers().filter(|_| outside && workers > 1) {
+    let helpers = if outside && workers > 1 {
+        helpers()
+    } else {
+        None
+    };
+    match helpers {
         _ if workers == 1 => work(),
         Some(pool) => pool.in_place_scope(|s| {
             spawn_workers(s, workers - 1, &work);
@@ -148,7 +167,7 @@ mod tests {
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
     use std::time::Duration;
 
-    use super::{self_scheduled, threads};
+    use super::{helpers, self_scheduled, threads};
 
     /// Every index runs exactly once and its result lands at its index, on
     /// any number of threads, in any order, called from inside a pool or
@@ -193,12 +212,15 @@ mod tests {
     /// pool's threads; from inside a pool, they are that pool's threads.
     #[test]
     fn a_caller_outside_any_pool_is_one_of_the_workers() {
-        assert_eq!(threads(), rayon::current_num_threads());
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(3)
             .build()
             .unwrap();
+        // Regression: the helpers were once built on the first call from
+        // anywhere, sized by whatever pool that call came from.
+        assert!(pool.install(|| helpers().is_none()));
         assert_eq!(pool.install(threads), 3);
+        assert_eq!(threads(), rayon::current_num_threads());
         let caller = std::thread::current().id();
         let order: Vec<usize> = (0..6).collect();
         let ran_on = self_scheduled(&order, None, |_| {

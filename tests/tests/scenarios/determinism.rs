@@ -216,6 +216,12 @@ fn a_projection_is_the_same_on_the_calling_thread_and_its_helpers() {
             assert_eq!(on_caller, all, "one thread: every rollout on the caller");
         }
     }
+    // The first projection here ran inside a one-thread pool; the helpers
+    // are still sized by the global pool.
+    assert_eq!(
+        prospect_fetch_deliver::rollout_workers::threads(),
+        rayon::current_num_threads()
+    );
 }
 
 #[test]
