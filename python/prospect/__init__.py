@@ -148,6 +148,7 @@ def run(
     backend: Any = None,
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
+    projection_threads: Optional[int] = None,
 ) -> ScenarioRun:
     """One scenario run: every transport of `scene` (default: the breakfast
     scene), in order, in the simulated reality seeded with `seed`; with
@@ -155,7 +156,8 @@ def run(
     (`with_projected_task_tree`: `rollouts` per batch, up to `max_rollouts`,
     ranked by `cost`). `reproject` (metres, or (metres, radians)) projects
     again when re-perception moved the object by more than that.
-    `pose_margin` and `deadline_ms` are as for `project`.
+    `pose_margin`, `deadline_ms` and `projection_threads` are as for
+    `project`.
 
     `backend` replaces the simulated reality with process modules written in
     Python: an object with any of the methods `navigate(x, y, yaw)`,
@@ -198,6 +200,7 @@ def run(
         backend=backend,
         pose_margin=pose_margin,
         deadline_ms=deadline_ms,
+        projection_threads=projection_threads,
     )
     return ScenarioRun.from_native(native)
 
@@ -212,6 +215,7 @@ def project(
     cost: Cost = "distance",
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
+    projection_threads: Optional[int] = None,
 ) -> ProjectionRecord:
     """One projection of fetching and delivering `object` of `scene`
     (default: the breakfast scene) to its target, from the scene's initial
@@ -227,7 +231,10 @@ def project(
     paper's projection). `deadline_ms` bounds the projection's wall time:
     rollouts still running then stop at their next motion and the best one
     that succeeded in time is chosen (the default, None, keeps the result a
-    function of the seed alone).
+    function of the seed alone). `projection_threads` caps the threads that
+    run the rollouts, the calling one included (default: one per core; 1
+    runs them all on the calling thread and leaves the other cores to the
+    rest of the robot); without a deadline no result depends on it.
 
     >>> def fewest_failures_then_right_arm(rollout, base):
     ...     p = rollout.parameters
@@ -246,6 +253,7 @@ def project(
         cost_name=_cost_name(cost),
         pose_margin=pose_margin,
         deadline_ms=deadline_ms,
+        projection_threads=projection_threads,
     )
     return ProjectionRecord.from_native(native)
 

@@ -346,6 +346,7 @@ def run(
     backend: Optional[Any] = None,
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
+    projection_threads: Optional[int] = None,
 ) -> _NativeRun: ...
 def project(
     scene: Scene,
@@ -358,6 +359,7 @@ def project(
     cost_name: Optional[str] = None,
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
+    projection_threads: Optional[int] = None,
 ) -> _NativeRecord: ...
 def experiment(
     scene: Scene,

@@ -106,6 +106,20 @@ def test_project_pose_margin_and_deadline(scene: prospect.Scene) -> None:
         prospect.project(scene, "milk", pose_margin=float("inf"))
 
 
+def test_project_threads(scene: prospect.Scene) -> None:
+    # One thread runs every rollout on the calling thread; the result is the same as on every core.
+    alone = prospect.project(scene, "cup", seed=7, projection_threads=1)
+    shared = prospect.project(scene, "cup", seed=7)
+    assert all(r.wall_thread is None for r in alone.rollouts)
+    assert [(r.success, r.parameters, r.failures) for r in alone.rollouts] == [
+        (r.success, r.parameters, r.failures) for r in shared.rollouts
+    ]
+    assert alone.chosen == shared.chosen
+    assert len(prospect.run(scene, seed=7, project=True, projection_threads=1).transports) == 5
+    with pytest.raises(ValueError, match="projection_threads"):
+        prospect.project(scene, "cup", projection_threads=0)
+
+
 def test_experiment(scene: prospect.Scene) -> None:
     seen: list[tuple[int, int]] = []
     report = prospect.experiment(scene, runs=3, seed=5, threads=2, progress=lambda done, total: seen.append((done, total)))

@@ -9,7 +9,7 @@
 //! - **Whole rollouts, one at a time.** Splitting the batch in halves up
 //!   front, as a parallel iterator does, can leave one core idle while the
 //!   other runs two long rollouts. Taking them one at a time keeps every
-//!   core busy until the last one starts ([`self_scheduled`]).
+//!   core busy until the last one starts (`self_scheduled`).
 //! - **One thread per core, the caller included.** A caller from outside any
 //!   rayon pool works too: it starts at once instead of waiting for a pool
 //!   thread to wake. Its helpers are then a pool of one thread fewer than

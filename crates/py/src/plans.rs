@@ -144,13 +144,19 @@ fn settings(
     })
 }
 
-/// `s` with the pose margin (metres) and the wall-clock deadline
-/// (milliseconds) of `run` and `project`, checked.
+/// `s` with the pose margin (metres), the wall-clock deadline
+/// (milliseconds) and the thread cap of `run` and `project`, checked.
 fn with_budget(
     s: ProjectionSettings,
     pose_margin: f64,
     deadline_ms: Option<f64>,
+    projection_threads: Option<usize>,
 ) -> Result<ProjectionSettings, Error> {
+    if projection_threads == Some(0) {
+        return Err(Error::Value(
+            "projection_threads must be at least 1 (the calling thread), got 0".into(),
+        ));
+    }
     if !(pose_margin.is_finite() && pose_margin >= 0.0) {
         return Err(Error::Value(format!(
             "pose_margin must be a finite distance >= 0 (metres), got {pose_margin}"
@@ -170,6 +176,7 @@ fn with_budget(
     Ok(ProjectionSettings {
         pose_margin_m: pose_margin,
         deadline,
+        threads: projection_threads,
         ..s
     })
 }
@@ -228,7 +235,7 @@ fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
 /// fetch when `project` is true. Returns `(run dict, task tree,
 /// projections)`.
 #[pyfunction]
-#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None, pose_margin=0.05, deadline_ms=None))]
+#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None, pose_margin=0.05, deadline_ms=None, projection_threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
@@ -243,6 +250,7 @@ pub fn run(
     backend: Option<Py<PyAny>>,
     pose_margin: f64,
     deadline_ms: Option<f64>,
+    projection_threads: Option<usize>,
 ) -> Result<PyRun, Error> {
     let fatal = Fatal::default();
     let s = settings(
@@ -253,7 +261,7 @@ pub fn run(
         reproject_of(reproject)?,
         &fatal,
     )?;
-    let s = with_budget(s, pose_margin, deadline_ms)?;
+    let s = with_budget(s, pose_margin, deadline_ms, projection_threads)?;
     let domain = scene.domain.clone();
     let f = fatal.clone();
     let result = py.detach(move || -> Result<ScenarioRun, FetchDeliverError> {
@@ -280,7 +288,7 @@ pub fn run(
 /// the belief a search would leave (the scene's initial state). Returns
 /// `(record dict, [(rollout dict, task tree or None), ...])`.
 #[pyfunction]
-#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, pose_margin=0.05, deadline_ms=None))]
+#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, pose_margin=0.05, deadline_ms=None, projection_threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn project(
     py: Python<'_>,
@@ -293,10 +301,11 @@ pub fn project(
     cost_name: Option<String>,
     pose_margin: f64,
     deadline_ms: Option<f64>,
+    projection_threads: Option<usize>,
 ) -> Result<PyRecord, Error> {
     let fatal = Fatal::default();
     let s = settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?;
-    let s = with_budget(s, pose_margin, deadline_ms)?;
+    let s = with_budget(s, pose_margin, deadline_ms, projection_threads)?;
     let domain = scene.domain.clone();
     let sc = &domain.scene;
     let (obj, target) = projection_inputs(sc, object)?;
