@@ -320,6 +320,9 @@ pub fn project_recorded(
                     recorder,
                 )
             };
+            if let Some(tree) = &r.tree {
+                crate::rollout_workers::free_here_later(tree);
+            }
             r.wall_start_ms = wall_start_ms;
             r.wall_thread = rayon::current_thread_index();
             r

@@ -3,8 +3,8 @@
 //! it is free.
 //!
 //! A batch has only a few rollouts, and they differ in length by 10× (a
-//! first grasp that works against several relocations). Two things decide
-//! how well it uses the cores:
+//! first grasp that works against several relocations). Three things
+//! decide how well it uses the cores:
 //!
 //! - **Whole rollouts, one at a time.** Splitting the batch in halves up
 //!   front, as a parallel iterator does, can leave one core idle while the
@@ -21,15 +21,43 @@
 //!   global pool's threads as helpers and 1.16–1.21 ms with these (parallel
 //!   efficiency 0.77–0.79 and 0.80–0.82); rollouts on a helper ran
 //!   1.13–1.17× as long as alone with the global pool, 1.10× with these. A
-//!   caller inside a rayon pool (the
-//!   experiment's runs, a user's `pool.install`) shares that pool's threads
-//!   as before.
+//!   caller inside a rayon pool (the experiment's runs, a user's
+//!   `pool.install`) shares that pool's threads as before.
+//! - **A helper frees the trees it built, in its idle time.** A rollout's
+//!   task tree is most of what it allocates, and the caller drops the
+//!   record. Under mimalloc, memory another thread frees goes back to its
+//!   owner later, last touched by the other core, and the helper's next
+//!   rollouts ran slower for it. So a helper keeps a handle on up to
+//!   [`KEPT_TREES`] trees it built, and once no batch runs it frees those
+//!   nobody else holds any more, 64 tasks at a time, stopping as soon as a
+//!   batch starts. In alternating bench runs the projection after a pause
+//!   (`parallel_efficiency_cold_pool`) went from 0.70 to 0.74–0.76, back to
+//!   back from 0.82 to 0.83–0.84 (three pairs). A released tree waits for
+//!   the end of the next batch to be freed.
 //!
 //! Which thread runs what changes no result: every job is a function of its
 //! index, and results come back by index.
 
+use std::cell::RefCell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, OnceLock};
+
+use prospect_plan_core::{TaskNode, TaskTree};
+
+/// The helper pool, once built.
+static HELPERS: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
+
+/// Batches that callers outside any pool have handed to the helpers and
+/// that have not ended: while there is one, a helper frees nothing.
+static BATCHES_RUNNING: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// On a helper thread: handles on the task trees it built.
+    static BUILT_HERE: RefCell<Vec<TaskTree>> = const { RefCell::new(Vec::new()) };
+    /// On a helper thread: the nodes of trees it built that nobody holds
+    /// any more, being freed a few at a time.
+    static TO_FREE: RefCell<Vec<Vec<TaskNode>>> = const { RefCell::new(Vec::new()) };
+}
 
 /// The threads that help a caller from outside any rayon pool: a pool of
 /// one thread fewer than rayon's global pool has (so `RAYON_NUM_THREADS` and
@@ -39,7 +67,6 @@ use std::sync::{Mutex, OnceLock};
 /// built (then the global pool helps, as it would without this; the library
 /// has nowhere to report why).
 fn helpers() -> Option<&'static rayon::ThreadPool> {
-    static HELPERS: OnceLock<Option<rayon::ThreadPool>> = OnceLock::new();
     if rayon::current_thread_index().is_some() {
         return None;
     }
@@ -129,11 +156,15 @@ pub(crate) fn self_scheduled<T: Send>(
     };
     match helpers {
         _ if workers == 1 => work(),
-        Some(pool) => pool.in_place_scope(|s| {
-            spawn_workers(s, workers - 1, &work);
-            work();
-            all_done();
-        }),
+        Some(pool) => {
+            BATCHES_RUNNING.fetch_add(1, Ordering::AcqRel);
+            let _ended = BatchEnded(pool);
+            pool.in_place_scope(|s| {
+                spawn_workers(s, workers - 1, &work);
+                work();
+                all_done();
+            });
+        }
         None => rayon::in_place_scope(|s| {
             spawn_workers(s, workers - 1, &work);
             work();
@@ -153,6 +184,80 @@ fn spawn_workers<'scope>(s: &rayon::Scope<'scope>, count: usize, work: &'scope (
     }
 }
 
+/// Whether this thread is one of the helpers.
+fn on_a_helper() -> bool {
+    HELPERS
+        .get()
+        .and_then(Option::as_ref)
+        .is_some_and(|h| h.current_thread_index().is_some())
+}
+
+/// On a helper thread, keeps a handle on `tree`, which this thread built,
+/// so that this thread frees it once nobody else holds it, in its idle time
+/// after a batch ([`free_in_idle_time`]). Elsewhere it does nothing.
+///
+/// Why: a rollout's task tree is most of what the rollout allocates (about
+/// 1,300 bytes in 13 blocks per task), and the caller drops the record.
+/// Under mimalloc, memory that another thread frees goes back to its owner
+/// later, last touched by the other core, and the helper's next rollouts
+/// ran slower for it.
+///
+/// A helper keeps at most [`KEPT_TREES`] handles: trees it built beyond
+/// those are freed by whoever drops them last, as any value is. So at most
+/// that many released trees wait for the next batch's end to be freed.
+pub(crate) fn free_here_later(tree: &TaskTree) {
+    if on_a_helper() {
+        keep_here(tree);
+    }
+}
+
+/// Keeps a handle on `tree` in this thread's list, up to [`KEPT_TREES`].
+fn keep_here(tree: &TaskTree) {
+    BUILT_HERE.with(|b| {
+        let mut b = b.borrow_mut();
+        if b.len() < KEPT_TREES {
+            b.push(tree.clone());
+        }
+    });
+}
+
+/// How many task trees a helper keeps handles on to free them itself (see
+/// the module docs): its share of several projections of 4 rollouts. At
+/// most that many released trees wait for the end of the next batch.
+pub const KEPT_TREES: usize = 16;
+
+/// Frees, on this helper thread, the trees it built that nobody holds any
+/// more, and stops as soon as a batch is running (the rest waits for the
+/// next idle time).
+fn free_in_idle_time() {
+    free_released(|| BATCHES_RUNNING.load(Ordering::Acquire) == 0);
+}
+
+/// Frees the trees kept on this thread that nobody else holds, 64 tasks at
+/// a time while `idle()` says so.
+fn free_released(idle: impl Fn() -> bool) {
+    const TASKS_AT_A_TIME: usize = 64;
+    let kept = BUILT_HERE.with(|b| std::mem::take(&mut *b.borrow_mut()));
+    let mut held = Vec::with_capacity(kept.len());
+    for tree in kept {
+        match tree.into_nodes() {
+            Ok(nodes) => TO_FREE.with(|f| f.borrow_mut().push(nodes)),
+            Err(tree) => held.push(tree),
+        }
+    }
+    BUILT_HERE.with(|b| b.borrow_mut().extend(held));
+    while idle() {
+        let Some(mut nodes) = TO_FREE.with(|f| f.borrow_mut().pop()) else {
+            return;
+        };
+        let keep = nodes.len().saturating_sub(TASKS_AT_A_TIME);
+        nodes.truncate(keep);
+        if !nodes.is_empty() {
+            TO_FREE.with(|f| f.borrow_mut().push(nodes));
+        }
+    }
+}
+
 /// Counts one finished job of [`self_scheduled`] when dropped.
 struct Finished<'a>(&'a AtomicUsize);
 
@@ -162,12 +267,24 @@ impl Drop for Finished<'_> {
     }
 }
 
+/// Ends a batch handed to the helpers when dropped (also on unwind): once
+/// no batch runs, every helper frees what it can in its idle time.
+struct BatchEnded(&'static rayon::ThreadPool);
+
+impl Drop for BatchEnded {
+    fn drop(&mut self) {
+        if BATCHES_RUNNING.fetch_sub(1, Ordering::AcqRel) == 1 {
+            self.0.spawn_broadcast(|_| free_in_idle_time());
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
     use std::time::Duration;
 
-    use super::{helpers, self_scheduled, threads};
+    use super::{KEPT_TREES, helpers, self_scheduled, threads};
 
     /// Every index runs exactly once and its result lands at its index, on
     /// any number of threads, in any order, called from inside a pool or
@@ -251,6 +368,46 @@ mod tests {
         });
         assert!(ran_on.iter().all(|t| *t == Some(caller)));
         assert_eq!(started.into_inner().unwrap(), order);
+    }
+
+    /// A thread frees the trees it kept once nobody else holds them, only
+    /// while idle, and keeps those still held; it keeps at most
+    /// `KEPT_TREES` handles.
+    #[test]
+    fn kept_trees_are_freed_once_released_and_idle() {
+        use prospect_plan_core::{TaskNode, TaskTree};
+        std::thread::spawn(|| {
+            let waiting = || {
+                let kept = super::BUILT_HERE.with(|b| b.borrow().len());
+                let freeing = super::TO_FREE.with(|f| f.borrow().len());
+                (kept, freeing)
+            };
+            let big: Vec<TaskNode> = Vec::new();
+            let trees: Vec<TaskTree> = (0..2 * KEPT_TREES + 4)
+                .map(|_| TaskTree::from_nodes(big.clone()))
+                .collect();
+            trees.iter().for_each(super::keep_here);
+            super::free_released(|| true);
+            assert_eq!(waiting(), (KEPT_TREES, 0), "held: kept, up to the cap");
+            drop(trees);
+            super::free_released(|| false);
+            assert_eq!(waiting(), (0, KEPT_TREES), "released, not idle: not freed");
+            super::free_released(|| true);
+            assert_eq!(waiting(), (0, 0), "released and idle: freed");
+        })
+        .join()
+        .unwrap();
+    }
+
+    /// Outside the helpers, nothing is kept.
+    #[test]
+    fn only_helpers_keep_trees() {
+        std::thread::spawn(|| {
+            super::free_here_later(&prospect_plan_core::TaskTree::from_nodes(Vec::new()));
+            assert_eq!(super::BUILT_HERE.with(|b| b.borrow().len()), 0);
+        })
+        .join()
+        .unwrap();
     }
 
     /// A job that panics on a helper thread does not leave a caller from

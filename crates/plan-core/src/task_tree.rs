@@ -141,6 +141,21 @@ impl TaskTree {
         &self.nodes
     }
 
+    /// The nodes, if this is the only handle on them (no clone of the tree
+    /// is alive); otherwise the tree back.
+    ///
+    /// ```
+    /// # use prospect_plan_core::TaskTree;
+    /// let tree = TaskTree::from_nodes(Vec::new());
+    /// let copy = tree.clone();
+    /// let tree = tree.into_nodes().unwrap_err(); // `copy` shares them
+    /// drop(copy);
+    /// assert!(tree.into_nodes().is_ok());
+    /// ```
+    pub fn into_nodes(self) -> Result<Vec<TaskNode>, TaskTree> {
+        Arc::try_unwrap(self.nodes).map_err(|nodes| TaskTree { nodes })
+    }
+
     /// The number of tasks, the root included.
     pub fn len(&self) -> usize {
         self.nodes.len()
