@@ -283,6 +283,12 @@ pub struct BenchArgs {
     /// parallel figures.
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub projections: u32,
+    /// Untimed runs of each projection before each way (one thread, all
+    /// cores) is timed, back to back the same way. For the parallel way the
+    /// first of them follows the one-thread runs, while the helper thread
+    /// slept: that one gives the cold figure.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub warmups: u32,
 }
 
 /// The cost functions the CLI offers (Rust and Python users can pass any).

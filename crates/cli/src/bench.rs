@@ -11,12 +11,13 @@
 //! - transport rollouts (fetch and deliver of one object, with their
 //!   retries) on one core, the projection of 4 rollouts called from the
 //!   main thread (it and its helpers, one thread per core: see
-//!   `rollout_workers`), and its parallel efficiency: the speed-up over the very
-//!   same projection (same seeds, same first choices, same outcomes) with
-//!   every rollout on the main thread (`threads: Some(1)`), divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right
-//!   after an untimed run of the same projection the same way (warm
-//!   caches), and the same with the pool's first run after it slept
-//!   (`parallel_efficiency_cold_pool`); also the share of
+//!   `rollout_workers`), and its parallel efficiency: the speed-up over
+//!   the very same projection (same seeds, same first choices, same
+//!   outcomes) with every rollout on the main thread (`threads: Some(1)`),
+//!   divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right after
+//!   `--warmups` untimed runs of the same projection the same way (warm
+//!   caches), and the same with the first run on all cores after the
+//!   helper slept (`parallel_efficiency_cold_pool`); also the share of
 //!   that in the rollouts alone (their single-thread times over
 //!   `cores_used ×` the parallel wall time, which leaves out the
 //!   projection's own work: forks, introspection, ranking); and what
@@ -303,13 +304,21 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
                 domain.rollout_durations.restore(&history);
                 project(&domain, breakfast, &t.object, &t.target, settings, seed)
             };
-            // Each way is timed warm, right after an untimed run of the same
-            // projection, as benchmarks do. The first run on the pool comes
-            // after the one-thread runs, while its threads slept: that is
-            // the cold figure.
-            run(&alone);
+            // Each way is timed warm, right after `warmups` untimed runs of
+            // the same projection the same way, back to back, as benchmarks
+            // do. (With one, the helper had slept through the one-thread
+            // runs and was still colder than the calling thread: 0.75-0.79
+            // against 0.82-0.84 with three, alternating.) The first run on
+            // all cores comes after the one-thread runs, while the helper
+            // slept: that is the cold figure.
+            for _ in 0..a.warmups {
+                run(&alone);
+            }
             let single = run(&alone);
             let cold = run(&four);
+            for _ in 1..a.warmups {
+                run(&four);
+            }
             let parallel = run(&four);
             deterministic &= outcomes(&single) == outcomes(&parallel);
             deterministic &= outcomes(&single) == outcomes(&cold);
