@@ -32,8 +32,8 @@
 //!   nobody else holds any more, 64 tasks at a time, stopping as soon as a
 //!   batch starts. In alternating bench runs the projection after a pause
 //!   (`parallel_efficiency_cold_pool`) went from 0.70 to 0.74–0.76, back to
-//!   back from 0.82 to 0.83–0.84 (three pairs). A released tree waits for
-//!   the end of the next batch to be freed.
+//!   back from 0.82 to 0.83, within the noise (three pairs). A released
+//!   tree waits for the end of the next batch to be freed.
 //!
 //! Which thread runs what changes no result: every job is a function of its
 //! index, and results come back by index.
@@ -197,7 +197,8 @@ fn on_a_helper() -> bool {
 /// after a batch ([`free_in_idle_time`]). Elsewhere it does nothing.
 ///
 /// Why: a rollout's task tree is most of what the rollout allocates (about
-/// 1,300 bytes in 13 blocks per task), and the caller drops the record.
+/// 1,350–1,450 bytes in 12–14 blocks per task, for the breakfast objects),
+/// and the caller drops the record.
 /// Under mimalloc, memory that another thread frees goes back to its owner
 /// later, last touched by the other core, and the helper's next rollouts
 /// ran slower for it.
