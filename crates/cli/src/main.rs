@@ -68,3 +68,35 @@ fn quiet_on_closed_pipe() {
         default(info);
     }));
 }
+
+#[cfg(test)]
+mod tests {
+    /// The kilobytes of this process's memory in transparent huge pages.
+    fn anon_huge_kb() -> u64 {
+        std::fs::read_to_string("/proc/self/smaps_rollup")
+            .unwrap_or_default()
+            .lines()
+            .find_map(|l| l.strip_prefix("AnonHugePages:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .unwrap_or(0)
+    }
+
+    /// Regression: mimalloc asked the kernel for transparent huge pages, and
+    /// the first touch of each 2 MiB page stalled a rollout while the kernel
+    /// zeroed it (ARCHITECTURE.md, "Allocation"). Where the kernel makes
+    /// huge pages only when asked (`madvise`, as on this machine), the
+    /// allocator must not ask; elsewhere the test has nothing to check.
+    #[test]
+    fn the_allocator_asks_for_no_transparent_huge_pages() {
+        let mode = std::fs::read_to_string("/sys/kernel/mm/transparent_hugepage/enabled")
+            .unwrap_or_default();
+        if !mode.contains("[madvise]") {
+            return;
+        }
+        // 256 MiB through the global allocator, every page touched.
+        let blocks: Vec<Vec<u8>> = (0..256).map(|_| vec![1u8; 1 << 20]).collect();
+        let huge = anon_huge_kb();
+        assert!(blocks.iter().all(|b| b[b.len() - 1] == 1));
+        assert_eq!(huge, 0, "{huge} kB of this process are in huge pages");
+    }
+}
