@@ -25,8 +25,9 @@
 //!   could do, what taking them in index order gives, what the order the
 //!   projection chose (longest expected first) gives, how much longer the
 //!   rollouts take when they run beside each other (on the calling thread
-//!   and on a helper thread), when the helper thread starts its first rollout
-//!   and what follows the last one;
+//!   and on a helper thread, the helper's also split into the first rollout
+//!   it runs in a projection and the later ones), when the helper thread
+//!   starts its first rollout and what follows the last one;
 //! - scenario runs without and with projection.
 //!
 //! Every figure is a median of repeated measurements.
@@ -287,6 +288,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut order_bound = Vec::new();
     let (mut second_start, mut after_last) = (Vec::new(), Vec::new());
     let (mut caller_slowdown, mut worker_slowdown) = (Vec::new(), Vec::new());
+    let (mut worker_first_slowdown, mut worker_later_slowdown) = (Vec::new(), Vec::new());
     let mut cold_efficiency = Vec::new();
     let mut deterministic = true;
     let mut successes = 0usize;
@@ -370,13 +372,30 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             after_last.push(parallel.wall_ms - last_end);
             slowdown.push(together / sum.max(f64::MIN_POSITIVE));
             // The same, per rollout, split by the thread that ran it in
-            // parallel: the calling thread or a helper thread.
+            // parallel: the calling thread or a helper thread; a helper's
+            // also by whether it was the first it ran in this projection
+            // (right after it woke) or a later one.
+            let first_on = |thread: Option<usize>| {
+                parallel
+                    .rollouts
+                    .iter()
+                    .filter(|r| r.wall_thread == thread)
+                    .min_by(|a, b| a.wall_start_ms.total_cmp(&b.wall_start_ms))
+                    .map(|r| r.index)
+            };
             for (r, &alone) in parallel.rollouts.iter().zip(&times) {
                 if alone > 0.0 {
                     let ratio = r.wall_ms / alone;
                     match r.wall_thread {
                         None => caller_slowdown.push(ratio),
-                        Some(_) => worker_slowdown.push(ratio),
+                        Some(_) => {
+                            worker_slowdown.push(ratio);
+                            if first_on(r.wall_thread) == Some(r.index) {
+                                worker_first_slowdown.push(ratio);
+                            } else {
+                                worker_later_slowdown.push(ratio);
+                            }
+                        }
                     }
                 }
             }
@@ -445,6 +464,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "parallel_rollout_slowdown": median(slowdown),
         "parallel_rollout_slowdown_calling_thread": median(caller_slowdown),
         "parallel_rollout_slowdown_pool_thread": median(worker_slowdown),
+        "parallel_rollout_slowdown_pool_thread_first": median(worker_first_slowdown),
+        "parallel_rollout_slowdown_pool_thread_later": median(worker_later_slowdown),
         "parallel_cores_used": cores_used,
         "parallel_same_outcomes": deterministic,
         "scenario_run_ms": scenario_ms,
@@ -567,6 +588,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         ("parallel_efficiency_order_bound", 2),
         ("parallel_rollout_slowdown_calling_thread", 2),
         ("parallel_rollout_slowdown_pool_thread", 2),
+        ("parallel_rollout_slowdown_pool_thread_first", 2),
+        ("parallel_rollout_slowdown_pool_thread_later", 2),
         ("parallel_second_worker_start_ms", 3),
         ("parallel_after_last_rollout_ms", 3),
     ] {
