@@ -309,8 +309,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             // Each way is timed warm, right after `warmups` untimed runs of
             // the same projection the same way, back to back, as benchmarks
             // do. (With one, the helper had slept through the one-thread
-            // runs and was still colder than the calling thread: 0.75-0.79
-            // against 0.82-0.84 with three, alternating.) The first run on
+            // runs and was still colder than the calling thread: in 13
+            // alternating pairs, three gave the higher efficiency in 12.)
+            // The first run on
             // all cores comes after the one-thread runs, while the helper
             // slept: that is the cold figure.
             for _ in 0..a.warmups {

@@ -149,12 +149,12 @@ pub(crate) fn self_scheduled<T: Send>(
             }
         }
     };
-    let helpers = if outside && workers > 1 {
+    let pool = if outside && workers > 1 {
         helpers()
     } else {
         None
     };
-    match helpers {
+    match pool {
         _ if workers == 1 => work(),
         Some(pool) => {
             BATCHES_RUNNING.fetch_add(1, Ordering::AcqRel);
@@ -383,9 +383,8 @@ mod tests {
                 let freeing = super::TO_FREE.with(|f| f.borrow().len());
                 (kept, freeing)
             };
-            let big: Vec<TaskNode> = Vec::new();
             let trees: Vec<TaskTree> = (0..2 * KEPT_TREES + 4)
-                .map(|_| TaskTree::from_nodes(big.clone()))
+                .map(|_| TaskTree::from_nodes(Vec::<TaskNode>::new()))
                 .collect();
             trees.iter().for_each(super::keep_here);
             super::free_released(|| true);
