@@ -179,7 +179,7 @@ impl ProcessModules for Projection {
         self.on_time()?;
         let g = self.teleporter.gripper(arm)?;
         self.world
-            .attach(object, &g.tool)
+            .attach(object, g.tool)
             .map_err(|e| Failure::new(FailureClass::GripperLowLevel, format!("grip: {e}")))?;
         Ok(secs(self.timing.gripper_s))
     }
@@ -187,7 +187,7 @@ impl ProcessModules for Projection {
     fn release(&mut self, arm: &str) -> Result<Duration, Failure> {
         self.on_time()?;
         let g = self.teleporter.gripper(arm)?;
-        release_from(&mut self.world, &g.tool)?;
+        release_from(&mut self.world, g.tool)?;
         g.open_to(&mut self.world, g.max_opening())?;
         Ok(secs(self.timing.gripper_s))
     }
@@ -211,7 +211,7 @@ pub(crate) fn detections(
 
 /// Detaches whatever is attached to link `tool` in `world`.
 pub(crate) fn release_from(world: &mut World, tool: &str) -> Result<(), Failure> {
-    let statics = world.statics().clone();
+    let statics = world.statics();
     let tool_link = statics.robot().model().link_index(tool);
     let held: Vec<String> = statics
         .objects()

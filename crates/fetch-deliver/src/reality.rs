@@ -232,15 +232,15 @@ impl ProcessModules for SimulatedReality {
             )
             .with_detail("arm", arm));
         }
-        self.truth.attach(object, &g.tool).map_err(err)?;
-        self.belief.attach(object, &g.tool).map_err(err)?;
+        self.truth.attach(object, g.tool).map_err(err)?;
+        self.belief.attach(object, g.tool).map_err(err)?;
         Ok(secs(self.timing.gripper_s))
     }
 
     fn release(&mut self, arm: &str) -> Result<Duration, Failure> {
         let g = self.teleporter.gripper(arm)?;
-        release_from(&mut self.truth, &g.tool)?;
-        release_from(&mut self.belief, &g.tool)?;
+        release_from(&mut self.truth, g.tool)?;
+        release_from(&mut self.belief, g.tool)?;
         g.open_to(&mut self.truth, g.max_opening())?;
         self.sync_robot()?;
         Ok(secs(self.timing.gripper_s))

@@ -82,20 +82,24 @@ fn ring_stream(
         yaw_sigma: 0.15,
     };
     let mut left = count;
-    // The collision buffers live as long as the stream; the world is the
-    // belief at each sample (the robot and the objects move in between).
+    // The collision buffers and the parked robot's world live as long as
+    // the stream; the world takes the belief's state at each sample (the
+    // robot and the objects move in between). Nothing shared is cloned per
+    // sample: the rollouts on every core share the domain and the static
+    // world, and each clone of theirs bounces a reference count between the
+    // cores.
     let mut scratch = None;
+    let mut parked = None;
     Solutions::from_fn(move |agent: &mut Agent| {
         if left == 0 {
             return None;
         }
         left -= 1;
-        let domain = agent.domain.clone();
-        let scratch = scratch.get_or_insert_with(|| domain.scene.statics.scratch());
-        let mut footprint = ParkedFootprint::new(agent, scratch);
+        let scratch = scratch.get_or_insert_with(|| agent.domain.scene.statics.scratch());
+        let mut footprint = ParkedFootprint::new(&mut parked, agent, scratch);
         let b = ring.sample_where(
-            &domain.floor_plan,
-            domain.footprint,
+            &agent.domain.floor_plan,
+            agent.domain.footprint,
             &mut agent.rng,
             COSTMAP_TRIES,
             |b| footprint.is_free(b),
@@ -108,14 +112,21 @@ fn ring_stream(
 /// offers only base poses where these shapes touch neither the environment
 /// nor an object (the robot's footprint in the map, made exact).
 struct ParkedFootprint<'s> {
-    world: Option<prospect_world::World>,
+    world: Option<&'s mut prospect_world::World>,
     scratch: &'s mut prospect_world::CollisionScratch,
 }
 
 impl<'s> ParkedFootprint<'s> {
-    fn new(agent: &Agent, scratch: &'s mut prospect_world::CollisionScratch) -> Self {
-        let mut world = agent.pm.belief().fork();
-        let mut state = world.state().clone();
+    /// The belief of `agent` with the arms parked, in `world` (a fork of
+    /// the belief made on the first call, given the belief's state after).
+    fn new(
+        world: &'s mut Option<prospect_world::World>,
+        agent: &Agent,
+        scratch: &'s mut prospect_world::CollisionScratch,
+    ) -> Self {
+        let belief = agent.pm.belief();
+        let world = world.get_or_insert_with(|| belief.fork());
+        let mut state = belief.state().clone();
         agent.domain.kinematics.park(&mut state);
         let world = world.set_state(state).ok().map(|()| world);
         ParkedFootprint { world, scratch }

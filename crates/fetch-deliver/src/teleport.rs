@@ -10,6 +10,7 @@ use std::sync::Arc;
 use nalgebra::Isometry3;
 use prospect_ik::{Chain, IkConfig, IkWorkspace, solve_with};
 use prospect_plan_core::{Failure, FailureClass};
+use prospect_world::description::GripperDescription;
 use prospect_world::{Body, CollisionQuery, CollisionScratch, StaticWorld, World, WorldError};
 
 use crate::error::FetchDeliverError;
@@ -148,6 +149,48 @@ pub fn planning_ik_config() -> IkConfig {
     }
 }
 
+/// Collision failure of `class` naming every colliding pair in `scratch`.
+fn collision_failure(
+    scratch: &CollisionScratch,
+    world: &World,
+    class: FailureClass,
+    what: &str,
+) -> Failure {
+    let pairs = world.named_pairs(scratch);
+    let mut f = Failure::new(class, format!("{what} in collision"));
+    for p in pairs {
+        f = f.with_collision(p.a.1, p.b.1);
+    }
+    f
+}
+
+/// Whether the robot in `world` collides with anything, contacts of the
+/// gripper of `arm` with the object `touching` excepted (see
+/// [`Teleporter::robot_collides`]).
+fn robot_collides_in(
+    scratch: &mut CollisionScratch,
+    world: &World,
+    arm: Option<&ArmKinematics>,
+    touching: Option<usize>,
+) -> Result<bool, Failure> {
+    if !world
+        .check(scratch, &CollisionQuery::robot())
+        .map_err(world_failure)?
+    {
+        return Ok(false);
+    }
+    let (Some(arm), Some(obj)) = (arm, touching) else {
+        return Ok(true);
+    };
+    let allowed = |a: Body, b: Body| match (a, b) {
+        (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
+            o == obj && arm.gripper_links.contains(&l)
+        }
+        _ => false,
+    };
+    Ok(scratch.pairs().iter().any(|p| !allowed(p.a, p.b)))
+}
+
 fn world_failure(e: WorldError) -> Failure {
     Failure::new(FailureClass::Simple, format!("world: {e}"))
 }
@@ -171,16 +214,6 @@ impl Teleporter {
     /// The robot's kinematics.
     pub fn kinematics(&self) -> &Kinematics {
         &self.kinematics
-    }
-
-    /// Collision failure of `class` naming every colliding pair in the scratch.
-    fn collision_failure(&self, world: &World, class: FailureClass, what: &str) -> Failure {
-        let pairs = world.named_pairs(&self.scratch);
-        let mut f = Failure::new(class, format!("{what} in collision"));
-        for p in pairs {
-            f = f.with_collision(p.a.1, p.b.1);
-        }
-        f
     }
 
     /// Puts the base of `world` at `goal` and checks the robot against the
@@ -225,7 +258,8 @@ impl Teleporter {
             .check(&mut self.scratch, &query)
             .map_err(world_failure)?
         {
-            return Err(self.collision_failure(
+            return Err(collision_failure(
+                &self.scratch,
                 world,
                 FailureClass::NavigationGoalInCollision,
                 "base goal",
@@ -242,22 +276,7 @@ impl Teleporter {
         arm: Option<&ArmKinematics>,
         touching: Option<usize>,
     ) -> Result<bool, Failure> {
-        if !world
-            .check(&mut self.scratch, &CollisionQuery::robot())
-            .map_err(world_failure)?
-        {
-            return Ok(false);
-        }
-        let (Some(arm), Some(obj)) = (arm, touching) else {
-            return Ok(true);
-        };
-        let allowed = |a: Body, b: Body| match (a, b) {
-            (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
-                o == obj && arm.gripper_links.contains(&l)
-            }
-            _ => false,
-        };
-        Ok(self.scratch.pairs().iter().any(|p| !allowed(p.a, p.b)))
+        robot_collides_in(&mut self.scratch, world, arm, touching)
     }
 
     /// Moves the tool of `arm` through `key_poses`: for each, a reach test,
@@ -272,30 +291,41 @@ impl Teleporter {
         touching: Option<&str>,
         seed: u64,
     ) -> Result<(), Failure> {
-        let kin = self.kinematics.clone();
-        let arm_k = kin.arm(arm).ok_or_else(|| {
+        // Borrowed field by field: the kinematics and the static world are
+        // shared by the rollouts on every core, and cloning their `Arc`s
+        // here, once per motion, bounced the reference counts between the
+        // cores.
+        let Teleporter {
+            statics,
+            kinematics,
+            scratch,
+            ik,
+            mount_q,
+            arm_q,
+            ik_config,
+            pose_margin_m,
+        } = self;
+        let arm_k = kinematics.arm(arm).ok_or_else(|| {
             Failure::new(
                 FailureClass::ManipulationPoseUnreachable,
                 format!("the robot has no arm \"{arm}\""),
             )
         })?;
         let touching = match touching {
-            Some(name) => Some(self.statics.object_index(name).map_err(world_failure)?),
+            Some(name) => Some(statics.object_index(name).map_err(world_failure)?),
             None => None,
         };
-        let statics = self.statics.clone();
         let chain = &statics.robot().arms()[arm_k.index].chain;
         for (k, target) in key_poses.iter().enumerate() {
             let state = world.state();
-            self.mount_q.clear();
-            self.mount_q
-                .extend(arm_k.mount_variables.iter().map(|&v| state.q[v]));
+            mount_q.clear();
+            mount_q.extend(arm_k.mount_variables.iter().map(|&v| state.q[v]));
             let b = state.base;
             let base = Isometry3::new(
                 nalgebra::Vector3::new(b.x, b.y, 0.0),
                 nalgebra::Vector3::z() * b.yaw,
             );
-            let mount = base * arm_k.mount.fk(&self.mount_q);
+            let mount = base * arm_k.mount.fk(mount_q);
             let local = mount.inv_mul(target);
             let beyond = chain.reach_excess(&local);
             if beyond > 0.0 {
@@ -307,21 +337,20 @@ impl Teleporter {
                 .with_detail("arm", arm)
                 .with_detail("key-pose", k as f64));
             }
-            self.arm_q.clear();
-            self.arm_q
-                .extend(arm_k.variables.iter().map(|&v| state.q[v]));
-            let mut config = self.ik_config.clone();
+            arm_q.clear();
+            arm_q.extend(arm_k.variables.iter().map(|&v| state.q[v]));
+            let mut config = ik_config.clone();
             config.seed = seed.wrapping_add(k as u64);
-            match solve_with(chain, &local, &self.arm_q, &config, &mut self.ik) {
+            match solve_with(chain, &local, arm_q, &config, ik) {
                 Ok(sol) => {
-                    if self.pose_margin_m > 0.0 {
-                        self.check_margin(chain, &mount, target, &sol.q, &config)
+                    if *pose_margin_m > 0.0 {
+                        margin_holds(ik, *pose_margin_m, chain, &mount, target, &sol.q, &config)
                             .map_err(|residual| {
                                 Failure::new(
                                     FailureClass::ManipulationPoseUnreachable,
                                     format!(
                                         "key pose {k} is not reachable {:.3} m around it",
-                                        self.pose_margin_m
+                                        *pose_margin_m
                                     ),
                                 )
                                 .with_ik_residual(residual)
@@ -355,60 +384,60 @@ impl Teleporter {
                     ));
                 }
             }
-            if self.robot_collides(world, Some(arm_k), touching)? {
-                return Err(self
-                    .collision_failure(
-                        world,
-                        FailureClass::ManipulationGoalInCollision,
-                        &format!("key pose {k}"),
-                    )
-                    .with_detail("arm", arm)
-                    .with_detail("key-pose", k as f64));
+            if robot_collides_in(scratch, world, Some(arm_k), touching)? {
+                return Err(collision_failure(
+                    scratch,
+                    world,
+                    FailureClass::ManipulationGoalInCollision,
+                    &format!("key pose {k}"),
+                )
+                .with_detail("arm", arm)
+                .with_detail("key-pose", k as f64));
             }
         }
         Ok(())
     }
 }
 
-impl Teleporter {
-    /// Solves IK for `target` moved by the pose margin along +x, -x, +y and
-    /// -y of the world, each from the solution `q` of the target itself (so
-    /// a reachable neighbour converges in a few iterations): `Err` with the
-    /// residual of the first neighbour that is out of reach.
-    fn check_margin(
-        &mut self,
-        chain: &prospect_ik::Chain,
-        mount: &Isometry3<f64>,
-        target: &Isometry3<f64>,
-        q: &[f64],
-        config: &IkConfig,
-    ) -> Result<(), f64> {
-        let m = self.pose_margin_m;
-        let config = IkConfig {
-            max_restarts: 2,
-            ..config.clone()
-        };
-        for (dx, dy) in [(m, 0.0), (-m, 0.0), (0.0, m), (0.0, -m)] {
-            let mut moved = *target;
-            moved.translation.vector += nalgebra::Vector3::new(dx, dy, 0.0);
-            let local = mount.inv_mul(&moved);
-            if !chain.may_reach(&local) {
-                return Err(m);
-            }
-            if let Err(e) = solve_with(chain, &local, q, &config, &mut self.ik) {
-                return Err(match e {
-                    prospect_ik::IkError::NotConverged {
-                        position_error,
-                        orientation_error,
-                        ..
-                    } => position_error + orientation_error,
-                    _ => m,
-                });
-            }
+/// Solves IK for `target` moved by the pose margin `m` along +x, -x, +y and
+/// -y of the world, each from the solution `q` of the target itself (so a
+/// reachable neighbour converges in a few iterations): `Err` with the
+/// residual of the first neighbour that is out of reach.
+fn margin_holds(
+    ik: &mut IkWorkspace,
+    m: f64,
+    chain: &prospect_ik::Chain,
+    mount: &Isometry3<f64>,
+    target: &Isometry3<f64>,
+    q: &[f64],
+    config: &IkConfig,
+) -> Result<(), f64> {
+    let config = IkConfig {
+        max_restarts: 2,
+        ..config.clone()
+    };
+    for (dx, dy) in [(m, 0.0), (-m, 0.0), (0.0, m), (0.0, -m)] {
+        let mut moved = *target;
+        moved.translation.vector += nalgebra::Vector3::new(dx, dy, 0.0);
+        let local = mount.inv_mul(&moved);
+        if !chain.may_reach(&local) {
+            return Err(m);
         }
-        Ok(())
+        if let Err(e) = solve_with(chain, &local, q, &config, ik) {
+            return Err(match e {
+                prospect_ik::IkError::NotConverged {
+                    position_error,
+                    orientation_error,
+                    ..
+                } => position_error + orientation_error,
+                _ => m,
+            });
+        }
     }
+    Ok(())
+}
 
+impl Teleporter {
     /// Points the camera of the robot in `world` at `point` by setting its
     /// pan and tilt joints (as far as the description names them):
     /// `ptu-goal-unreachable` if the point is outside their limits.
@@ -567,8 +596,9 @@ impl Teleporter {
         Ok(seen)
     }
 
-    /// The gripper of `arm`.
-    pub fn gripper(&self, arm: &str) -> Result<GripperHandle, Failure> {
+    /// The gripper of `arm`, borrowed from the robot's description (a
+    /// rollout asks for it at every gripper motion: nothing is copied).
+    pub fn gripper(&self, arm: &str) -> Result<GripperHandle<'_>, Failure> {
         let robot = self.statics.robot();
         let a = robot.arm(arm).ok_or_else(|| {
             Failure::new(
@@ -576,48 +606,45 @@ impl Teleporter {
                 format!("the robot has no arm \"{arm}\""),
             )
         })?;
-        let g = a.description.gripper.clone().ok_or_else(|| {
+        let description = a.description.gripper.as_ref().ok_or_else(|| {
             Failure::new(
                 FailureClass::GripperLowLevel,
                 format!("arm \"{arm}\" has no gripper"),
             )
         })?;
         Ok(GripperHandle {
-            joints: g.joints,
-            opening: g.opening,
-            joint_range: g.joint_range,
-            tool: robot.link_name(a.tool_link).to_string(),
+            description,
+            tool: robot.link_name(a.tool_link),
         })
     }
 }
 
 /// The gripper of one arm, resolved from the description.
-#[derive(Debug, Clone)]
-pub struct GripperHandle {
-    joints: Vec<String>,
-    opening: [f64; 2],
-    joint_range: [f64; 2],
+#[derive(Debug, Clone, Copy)]
+pub struct GripperHandle<'a> {
+    description: &'a GripperDescription,
     /// The tool frame's link name (what a grasped object is attached to).
-    pub tool: String,
+    pub tool: &'a str,
 }
 
-impl GripperHandle {
+impl GripperHandle<'_> {
     /// Sets the gripper of `world` to `opening` metres.
     pub fn open_to(&self, world: &mut World, opening: f64) -> Result<(), Failure> {
-        let [lo, hi] = self.opening;
+        let g = self.description;
+        let [lo, hi] = g.opening;
         let t = if hi > lo {
             ((opening.clamp(lo, hi)) - lo) / (hi - lo)
         } else {
             0.0
         };
-        let value = self.joint_range[0] + t * (self.joint_range[1] - self.joint_range[0]);
-        let joints: Vec<(&str, f64)> = self.joints.iter().map(|j| (j.as_str(), value)).collect();
+        let value = g.joint_range[0] + t * (g.joint_range[1] - g.joint_range[0]);
+        let joints: Vec<(&str, f64)> = g.joints.iter().map(|j| (j.as_str(), value)).collect();
         world.set_joints(&joints).map_err(world_failure)
     }
 
     /// The widest opening.
     pub fn max_opening(&self) -> f64 {
-        self.opening[1]
+        self.description.opening[1]
     }
 }
 
