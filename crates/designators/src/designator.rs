@@ -130,6 +130,36 @@ impl Designator {
         d
     }
 
+    /// An equal description that shares no memory with this one: every
+    /// nested description, symbol and list is copied. Clones share, and
+    /// each clone or drop updates a reference count; a description that
+    /// work on several cores clones (a rollout's object, say) is cheaper
+    /// as one copy per core than as one count that the cores take turns
+    /// to update.
+    ///
+    /// ```
+    /// use prospect_designators::Designator;
+    /// let cup = Designator::object("cup").with("name", "cup-1");
+    /// let mine = cup.unshared();
+    /// assert_eq!(mine, cup);
+    /// ```
+    pub fn unshared(&self) -> Designator {
+        let i = &*self.inner;
+        Designator {
+            inner: Arc::new(Inner {
+                quantifier: i.quantifier,
+                kind: i.kind,
+                props: i
+                    .props
+                    .iter()
+                    .map(|(k, v)| (k.unshared(), v.unshared()))
+                    .collect(),
+                source: i.source.as_ref().map(Designator::unshared),
+                solution: i.solution,
+            }),
+        }
+    }
+
     /// This description with the quantifier `quantifier`.
     #[must_use]
     pub fn with_quantifier(self, quantifier: Quantifier) -> Self {
@@ -300,5 +330,44 @@ impl std::fmt::Display for Designator {
         } else {
             crate::print::write_designator(f, self)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::Designator;
+    use crate::Value;
+
+    /// An unshared copy is equal and shares no description, at any depth:
+    /// cloning and dropping it leaves the original's reference counts alone.
+    #[test]
+    fn an_unshared_copy_shares_no_description() {
+        let location = Designator::location().with("on", "counter");
+        let cup = Designator::object("cup")
+            .with("name", "cup-1")
+            .with("location", location.clone())
+            .with(
+                "grasps",
+                Value::List(vec!["front".into(), location.clone().into()]),
+            );
+        let mine = cup.unshared();
+        assert_eq!(mine, cup);
+        assert!(!Arc::ptr_eq(&mine.inner, &cup.inner));
+        let nested = |d: &Designator| match d.get("location") {
+            Some(Value::Designator(l)) => l.clone(),
+            other => panic!("no nested location: {other:?}"),
+        };
+        assert!(!Arc::ptr_eq(&nested(&mine).inner, &location.inner));
+        let (cup_count, location_count) = (
+            Arc::strong_count(&cup.inner),
+            Arc::strong_count(&location.inner),
+        );
+        let clones: Vec<Designator> = (0..8).map(|_| mine.clone()).collect();
+        let inner: Vec<Designator> = clones.iter().map(nested).collect();
+        assert_eq!(Arc::strong_count(&cup.inner), cup_count);
+        assert_eq!(Arc::strong_count(&location.inner), location_count);
+        drop((clones, inner));
     }
 }

@@ -28,6 +28,17 @@ pub enum Value {
 }
 
 impl Value {
+    /// An equal value that shares no memory with this one (see
+    /// [`Designator::unshared`]).
+    pub fn unshared(&self) -> Value {
+        match self {
+            Value::Symbol(s) => Value::Symbol(s.unshared()),
+            Value::List(l) => Value::List(l.iter().map(Value::unshared).collect()),
+            Value::Designator(d) => Value::Designator(d.unshared()),
+            Value::Int(_) | Value::Number(_) | Value::String(_) | Value::Pose(_) => self.clone(),
+        }
+    }
+
     /// A symbol value.
     pub fn symbol(name: &str) -> Self {
         Value::Symbol(Symbol::new(name))

@@ -202,6 +202,10 @@ fn run_rollout(
         ),
     };
     let agent = Agent::new(pm, domain.clone(), derive_seed(seed, 1));
+    // The rollout's own copies: the plans clone the object and the target
+    // all the time, and clones of the caller's would update reference
+    // counts that the rollouts on the other cores update too.
+    let (object, target) = (&object.unshared(), &target.unshared());
     let config = RunConfig {
         root_name: "projection".into(),
         observer,
