@@ -132,10 +132,10 @@ impl Designator {
 
     /// An equal description that shares no memory with this one: every
     /// nested description, symbol and list is copied. Clones share, and
-    /// each clone or drop updates a reference count; a description that
-    /// work on several cores clones (a rollout's object, say) is cheaper
-    /// as one copy per core than as one count that the cores take turns
-    /// to update.
+    /// each clone or drop updates a reference count. When work on several
+    /// cores keeps cloning one description (each rollout its object, say),
+    /// one copy per core is cheaper than one count that the cores take
+    /// turns to update.
     ///
     /// ```
     /// use prospect_designators::Designator;

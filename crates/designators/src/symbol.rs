@@ -7,8 +7,10 @@ use smol_str::SmolStr;
 /// Cheap to make and to clone: a name of up to 23 bytes (every key and
 /// symbol of the plans) is stored inline, a longer one in a shared string.
 /// A rollout makes thousands of symbols (every `with("arm", "left")` makes
-/// two), and while each was a shared string, allocating them was a fifth
-/// of a rollout's allocations. Compared by content. Any string is a valid
+/// two). While each was a shared string, they were a fifth of a rollout's
+/// allocations, and cloning one that rollouts on two cores share (a key of
+/// the caller's object) made both cores update its reference count.
+/// Compared by content. Any string is a valid
 /// symbol; the printer quotes those that would not read back as a bare
 /// symbol (`|two words|`).
 ///
