@@ -31,6 +31,7 @@ use crate::domain::Agent;
 use crate::pose::{base_of, from_desig, to_desig};
 use crate::process_module::ProcessModules;
 use crate::rules::pose_of;
+use crate::seed::derive_seed;
 
 /// For how many base locations fetching keeps to the suggested arms and
 /// grasps before it considers every combination again.
@@ -450,6 +451,11 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .map_err(|f| f.escalate(FailureClass::ObjectUnfetchable, "no base location"))?;
     let mut relocations = RetryCounter::new(retries.base_locations);
     let attempts = std::cell::Cell::new(0u32);
+    // Every attempt (one base location) starts where this one starts, with
+    // only the base where the last attempt left it, and samples from a
+    // random stream of its own: so no attempt depends on what went on in
+    // the attempts before it (on a backend that can go back: projection).
+    let (fetch_seed, start) = ctx.with(|a| (a.rng.next_u64(), a.pm.checkpoint()));
     with_failure_handling(
         &mut loc,
         async |loc: &mut Designator| {
@@ -457,6 +463,11 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             // locations; after that the plan reasons on its own.
             let attempt = attempts.get();
             attempts.set(attempt + 1);
+            ctx.with(|a| {
+                let seed = derive_seed(fetch_seed, u64::from(attempt));
+                a.rng = crate::random::Rng::new(seed);
+                a.pm.begin_attempt(start.as_ref(), derive_seed(seed, 1));
+            });
             let pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
                 pick_up.clone()
             } else {

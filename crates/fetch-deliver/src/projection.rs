@@ -105,6 +105,21 @@ impl ProcessModules for Projection {
         &self.world
     }
 
+    fn checkpoint(&self) -> Option<World> {
+        Some(self.world.fork())
+    }
+
+    fn begin_attempt(&mut self, from: Option<&World>, seed: u64) {
+        if let Some(from) = from {
+            let base = self.world.state().base;
+            let mut world = from.fork();
+            if world.set_base(base.x, base.y, base.yaw).is_ok() {
+                self.world = world;
+            }
+        }
+        self.rng = Rng::new(seed);
+    }
+
     fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure> {
         self.on_time()?;
         let from = self.world.state().base;

@@ -73,6 +73,7 @@ fn ring_stream(
     center: [f64; 2],
     (lo, hi): (f64, f64),
     count: u32,
+    seed: u64,
 ) -> Solutions<Agent> {
     let d = d.clone();
     let ring = Ring {
@@ -82,12 +83,17 @@ fn ring_stream(
         yaw_sigma: 0.15,
     };
     let mut left = count;
-    // The collision buffers and the parked robot's world live as long as
-    // the stream; the world takes the belief's state at each sample (the
-    // robot and the objects move in between). Nothing shared is cloned per
-    // sample: the rollouts on every core share the domain and the static
-    // world, and each clone of theirs bounces a reference count between the
-    // cores.
+    // The stream is a function of the belief when it began and of its own
+    // seed: every sample is drawn from its own random stream and checked
+    // against the parked robot of that belief, whatever the plan did in
+    // between (a relocation loop's attempts do not change the objects; the
+    // robot parks before it drives). So the k-th base location is known
+    // before the attempts ahead of it have run. The collision buffers and
+    // the parked robot's world live as long as the stream; nothing shared is
+    // cloned per sample: the rollouts on every core share the domain and the
+    // static world, and each clone of theirs bounces a reference count
+    // between the cores.
+    let mut rng = crate::random::Rng::new(seed);
     let mut scratch = None;
     let mut parked = None;
     Solutions::from_fn(move |agent: &mut Agent| {
@@ -100,7 +106,7 @@ fn ring_stream(
         let b = ring.sample_where(
             &agent.domain.floor_plan,
             agent.domain.footprint,
-            &mut agent.rng,
+            &mut rng,
             COSTMAP_TRIES,
             |b| footprint.is_free(b),
         )?;
@@ -117,18 +123,23 @@ struct ParkedFootprint<'s> {
 }
 
 impl<'s> ParkedFootprint<'s> {
-    /// The belief of `agent` with the arms parked, in `world` (a fork of
-    /// the belief made on the first call, given the belief's state after).
+    /// The belief of `agent` with the arms parked, in `world`: a fork of
+    /// the belief made on the first call, kept for the later ones (`None`
+    /// inside when the parked state could not be set).
     fn new(
-        world: &'s mut Option<prospect_world::World>,
+        world: &'s mut Option<Option<prospect_world::World>>,
         agent: &Agent,
         scratch: &'s mut prospect_world::CollisionScratch,
     ) -> Self {
-        let belief = agent.pm.belief();
-        let world = world.get_or_insert_with(|| belief.fork());
-        let mut state = belief.state().clone();
-        agent.domain.kinematics.park(&mut state);
-        let world = world.set_state(state).ok().map(|()| world);
+        let world = world
+            .get_or_insert_with(|| {
+                let belief = agent.pm.belief();
+                let mut world = belief.fork();
+                let mut state = belief.state().clone();
+                agent.domain.kinematics.park(&mut state);
+                world.set_state(state).ok().map(|()| world)
+            })
+            .as_mut();
         ParkedFootprint { world, scratch }
     }
 
@@ -199,6 +210,7 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                 [p.position[0], p.position[1]],
                 PICK_RING,
                 retries.base_locations + 1,
+                agent.rng.next_u64(),
             );
         }
         if let Some(p) = pose_of(d, "target-pose") {
@@ -207,13 +219,15 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                 [p.position[0], p.position[1]],
                 PLACE_RING,
                 retries.place_locations + 1,
+                agent.rng.next_u64(),
             );
         }
         return Solutions::empty();
     }
     if d.has("visible-for") {
         if let Some(p) = pose_of(d, "point") {
-            return ring_stream(d, [p.position[0], p.position[1]], SEARCH_RING, 3);
+            let seed = agent.rng.next_u64();
+            return ring_stream(d, [p.position[0], p.position[1]], SEARCH_RING, 3, seed);
         }
         return Solutions::empty();
     }
