@@ -7,6 +7,7 @@ mod error;
 mod executor;
 mod failure;
 mod failure_class;
+mod graft;
 mod observer;
 mod plans;
 mod program;

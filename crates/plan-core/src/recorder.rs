@@ -30,7 +30,7 @@ use crate::{Failure, NodeId, Observer, Status, TaskNode, TaskPath, TaskTree, Tim
 /// assert_eq!(tree.get(nav).unwrap().status, Status::Failed);
 /// ```
 pub struct TaskTreeBuilder {
-    nodes: Vec<TaskNode>,
+    pub(crate) nodes: Vec<TaskNode>,
     observer: Option<Box<dyn Observer>>,
 }
 
@@ -73,7 +73,13 @@ impl TaskTreeBuilder {
         b
     }
 
-    fn notify(&mut self, id: NodeId, time: Timestamp, prev: Option<Status>, new: Status) {
+    pub(crate) fn notify(
+        &mut self,
+        id: NodeId,
+        time: Timestamp,
+        prev: Option<Status>,
+        new: Status,
+    ) {
         if let Some(obs) = &mut self.observer
             && let Some(node) = self.nodes.get(id.index())
         {
