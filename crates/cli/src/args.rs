@@ -239,6 +239,24 @@ pub struct ProjectionArgs {
     /// on it.
     #[arg(long = "projection-threads", value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
+    /// When the fetch attempts of a long rollout are computed ahead on a
+    /// core that has no rollout left to start, and grafted into its task
+    /// tree when it gets there. No result depends on it: `always` computes
+    /// every attempt apart (slower), to check that.
+    #[arg(long, value_name = "WHEN", value_enum, default_value_t = AttemptsAheadArg::OnIdleCores)]
+    pub attempts_ahead: AttemptsAheadArg,
+}
+
+/// When `--attempts-ahead` computes fetch attempts apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AttemptsAheadArg {
+    /// Never: every rollout runs its own attempts.
+    Off,
+    /// On cores with no rollout left to start (the default).
+    OnIdleCores,
+    /// Every attempt after the first, on the rollout's own core if no other
+    /// computed it.
+    Always,
 }
 
 /// Parses a time budget: a finite number of milliseconds, not negative, at

@@ -27,7 +27,14 @@
 //!   rollouts take when they run beside each other (on the calling thread
 //!   and on a helper thread, the helper's also split into the first rollout
 //!   it runs in a projection and the later ones), when the helper thread
-//!   starts its first rollout and what follows the last one;
+//!   starts its first rollout and what follows the last one; and the same
+//!   projection on all cores with fetch attempts computed ahead off
+//!   (`parallel_efficiency_attempts_ahead_off`, timed right after, the same
+//!   way, the two taking turns to go first; see
+//!   `fetch_deliver::attempts_ahead`), the mean wall time of the projection
+//!   both ways (long projections, where attempts computed ahead help, weigh
+//!   more in it than in the median) and how many attempts computed ahead a
+//!   projection grafted;
 //! - scenario runs without and with projection.
 //!
 //! Every figure is a median of repeated measurements.
@@ -290,11 +297,24 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let (mut caller_slowdown, mut worker_slowdown) = (Vec::new(), Vec::new());
     let (mut worker_first_slowdown, mut worker_later_slowdown) = (Vec::new(), Vec::new());
     let mut cold_efficiency = Vec::new();
+    let mut efficiency_whole = Vec::new();
+    // Wall times of the projections on all cores with attempts computed
+    // ahead off: the mean (what long projections weigh in) of both ways.
+    let mut whole_ms: Vec<f64> = Vec::new();
+    let mut ahead_per_object: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
+    let whole = ProjectionSettings {
+        attempts_ahead: prospect_fetch_deliver::attempts_ahead::AttemptsAhead::Off,
+        ..settings(4)
+    };
+    // Fetch attempts computed ahead on an idle core and grafted, per timed
+    // projection on all cores.
+    let mut grafted: Vec<u64> = Vec::new();
     let mut deterministic = true;
     let mut successes = 0usize;
     let mut rollouts_run = 0usize;
     for (name, t) in &transports {
         let mut mine = Vec::new();
+        let (mut mine_parallel, mut mine_whole) = (Vec::new(), Vec::new());
         for k in 0..seeds_per_object {
             let seed = a.seed.wrapping_mul(1_000).wrapping_add(k);
             // The projection orders its rollouts by how long earlier ones
@@ -319,12 +339,32 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             }
             let single = run(&alone);
             let cold = run(&four);
-            for _ in 1..a.warmups {
-                run(&four);
-            }
-            let parallel = run(&four);
+            // The same on all cores with fetch attempts computed ahead off
+            // (what computing them buys), timed the same way. Whichever of
+            // the two is timed second runs on a warmer helper (up to 0.03
+            // more efficiency here), so they take turns going first.
+            let timed = |settings: &ProjectionSettings, skip_first_warmup: bool| {
+                for _ in u32::from(skip_first_warmup)..a.warmups {
+                    run(settings);
+                }
+                let before = prospect_fetch_deliver::attempts_ahead::attempts_grafted();
+                let r = run(settings);
+                let grafted_here =
+                    prospect_fetch_deliver::attempts_ahead::attempts_grafted() - before;
+                (r, grafted_here)
+            };
+            let ((parallel, grafted_here), (without_ahead, _)) = if k % 2 == 0 {
+                let p = timed(&four, true);
+                (p, timed(&whole, false))
+            } else {
+                let w = timed(&whole, false);
+                (timed(&four, false), w)
+            };
+            grafted.push(grafted_here);
+            efficiency_whole.push(single.wall_ms / (cores_used as f64 * without_ahead.wall_ms));
             deterministic &= outcomes(&single) == outcomes(&parallel);
             deterministic &= outcomes(&single) == outcomes(&cold);
+            deterministic &= outcomes(&single) == outcomes(&without_ahead);
             cold_efficiency.push(single.wall_ms / (cores_used as f64 * cold.wall_ms));
             let times: Vec<f64> = single.rollouts.iter().map(|r| r.wall_ms).collect();
             let sum: f64 = times.iter().sum();
@@ -332,6 +372,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             rollouts_run += times.len();
             mine.extend(&times);
             parallel_ms.push(parallel.wall_ms);
+            whole_ms.push(without_ahead.wall_ms);
+            mine_parallel.push(parallel.wall_ms);
+            mine_whole.push(without_ahead.wall_ms);
             efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
             rollout_efficiency.push(sum / (cores_used as f64 * parallel.wall_ms));
             // The best any schedule of these rollouts could do: the longest
@@ -403,6 +446,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         }
         rollout_ms.extend(&mine);
         per_object.push((name.clone(), mine));
+        ahead_per_object.push((name.clone(), mine_parallel, mine_whole));
     }
 
     // ---- Scenario runs ----
@@ -422,6 +466,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     );
 
     let rollout_median_ms = median(rollout_ms.clone());
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let parallel_mean_ms = mean(&parallel_ms);
+    let whole_mean_ms = mean(&whole_ms);
     let parallel_median_ms = median(parallel_ms);
     let parallel_efficiency = median(efficiency);
     let load_end = load_average();
@@ -446,6 +493,13 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "fork_us": fork.median_us,
         "rollout_median_ms": rollout_median_ms,
         "rollout_mean_ms": rollout_ms.iter().sum::<f64>() / rollout_ms.len().max(1) as f64,
+        "projected_task_tree_4_wall_ms_mean_per_object": ahead_per_object
+            .iter()
+            .map(|(n, on, off)| (n.clone(), json!({
+                "attempts_ahead": mean(on),
+                "attempts_ahead_off": mean(off),
+            })))
+            .collect::<serde_json::Map<String, Value>>(),
         "rollout_median_ms_per_object": per_object
             .iter()
             .map(|(n, v)| (n.clone(), json!(median(v.clone()))))
@@ -455,6 +509,10 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "projected_task_tree_4_wall_ms": parallel_median_ms,
         "parallel_efficiency": parallel_efficiency,
         "parallel_efficiency_cold_pool": median(cold_efficiency),
+        "parallel_efficiency_attempts_ahead_off": median(efficiency_whole),
+        "projected_task_tree_4_wall_ms_mean": parallel_mean_ms,
+        "projected_task_tree_4_wall_ms_mean_attempts_ahead_off": whole_mean_ms,
+        "parallel_attempts_grafted_mean": grafted.iter().sum::<u64>() as f64 / grafted.len().max(1) as f64,
         "parallel_efficiency_rollouts": median(rollout_efficiency),
         "parallel_efficiency_bound": median(efficiency_bound),
         "parallel_efficiency_schedule_bound": median(schedule_bound),
@@ -583,6 +641,10 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     );
     // What limits the parallel efficiency (see the module docs).
     for (name, digits) in [
+        ("parallel_efficiency_attempts_ahead_off", 2),
+        ("projected_task_tree_4_wall_ms_mean", 3),
+        ("projected_task_tree_4_wall_ms_mean_attempts_ahead_off", 3),
+        ("parallel_attempts_grafted_mean", 1),
         ("parallel_efficiency_cold_pool", 2),
         ("parallel_efficiency_schedule_bound", 2),
         ("parallel_efficiency_in_order_bound", 2),

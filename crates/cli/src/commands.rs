@@ -4,11 +4,14 @@ use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
+use prospect_fetch_deliver::attempts_ahead::AttemptsAhead;
 use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_recorded};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
-use crate::args::{Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs};
+use crate::args::{
+    AttemptsAheadArg, Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs,
+};
 use crate::output::{Table, f, print_json};
 
 /// Runs the command of `cli`.
@@ -44,6 +47,11 @@ pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
             .deadline_ms
             .map(|ms| std::time::Duration::from_secs_f64(ms / 1e3)),
         threads: p.threads.map(|t| t as usize),
+        attempts_ahead: match p.attempts_ahead {
+            AttemptsAheadArg::Off => AttemptsAhead::Off,
+            AttemptsAheadArg::OnIdleCores => AttemptsAhead::OnIdleCores,
+            AttemptsAheadArg::Always => AttemptsAhead::Always,
+        },
     }
 }
 

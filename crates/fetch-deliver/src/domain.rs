@@ -82,6 +82,10 @@ pub struct ProjectionSettings {
     /// the robot. Without a `deadline` no result depends on it; with one,
     /// fewer threads finish fewer rollouts in time.
     pub threads: Option<usize>,
+    /// When fetch attempts of a long rollout are computed ahead on cores
+    /// that have no rollout left to start (see [`crate::attempts_ahead`]);
+    /// no result depends on it.
+    pub attempts_ahead: crate::attempts_ahead::AttemptsAhead,
 }
 
 impl std::fmt::Debug for ProjectionSettings {
@@ -94,6 +98,7 @@ impl std::fmt::Debug for ProjectionSettings {
             .field("pose_margin_m", &self.pose_margin_m)
             .field("deadline", &self.deadline)
             .field("threads", &self.threads)
+            .field("attempts_ahead", &self.attempts_ahead)
             .finish()
     }
 }
@@ -108,6 +113,7 @@ impl Default for ProjectionSettings {
             pose_margin_m: 0.05,
             deadline: None,
             threads: None,
+            attempts_ahead: crate::attempts_ahead::AttemptsAhead::default(),
         }
     }
 }
@@ -212,6 +218,9 @@ pub struct Agent {
     pub projected_from: Option<crate::projected::ProjectedFrom>,
     /// A place base chosen by a re-projection while fetching, for delivering.
     pub pending_place_base: Option<prospect_designators::Pose>,
+    /// Where other cores compute this rollout's fetch attempts ahead, in a
+    /// parallel batch of rollouts ([`crate::attempts_ahead`]).
+    pub(crate) attempts_ahead: Option<Arc<crate::attempts_ahead::AttemptBoard>>,
 }
 
 impl std::fmt::Debug for Agent {
@@ -235,6 +244,7 @@ impl Agent {
             projections: Vec::new(),
             projected_from: None,
             pending_place_base: None,
+            attempts_ahead: None,
         }
     }
 }

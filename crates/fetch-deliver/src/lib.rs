@@ -4,6 +4,7 @@
 //! scenes and the breakfast experiment. See ARCHITECTURE.md.
 #![warn(missing_docs)]
 
+pub mod attempts_ahead;
 pub mod builtin;
 pub mod cost;
 pub mod costmap;
@@ -20,6 +21,7 @@ pub mod projection;
 pub mod random;
 pub mod reality;
 pub mod recording;
+mod relocation;
 pub mod rollout_order;
 pub mod rollout_workers;
 pub mod rules;

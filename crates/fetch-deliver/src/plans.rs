@@ -27,11 +27,13 @@ use prospect_plan_core::{
     with_failure_handling,
 };
 
+use crate::attempts_ahead::AttemptInputs;
 use crate::domain::Agent;
 use crate::pose::{base_of, from_desig, to_desig};
 use crate::process_module::ProcessModules;
+use crate::relocation::{self, Ahead};
 use crate::rules::pose_of;
-use crate::seed::derive_seed;
+use std::sync::Arc;
 
 /// For how many base locations fetching keeps to the suggested arms and
 /// grasps before it considers every combination again.
@@ -428,6 +430,13 @@ async fn placing(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
 /// on failure another arm or grasp, then another base location (CRAM's
 /// relocation); `object-unfetchable` when the budget is spent. Returns the
 /// held object's designator (with the arm and grasp used).
+///
+/// Every attempt (one base location, [`fetch_attempt`]) starts where the
+/// first one starts, with only the base where the last attempt left it, and
+/// samples from a random stream of its own: so no attempt depends on what
+/// went on in the attempts before it (on a backend that can go back:
+/// projection), and in a parallel batch of rollouts other cores may compute
+/// attempts ahead ([`crate::attempts_ahead`]).
 async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     let object = d
         .get_designator("object")
@@ -446,93 +455,36 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .get_designator("pick-up-action")
         .cloned()
         .unwrap_or_else(|| Designator::action("picking-up"));
+    // Where others may compute attempts ahead: a copy of the state before
+    // the base-location stream begins, to replay it from.
+    let before = Ahead::before_stream(&ctx);
     let mut loc = ctx
         .reference(&location)
         .map_err(|f| f.escalate(FailureClass::ObjectUnfetchable, "no base location"))?;
     let mut relocations = RetryCounter::new(retries.base_locations);
     let attempts = std::cell::Cell::new(0u32);
-    // Every attempt (one base location) starts where this one starts, with
-    // only the base where the last attempt left it, and samples from a
-    // random stream of its own: so no attempt depends on what went on in
-    // the attempts before it (on a backend that can go back: projection).
     let (fetch_seed, start) = ctx.with(|a| (a.rng.next_u64(), a.pm.checkpoint()));
+    let inputs = Arc::new(AttemptInputs {
+        object,
+        pick_up,
+        fetch_seed,
+        start,
+    });
+    let ahead = Ahead::open(
+        before,
+        &inputs,
+        &location,
+        retries.base_locations.saturating_add(1),
+    );
     with_failure_handling(
         &mut loc,
         async |loc: &mut Designator| {
-            // Suggested arms and grasps hold for the first few base
-            // locations; after that the plan reasons on its own.
-            let attempt = attempts.get();
-            attempts.set(attempt + 1);
-            ctx.with(|a| {
-                let seed = derive_seed(fetch_seed, u64::from(attempt));
-                a.rng = crate::random::Rng::new(seed);
-                a.pm.begin_attempt(start.as_ref(), derive_seed(seed, 1));
-            });
-            let pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
-                pick_up.clone()
-            } else {
-                pick_up.clone().without("suggested-grasps")
-            };
-            ctx.perform(Designator::action("navigating").with("location", loc.clone()))
-                .await?;
-            let believed = object
-                .get_pose("pose")
-                .copied()
-                .ok_or_else(|| missing("object pose", &object))?;
-            ctx.perform(Designator::action("looking").with("target", believed))
-                .await?;
-            let seen = ctx
-                .perform(Designator::action("detecting").with("object", object.clone()))
-                .await?;
-            let mut seen = seen
-                .and_then(|v| v.as_designator().cloned())
-                .unwrap_or_else(|| object.clone());
-            // Beyond the paper: if re-perception moved the object too much,
-            // project again from here and prefer what that projection found.
-            let mut pick_up = pick_up.clone();
-            if let Some(s) = crate::projected::reproject_if_moved(&ctx, &seen) {
-                pick_up = pick_up.with("suggested-grasps", grasps_value(&s.arm_grasps));
+            let k = attempts.get();
+            attempts.set(k + 1);
+            if let Some(r) = relocation::grafted(&ctx, ahead.as_ref(), k, loc) {
+                return r;
             }
-            let mut action = ctx.reference(&pick_up.clone().with("object", seen.clone()))?;
-            let mut grasps = RetryCounter::new(retries.grasps);
-            let mut regrasps = RetryCounter::new(retries.regrasps);
-            with_failure_handling(
-                &mut action,
-                async |action: &mut Designator| ctx.perform(action.clone()).await,
-                async |action: &mut Designator, f: Failure| {
-                    if f.is_a(FailureClass::GripperClosedCompletely) && regrasps.take() {
-                        // Look again and grasp the same way where the object now seems to be.
-                        if let Ok(Some(v)) = ctx
-                            .perform(Designator::action("detecting").with("object", seen.clone()))
-                            .await
-                            && let Some(o) = v.as_designator()
-                        {
-                            seen = o.clone();
-                        }
-                        let again = pick_up
-                            .clone()
-                            .with("object", seen.clone())
-                            .with("arm", action.get_symbol("arm").unwrap_or("right"))
-                            .with("grasp", action.get_symbol("grasp").unwrap_or("front"));
-                        if let Ok(g) = ctx.reference(&again) {
-                            *action = g;
-                            return Recovery::Retry;
-                        }
-                    }
-                    if f.is_a(FailureClass::Manipulation)
-                        && grasps.take()
-                        && let Ok(Some(next)) = ctx.next_solution(action)
-                    {
-                        *action = next;
-                        return Recovery::Retry;
-                    }
-                    Recovery::Fail(f.escalate(
-                        FailureClass::ObjectUnreachable,
-                        "no arm and grasp worked from here",
-                    ))
-                },
-            )
-            .await
+            fetch_attempt(ctx.clone(), inputs.clone(), k, loc.clone()).await
         },
         async |loc: &mut Designator, f: Failure| {
             if (f.is_a(FailureClass::Navigation)
@@ -545,6 +497,89 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
                 return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(FailureClass::ObjectUnfetchable, "gave up fetching"))
+        },
+    )
+    .await
+}
+
+/// Attempt `attempt` of fetching: from the start state in `inputs` with
+/// the base where the last attempt left it, drive to base location `loc`,
+/// look, re-perceive the object and pick it up (another arm or grasp on
+/// failure). A function of those inputs and the base it starts from, so it
+/// may run apart, in a run of its own ([`crate::attempts_ahead`]).
+pub(crate) async fn fetch_attempt(
+    ctx: Ctx<Agent>,
+    inputs: Arc<AttemptInputs>,
+    attempt: u32,
+    loc: Designator,
+) -> PlanResult {
+    let retries = ctx.with(|a| a.domain.retries.clone());
+    let object = &inputs.object;
+    ctx.with(|a| relocation::begin(a, inputs.fetch_seed, attempt, inputs.start.as_ref()));
+    // Suggested arms and grasps hold for the first few base locations;
+    // after that the plan reasons on its own.
+    let pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
+        inputs.pick_up.clone()
+    } else {
+        inputs.pick_up.clone().without("suggested-grasps")
+    };
+    ctx.perform(Designator::action("navigating").with("location", loc))
+        .await?;
+    let believed = object
+        .get_pose("pose")
+        .copied()
+        .ok_or_else(|| missing("object pose", object))?;
+    ctx.perform(Designator::action("looking").with("target", believed))
+        .await?;
+    let seen = ctx
+        .perform(Designator::action("detecting").with("object", object.clone()))
+        .await?;
+    let mut seen = seen
+        .and_then(|v| v.as_designator().cloned())
+        .unwrap_or_else(|| object.clone());
+    // Beyond the paper: if re-perception moved the object too much,
+    // project again from here and prefer what that projection found.
+    let mut pick_up = pick_up.clone();
+    if let Some(s) = crate::projected::reproject_if_moved(&ctx, &seen) {
+        pick_up = pick_up.with("suggested-grasps", grasps_value(&s.arm_grasps));
+    }
+    let mut action = ctx.reference(&pick_up.clone().with("object", seen.clone()))?;
+    let mut grasps = RetryCounter::new(retries.grasps);
+    let mut regrasps = RetryCounter::new(retries.regrasps);
+    with_failure_handling(
+        &mut action,
+        async |action: &mut Designator| ctx.perform(action.clone()).await,
+        async |action: &mut Designator, f: Failure| {
+            if f.is_a(FailureClass::GripperClosedCompletely) && regrasps.take() {
+                // Look again and grasp the same way where the object now seems to be.
+                if let Ok(Some(v)) = ctx
+                    .perform(Designator::action("detecting").with("object", seen.clone()))
+                    .await
+                    && let Some(o) = v.as_designator()
+                {
+                    seen = o.clone();
+                }
+                let again = pick_up
+                    .clone()
+                    .with("object", seen.clone())
+                    .with("arm", action.get_symbol("arm").unwrap_or("right"))
+                    .with("grasp", action.get_symbol("grasp").unwrap_or("front"));
+                if let Ok(g) = ctx.reference(&again) {
+                    *action = g;
+                    return Recovery::Retry;
+                }
+            }
+            if f.is_a(FailureClass::Manipulation)
+                && grasps.take()
+                && let Ok(Some(next)) = ctx.next_solution(action)
+            {
+                *action = next;
+                return Recovery::Retry;
+            }
+            Recovery::Fail(f.escalate(
+                FailureClass::ObjectUnreachable,
+                "no arm and grasp worked from here",
+            ))
         },
     )
     .await

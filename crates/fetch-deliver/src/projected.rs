@@ -19,6 +19,7 @@ use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig, TaskPath, Tas
 use prospect_world::{BasePose, World};
 use serde::Serialize;
 
+use crate::attempts_ahead::{AttemptBoard, AttemptsAhead};
 use crate::domain::{Agent, Domain, ProjectionSettings};
 use crate::plans::{Suggestion, fetch_and_deliver};
 use crate::pose::base_of;
@@ -184,6 +185,7 @@ fn run_rollout(
     seed: u64,
     (pose_margin_m, deadline): (f64, Option<Instant>),
     recorder: Option<RunRecorder>,
+    attempts_ahead: Option<Arc<AttemptBoard>>,
 ) -> Rollout {
     let start = Instant::now();
     let pm = Projection::new(
@@ -201,7 +203,8 @@ fn run_rollout(
             Some(r.observer),
         ),
     };
-    let agent = Agent::new(pm, domain.clone(), derive_seed(seed, 1));
+    let mut agent = Agent::new(pm, domain.clone(), derive_seed(seed, 1));
+    agent.attempts_ahead = attempts_ahead;
     // The rollout's own copies: the plans clone the object and the target
     // all the time, and clones of the caller's would update reference
     // counts that the rollouts on the other cores update too.
@@ -255,6 +258,43 @@ fn run_rollout(
     }
 }
 
+/// The board on which a batch's rollouts compute fetch attempts ahead for
+/// each other, if `settings` ask for it and the batch can (see
+/// [`AttemptsAhead`]): not under a deadline or while recording
+/// (`apart_not_allowed`), and for [`AttemptsAhead::OnIdleCores`] only with more than one
+/// worker from outside any pool.
+fn attempt_board(
+    domain: &Arc<Domain>,
+    belief: &World,
+    settings: &ProjectionSettings,
+    apart_not_allowed: bool,
+) -> Option<Arc<AttemptBoard>> {
+    if apart_not_allowed {
+        return None;
+    }
+    let always = match settings.attempts_ahead {
+        AttemptsAhead::Off => return None,
+        AttemptsAhead::Always => true,
+        AttemptsAhead::OnIdleCores => {
+            let workers =
+                crate::rollout_workers::threads().min(settings.threads.unwrap_or(usize::MAX));
+            if rayon::current_thread_index().is_some() || workers < 2 {
+                return None;
+            }
+            false
+        }
+    };
+    // The rollouts' process modules (see `run_rollout`), on any world.
+    let template = Projection::new(
+        belief.fork(),
+        domain.kinematics.clone(),
+        domain.scene.timing.clone(),
+        0,
+    )
+    .with_pose_margin(settings.pose_margin_m);
+    Some(AttemptBoard::new(domain.clone(), template, always))
+}
+
 /// Projects fetching and delivering `object` to `target` from the belief
 /// state `belief`, ranked by `settings.cost` from the robot's current base
 /// pose.
@@ -304,33 +344,48 @@ pub fn project_recorded(
         let n = batch.min(limit - first);
         let choices = batch_choices(&combos, first, n);
         let order = batch_order(domain, &object_type, &choices, settings);
-        let more = self_scheduled(&order, settings.threads, |k| {
-            let i = first + k;
-            let wall_start_ms = start.elapsed().as_secs_f64() * 1e3;
-            let mut r = if late() {
-                let why = "not run: the projection deadline passed".to_owned();
-                Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
-            } else {
-                let fork = belief.fork();
-                let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
-                run_rollout(
-                    domain,
-                    fork,
-                    (object, target),
-                    choices[k].clone(),
-                    i,
-                    derive_seed(seed, i as u64),
-                    (settings.pose_margin_m, deadline),
-                    recorder,
-                )
-            };
-            if let Some(tree) = &r.tree {
-                crate::rollout_workers::free_here_later(tree);
-            }
-            r.wall_start_ms = wall_start_ms;
-            r.wall_thread = rayon::current_thread_index();
-            r
-        });
+        let board = attempt_board(
+            domain,
+            belief,
+            settings,
+            deadline.is_some() || recording.is_some(),
+        );
+        let help = board.as_ref().map(|b| move || b.help());
+        let help_ref: Option<&(dyn Fn() -> bool + Sync)> =
+            help.as_ref().map(|h| h as &(dyn Fn() -> bool + Sync));
+        let more = self_scheduled(
+            &order,
+            settings.threads,
+            |k| {
+                let i = first + k;
+                let wall_start_ms = start.elapsed().as_secs_f64() * 1e3;
+                let mut r = if late() {
+                    let why = "not run: the projection deadline passed".to_owned();
+                    Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
+                } else {
+                    let fork = belief.fork();
+                    let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
+                    run_rollout(
+                        domain,
+                        fork,
+                        (object, target),
+                        choices[k].clone(),
+                        i,
+                        derive_seed(seed, i as u64),
+                        (settings.pose_margin_m, deadline),
+                        recorder,
+                        board.clone(),
+                    )
+                };
+                if let Some(tree) = &r.tree {
+                    crate::rollout_workers::free_here_later(tree);
+                }
+                r.wall_start_ms = wall_start_ms;
+                r.wall_thread = rayon::current_thread_index();
+                r
+            },
+            help_ref,
+        );
         for (k, r) in more.into_iter().enumerate() {
             let i = first + k;
             if let Some(r) = r.as_ref().filter(|r| r.tree.is_some()) {

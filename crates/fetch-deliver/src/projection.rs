@@ -5,6 +5,7 @@
 //! use them.
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Point3};
@@ -24,6 +25,9 @@ pub struct Projection {
     timing: Timing,
     rng: Rng,
     deadline: Option<Instant>,
+    /// Set when what this projection computes is no longer wanted (an
+    /// attempt computed ahead for a loop that ended).
+    cancelled: Option<Arc<AtomicBool>>,
 }
 
 /// The simulated time of driving from `from` to `to`: turn, drive, turn.
@@ -58,6 +62,7 @@ impl Projection {
             timing,
             rng: Rng::new(seed),
             deadline: None,
+            cancelled: None,
         }
     }
 
@@ -69,8 +74,18 @@ impl Projection {
         self
     }
 
-    /// `Err` once the deadline has passed.
+    /// `Err` once the deadline has passed or the work was cancelled.
     fn on_time(&self) -> Result<(), Failure> {
+        if self
+            .cancelled
+            .as_ref()
+            .is_some_and(|c| c.load(Ordering::Relaxed))
+        {
+            return Err(Failure::new(
+                FailureClass::PlanFailure,
+                "cancelled: the loop this attempt was computed for has ended",
+            ));
+        }
         match self.deadline {
             Some(d) if Instant::now() >= d => Err(Failure::new(
                 FailureClass::PlanFailure,
@@ -84,6 +99,20 @@ impl Projection {
     /// projection and reads back what a real robot reports).
     pub fn belief_mut(&mut self) -> &mut World {
         &mut self.world
+    }
+
+    /// A copy acting on `world` (a fork of the belief) with buffers of its
+    /// own, whose motions fail once `cancelled` is set: for running a
+    /// segment of plan apart ([`crate::attempts_ahead`]).
+    pub(crate) fn fork_on(&self, world: World, cancelled: Arc<AtomicBool>) -> Projection {
+        Projection {
+            world,
+            teleporter: self.teleporter.with_same_settings(),
+            timing: self.timing.clone(),
+            rng: self.rng.clone(),
+            deadline: self.deadline,
+            cancelled: Some(cancelled),
+        }
     }
 
     /// Accepts a key pose only if it stays reachable with the target moved

@@ -111,15 +111,23 @@ pub fn threads() -> usize {
 /// caller's scope ends only once its helper jobs have been dequeued, which
 /// can be after another caller's rollouts: give such callers
 /// `max_threads = Some(1)` or pools of their own.
+///
+/// A worker left with no job to start calls `help`, if given (it does a
+/// piece of a running job's work, e.g. computes a fetch attempt ahead, and
+/// says whether there was one), until every job has finished. Only from a
+/// caller outside any pool: a pool's threads leave for other work instead.
 pub(crate) fn self_scheduled<T: Send>(
     order: &[usize],
     max_threads: Option<usize>,
     job: impl Fn(usize) -> T + Sync,
+    help: Option<&(dyn Fn() -> bool + Sync)>,
 ) -> Vec<Option<T>> {
     let n = order.len();
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     let slots: Vec<Mutex<Option<T>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let outside = rayon::current_thread_index().is_none();
+    let help = help.filter(|_| outside);
     let work = || {
         while let Some(&k) = order.get(next.fetch_add(1, Ordering::Relaxed)) {
             // Counted even if the job unwinds, so no one waits for it forever.
@@ -130,8 +138,17 @@ pub(crate) fn self_scheduled<T: Send>(
                 *g = Some(r);
             }
         }
+        if let Some(help) = help {
+            while finished.load(Ordering::Acquire) < n {
+                if !help() {
+                    std::thread::yield_now();
+                }
+            }
+            // Once more, with every job done: `help` lets go of what it
+            // kept for jobs that have ended.
+            help();
+        }
     };
-    let outside = rayon::current_thread_index().is_none();
     let workers = threads()
         .min(max_threads.unwrap_or(usize::MAX))
         .clamp(1, n.max(1));
@@ -308,14 +325,14 @@ mod tests {
                         std::thread::sleep(Duration::from_micros((i % 3) as u64 * 200));
                         i * i
                     };
-                    let inside = pool.install(|| self_scheduled(&order, None, job));
+                    let inside = pool.install(|| self_scheduled(&order, None, job, None));
                     let expected: Vec<Option<usize>> = (0..n).map(|i| Some(i * i)).collect();
                     assert_eq!(
                         inside, expected,
                         "{pool_threads} threads, {order:?}, in the pool"
                     );
                     assert_eq!(
-                        self_scheduled(&order, None, job),
+                        self_scheduled(&order, None, job, None),
                         expected,
                         "{order:?}, outside"
                     );
@@ -341,11 +358,16 @@ mod tests {
         assert_eq!(threads(), rayon::current_num_threads());
         let caller = std::thread::current().id();
         let order: Vec<usize> = (0..6).collect();
-        let ran_on = self_scheduled(&order, None, |_| {
-            std::thread::sleep(Duration::from_millis(2));
-            let me = std::thread::current();
-            (me.id(), me.name().map(str::to_owned))
-        });
+        let ran_on = self_scheduled(
+            &order,
+            None,
+            |_| {
+                std::thread::sleep(Duration::from_millis(2));
+                let me = std::thread::current();
+                (me.id(), me.name().map(str::to_owned))
+            },
+            None,
+        );
         for (id, name) in ran_on.into_iter().flatten() {
             let helper = name
                 .as_deref()
@@ -361,12 +383,17 @@ mod tests {
         let caller = std::thread::current().id();
         let started = std::sync::Mutex::new(Vec::new());
         let order = [2, 0, 3, 1];
-        let ran_on = self_scheduled(&order, Some(1), |k| {
-            if let Ok(mut s) = started.lock() {
-                s.push(k);
-            }
-            std::thread::current().id()
-        });
+        let ran_on = self_scheduled(
+            &order,
+            Some(1),
+            |k| {
+                if let Ok(mut s) = started.lock() {
+                    s.push(k);
+                }
+                std::thread::current().id()
+            },
+            None,
+        );
         assert!(ran_on.iter().all(|t| *t == Some(caller)));
         assert_eq!(started.into_inner().unwrap(), order);
     }
@@ -418,14 +445,19 @@ mod tests {
         let on_pool = AtomicBool::new(false);
         let order: Vec<usize> = (0..8).collect();
         let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            self_scheduled(&order, None, |i| {
-                if rayon::current_thread_index().is_some() {
-                    on_pool.store(true, Ordering::Relaxed);
-                    panic!("job {i} fails");
-                }
-                std::thread::sleep(Duration::from_micros(300));
-                i
-            })
+            self_scheduled(
+                &order,
+                None,
+                |i| {
+                    if rayon::current_thread_index().is_some() {
+                        on_pool.store(true, Ordering::Relaxed);
+                        panic!("job {i} fails");
+                    }
+                    std::thread::sleep(Duration::from_micros(300));
+                    i
+                },
+                None,
+            )
         }));
         if on_pool.load(Ordering::Relaxed) {
             assert!(out.is_err(), "the panic is re-raised");

@@ -196,6 +196,16 @@ fn world_failure(e: WorldError) -> Failure {
 }
 
 impl Teleporter {
+    /// A teleporter with the same settings and buffers of its own (for a
+    /// copy of the process modules that runs apart).
+    pub fn with_same_settings(&self) -> Teleporter {
+        Teleporter {
+            ik_config: self.ik_config.clone(),
+            pose_margin_m: self.pose_margin_m,
+            ..Teleporter::new(self.statics.clone(), self.kinematics.clone())
+        }
+    }
+
     /// A teleporter for worlds of `statics`.
     pub fn new(statics: Arc<StaticWorld>, kinematics: Arc<Kinematics>) -> Teleporter {
         let scratch = statics.scratch();

@@ -232,3 +232,60 @@ fn different_seeds_give_different_runs() {
     let b = without_wall_times(everything(&run_scenario(&domain, 7, None).unwrap()));
     assert_ne!(a, b);
 }
+
+/// Fetch attempts computed apart and grafted (issue 4: a long rollout's
+/// attempts run ahead on a core with nothing else to do) leave every
+/// record and tree as running them in place does: every attempt after the
+/// first computed apart on the calling thread (`Always`), and computed
+/// ahead by the helpers where they are idle (`OnIdleCores`, from outside
+/// any pool), against none (`Off`), for every object and several seeds.
+#[test]
+fn fetch_attempts_computed_apart_change_nothing() {
+    use prospect_fetch_deliver::attempts_ahead::{AttemptsAhead, attempts_grafted};
+    use prospect_fetch_deliver::plans::projection_inputs;
+    use prospect_fetch_deliver::projected::project;
+    let domain = breakfast();
+    let mut grafted_somewhere = false;
+    for name in ["milk", "cup", "breakfast_cereal", "bowl", "spoon"] {
+        let (object, target) = projection_inputs(&domain.scene, name).unwrap();
+        for seed in [1, 2, 3] {
+            let record = |attempts_ahead, threads| {
+                let settings = ProjectionSettings {
+                    rollouts: 4,
+                    max_rollouts: 4,
+                    threads,
+                    attempts_ahead,
+                    ..ProjectionSettings::default()
+                };
+                let r = project(
+                    &domain,
+                    &domain.scene.initial,
+                    &object,
+                    &target,
+                    &settings,
+                    seed,
+                );
+                let trees: Vec<Value> = r
+                    .rollouts
+                    .iter()
+                    .map(|x| serde_json::to_value(&x.tree).unwrap())
+                    .collect();
+                without_wall_times(json!({ "record": r, "trees": trees }))
+            };
+            let expected = record(AttemptsAhead::Off, Some(1));
+            let before = attempts_grafted();
+            assert_eq!(
+                record(AttemptsAhead::Always, Some(1)),
+                expected,
+                "{name}, seed {seed}: every attempt apart"
+            );
+            grafted_somewhere |= attempts_grafted() > before;
+            assert_eq!(
+                record(AttemptsAhead::OnIdleCores, None),
+                expected,
+                "{name}, seed {seed}: attempts ahead on idle cores"
+            );
+        }
+    }
+    assert!(grafted_somewhere, "no attempt computed apart was grafted");
+}

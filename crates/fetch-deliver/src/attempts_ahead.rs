@@ -1,0 +1,539 @@
+//! Fetch attempts computed ahead: a core that has no rollout left to start
+//! runs the next base-location attempts of a rollout still fetching, each
+//! in a run of its own, and the rollout grafts them when it gets there.
+//!
+//! Why: a batch of rollouts ends with its longest rollout running alone,
+//! and most of a long rollout is fetching's relocations (up to 50 base
+//! locations; the cup and the bowl spend 85–95% of their time there). A
+//! whole rollout cannot be split, but its attempts can: every attempt
+//! starts from the fetch's start state with only the base moved, draws from
+//! a random stream of its own, and stands at the k-th base location of a
+//! stream that is a function of the belief it began with (see
+//! `plans::fetching` and `relocation`). So attempt k is a function of the
+//! base it starts from, known before attempt k-1 ends (where attempt k-1
+//! drove to).
+//!
+//! How:
+//! - A rollout in a parallel batch takes its random stream and a fork of
+//!   its belief just before fetching's base-location stream begins
+//!   (`BeforeStream`), and opens a `LoopAhead` on the batch's
+//!   `AttemptBoard`.
+//! - A worker with no rollout left to start (`AttemptBoard::help`) keeps
+//!   its own list of the open loops and looks at one only when its rollout
+//!   has moved on (so that its waiting takes no lock and the rollouts on
+//!   the other cores share nothing they write at every attempt). It takes
+//!   the lowest attempt at least two after the one the rollout runs (the
+//!   one right after is the rollout's own next), first replays the
+//!   base-location stream up to it on copies of its own, then runs it from
+//!   the start state with the base where the attempt before it drove to.
+//! - The rollout, at attempt k: grafts it if it was computed from the base
+//!   the rollout stands at and the base location it would use
+//!   ([`prospect_plan_core::Ctx::graft`]); waits for it if it is being
+//!   computed; runs it itself otherwise. When the loop ends, what is still
+//!   being computed for it stops at its next motion.
+//!
+//! Nothing is used unless its inputs are the rollout's own, bit for bit,
+//! and grafting records exactly what running it in place records: so the
+//! trees, outcomes and choices are the same on one thread and on many
+//! (`tests/scenarios/determinism.rs` compares them, with every attempt
+//! computed apart and with attempts computed ahead on idle cores). What a
+//! worker computed and the rollout does not use is time of a core that had
+//! nothing else to do.
+//!
+//! What it buys (`prospect bench`, `parallel_efficiency` against
+//! `parallel_efficiency_attempts_ahead_off`, the same projections timed the
+//! same way in one run, taking turns to go first): see the README. Placing's
+//! relocations could be split the same way, and were, in a trial: the
+//! cereal's projections lost 0.02–0.05 of efficiency, because a place
+//! attempt (drive, place) costs little more than moving its task tree and
+//! world from the other core, so they are not.
+
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+
+use prospect_designators::{Designator, Resolver};
+use prospect_plan_core::{Report, RunConfig};
+use prospect_world::{BasePose, World};
+
+use crate::domain::{Agent, Domain};
+use crate::projection::Projection;
+use crate::rules::base_pose;
+
+/// Attempts grafted in this process so far (for benchmarks and tests).
+static GRAFTED: AtomicU64 = AtomicU64::new(0);
+
+/// How many fetch attempts computed apart rollouts have used (grafted) in
+/// this process so far.
+pub fn attempts_grafted() -> u64 {
+    GRAFTED.load(Ordering::Relaxed)
+}
+
+/// How far past the rollout's own next attempt a worker computes.
+const WINDOW: u32 = 3;
+
+/// When rollouts compute fetch attempts ahead on other cores.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum AttemptsAhead {
+    /// Never: every rollout runs every attempt itself.
+    Off,
+    /// When a core has no rollout left to start (the default): it computes
+    /// attempts of the rollouts still fetching. Only from a caller outside
+    /// any rayon pool (a pool's threads have other work to steal), without
+    /// a deadline and without recording.
+    #[default]
+    OnIdleCores,
+    /// Every attempt after the first is computed apart and grafted, by the
+    /// rollout itself if no other core did: slower, for checking that
+    /// grafting changes nothing.
+    Always,
+}
+
+/// What every attempt of one fetch starts from (see `plans::fetching`).
+#[derive(Debug)]
+pub(crate) struct AttemptInputs {
+    /// The object to fetch, as believed when fetching began.
+    pub object: Designator,
+    /// The picking-up action to ground at each base location.
+    pub pick_up: Designator,
+    /// The seed each attempt's streams derive from.
+    pub fetch_seed: u64,
+    /// The state every attempt starts from (only the base moves), if the
+    /// backend can go back to it.
+    pub start: Option<World>,
+}
+
+/// The attempts of the fetches running in one batch of rollouts.
+pub(crate) struct AttemptBoard {
+    open: Mutex<Vec<Arc<LoopAhead>>>,
+    /// The batch's domain and process modules as its rollouts have them
+    /// (any world): what runs apart acts through copies of these.
+    domain: Arc<Domain>,
+    template: Mutex<Projection>,
+    always: bool,
+    /// Bumped when a loop opens or closes. An idle worker keeps its own
+    /// list of the open loops, refreshed when this changes, and looks at a
+    /// loop only when its rollout moved on: so its waiting touches no lock
+    /// and nothing a rollout writes, and the rollouts on the other cores
+    /// share nothing they write at every attempt.
+    version: AtomicU64,
+    /// Unique in the process (a worker's list belongs to one board).
+    id: u64,
+}
+
+/// A worker's view of the board it helps: the board's id and version, and
+/// each open loop with the attempt its rollout was at when the worker last
+/// looked (`u32::MAX`: look again).
+struct View {
+    board: u64,
+    version: u64,
+    loops: Vec<(Arc<LoopAhead>, u32)>,
+}
+
+thread_local! {
+    static VIEW: RefCell<View> = const {
+        RefCell::new(View {
+            board: u64::MAX,
+            version: u64::MAX,
+            loops: Vec::new(),
+        })
+    };
+}
+
+/// One fetch (its relocation loop) whose attempts others may compute.
+pub(crate) struct LoopAhead {
+    /// Unique in the process (a worker's replay belongs to one loop).
+    id: u64,
+    /// What every attempt starts from.
+    inputs: Arc<AttemptInputs>,
+    /// The state every attempt starts from, but for the base.
+    start: World,
+    /// The location designator the base locations come from.
+    location: Designator,
+    /// The rollout's random stream and belief from before that stream
+    /// began: where a worker replays the stream from.
+    before_stream: BeforeStream,
+    /// Attempts beyond this index never run.
+    limit: u32,
+    /// The attempt the rollout runs or waits for, for idle workers to poll
+    /// without taking the lock (`state` has the same).
+    rollout_at: AtomicU32,
+    state: Mutex<Attempts>,
+}
+
+impl std::fmt::Debug for LoopAhead {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LoopAhead")
+            .field("limit", &self.limit)
+            .finish_non_exhaustive()
+    }
+}
+
+#[derive(Default)]
+struct Attempts {
+    /// The attempt the rollout runs or waits for.
+    rollout_at: u32,
+    slots: BTreeMap<u32, Slot>,
+    closed: bool,
+}
+
+enum Slot {
+    /// The rollout runs it itself.
+    Rollout,
+    /// A worker computes it. The flag, set when the loop ends, stops that
+    /// at its next motion, so that no worker is still busy with it when
+    /// the batch ends (it is never set once the attempt is grafted).
+    Computing(Arc<AtomicBool>),
+    /// Computed.
+    Done(Box<Computed>),
+    /// Could not be computed: the rollout runs it.
+    Failed,
+}
+
+/// What a rollout's base-location stream begins from: the agent's random
+/// stream and the belief (a fork), taken just before.
+#[derive(Debug)]
+pub(crate) struct BeforeStream {
+    /// The agent's random stream.
+    pub rng: crate::random::Rng,
+    /// The agent's seed.
+    pub seed: u64,
+    /// A fork of the belief.
+    pub belief: World,
+}
+
+/// An attempt computed apart, with the inputs it was computed from.
+struct Computed {
+    report: Report<Agent>,
+    location: Designator,
+    start_base: BasePose,
+}
+
+thread_local! {
+    /// A worker's replay of the base-location stream of the fetch it helps.
+    static REPLAY: RefCell<Option<Replay>> = const { RefCell::new(None) };
+}
+
+struct Replay {
+    /// The [`LoopAhead::id`] it replays.
+    id: u64,
+    agent: Agent,
+    resolver: Resolver<Agent>,
+    /// This worker's copies of the loop's designators, sharing nothing with
+    /// the rollout's: the plans clone them all the time, and clones of
+    /// shared ones would update reference counts the rollout updates too.
+    location: Designator,
+    inputs: Arc<AttemptInputs>,
+}
+
+impl std::fmt::Debug for AttemptBoard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AttemptBoard")
+            .field("always", &self.always)
+            .finish_non_exhaustive()
+    }
+}
+
+impl AttemptBoard {
+    /// A board for one batch whose rollouts act through process modules
+    /// like `template` (any world; copied for what runs apart); `always`
+    /// computes every attempt apart.
+    pub(crate) fn new(
+        domain: Arc<Domain>,
+        template: Projection,
+        always: bool,
+    ) -> Arc<AttemptBoard> {
+        Arc::new(AttemptBoard {
+            open: Mutex::new(Vec::new()),
+            domain,
+            template: Mutex::new(template),
+            always,
+            version: AtomicU64::new(0),
+            id: {
+                static IDS: AtomicU64 = AtomicU64::new(0);
+                IDS.fetch_add(1, Ordering::Relaxed)
+            },
+        })
+    }
+
+    /// Opens a fetch whose attempts `0..limit` start from `inputs` (and
+    /// `start`, its start state), with base locations from `location`
+    /// grounded in `before_stream`.
+    pub(crate) fn open(
+        &self,
+        inputs: Arc<AttemptInputs>,
+        start: World,
+        location: Designator,
+        before_stream: BeforeStream,
+        limit: u32,
+    ) -> Arc<LoopAhead> {
+        static IDS: AtomicU64 = AtomicU64::new(0);
+        let fetch = Arc::new(LoopAhead {
+            id: IDS.fetch_add(1, Ordering::Relaxed),
+            inputs,
+            start,
+            location,
+            before_stream,
+            limit,
+            rollout_at: AtomicU32::new(0),
+            state: Mutex::new(Attempts::default()),
+        });
+        if let Ok(mut open) = self.open.lock() {
+            open.push(fetch.clone());
+        }
+        self.version.fetch_add(1, Ordering::Release);
+        fetch
+    }
+
+    /// An agent acting on `world` through a copy of the batch's process
+    /// modules, with the random stream and seed of `before`.
+    fn agent_on(
+        &self,
+        world: World,
+        before: &BeforeStream,
+        cancelled: &Arc<AtomicBool>,
+    ) -> Option<Agent> {
+        let pm = self.template.lock().ok()?.fork_on(world, cancelled.clone());
+        let mut agent = Agent::new(Box::new(pm), self.domain.clone(), before.seed);
+        agent.rng = before.rng.clone();
+        Some(agent)
+    }
+
+    /// Closes `fetch`: nobody computes its attempts any more.
+    pub(crate) fn close(&self, fetch: &Arc<LoopAhead>) {
+        if let Ok(mut s) = fetch.state.lock() {
+            for slot in s.slots.values() {
+                if let Slot::Computing(cancelled) = slot {
+                    cancelled.store(true, Ordering::Relaxed);
+                }
+            }
+            s.closed = true;
+            s.slots.clear();
+        }
+        if let Ok(mut open) = self.open.lock() {
+            open.retain(|f| !Arc::ptr_eq(f, fetch));
+        }
+        self.version.fetch_add(1, Ordering::Release);
+    }
+
+    /// Computes one attempt ahead for an open fetch; `false` if there was
+    /// none to compute.
+    pub(crate) fn help(&self) -> bool {
+        let next = VIEW.with(|v| {
+            let mut v = v.borrow_mut();
+            let version = self.version.load(Ordering::Acquire);
+            if v.board != self.id || v.version != version {
+                let open = self.open.lock().ok()?;
+                *v = View {
+                    board: self.id,
+                    version,
+                    loops: open.iter().map(|l| (l.clone(), u32::MAX)).collect(),
+                };
+            }
+            if v.loops.is_empty() {
+                // Nothing to replay for now: let go of the copy of a
+                // rollout's state (and of the domain it holds).
+                REPLAY.with(|r| r.borrow_mut().take());
+            }
+            v.loops.iter_mut().find_map(|(l, seen)| {
+                let at = l.rollout_at.load(Ordering::Acquire);
+                if at == *seen {
+                    return None;
+                }
+                *seen = at;
+                l.claimable().map(|k| {
+                    // Look at it again next time: there may be more.
+                    *seen = u32::MAX;
+                    (l.clone(), k)
+                })
+            })
+        });
+        let Some((l, k)) = next else {
+            return false;
+        };
+        // Replay the base locations up to there first, claiming nothing: a
+        // rollout may wait for an attempt being computed, never for this.
+        let _ = l.location(self, k);
+        if let Some((k, cancelled)) = l.claim_ahead() {
+            l.compute(self, k, &cancelled);
+        }
+        true
+    }
+
+    /// The attempt `k` of `fetch`, computed apart from inputs that are the
+    /// rollout's own (it stands at `base` and would use `location`), if
+    /// there is one: waits while a worker computes it; computes it here
+    /// when the board computes every attempt apart. `None`: run it in place.
+    pub(crate) fn computed(
+        &self,
+        fetch: &LoopAhead,
+        k: u32,
+        location: &Designator,
+        base: BasePose,
+    ) -> Option<Report<Agent>> {
+        loop {
+            let done = {
+                let mut s = fetch.state.lock().ok()?;
+                if s.rollout_at != k {
+                    s.rollout_at = k;
+                    fetch.rollout_at.store(k, Ordering::Release);
+                }
+                match s.slots.remove(&k) {
+                    Some(Slot::Done(c)) => Some(c),
+                    Some(Slot::Computing(c)) => {
+                        s.slots.insert(k, Slot::Computing(c));
+                        None
+                    }
+                    Some(Slot::Rollout) | None if self.always => {
+                        let cancelled = Arc::new(AtomicBool::new(false));
+                        s.slots.insert(k, Slot::Computing(cancelled.clone()));
+                        drop(s);
+                        fetch.compute(self, k, &cancelled);
+                        continue;
+                    }
+                    Some(Slot::Rollout | Slot::Failed) | None => {
+                        s.slots.insert(k, Slot::Rollout);
+                        return None;
+                    }
+                }
+            };
+            match done {
+                Some(c) => {
+                    let same_location = c.location.get_pose("pose") == location.get_pose("pose")
+                        && c.location.solution_index() == location.solution_index();
+                    let usable = same_location && c.start_base == base;
+                    if usable {
+                        GRAFTED.fetch_add(1, Ordering::Relaxed);
+                    }
+                    return usable.then_some(c.report);
+                }
+                None => std::thread::yield_now(),
+            }
+        }
+    }
+}
+
+impl LoopAhead {
+    /// The lowest attempt a worker may compute: at least two after the one
+    /// the rollout runs, within the window and the limit, not taken.
+    fn claimable(&self) -> Option<u32> {
+        let s = self.state.lock().ok()?;
+        Self::free_ahead(&s, self.limit)
+    }
+
+    fn free_ahead(s: &Attempts, limit: u32) -> Option<u32> {
+        if s.closed {
+            return None;
+        }
+        let from = s.rollout_at.saturating_add(2);
+        let to = from.saturating_add(WINDOW).min(limit);
+        (from..to).find(|k| !s.slots.contains_key(k))
+    }
+
+    /// Claims [`claimable`](Self::claimable)'s attempt.
+    fn claim_ahead(&self) -> Option<(u32, Arc<AtomicBool>)> {
+        let mut s = self.state.lock().ok()?;
+        let k = Self::free_ahead(&s, self.limit)?;
+        let cancelled = Arc::new(AtomicBool::new(false));
+        s.slots.insert(k, Slot::Computing(cancelled.clone()));
+        Some((k, cancelled))
+    }
+
+    /// Computes attempt `k` (claimed) and leaves it in its slot.
+    fn compute(&self, board: &AttemptBoard, k: u32, cancelled: &Arc<AtomicBool>) {
+        let computed = catch_unwind(AssertUnwindSafe(|| self.run_apart(board, k, cancelled)))
+            .ok()
+            .flatten();
+        if let Ok(mut s) = self.state.lock()
+            && !s.closed
+        {
+            let slot = computed.map_or(Slot::Failed, |c| Slot::Done(Box::new(c)));
+            s.slots.insert(k, slot);
+        }
+    }
+
+    /// The base location of attempt `k` (solution `k` of the stream),
+    /// replayed on this thread's copy of the rollout's state, and this
+    /// thread's copy of the inputs.
+    fn location(&self, board: &AttemptBoard, k: u32) -> Option<(Designator, Arc<AttemptInputs>)> {
+        REPLAY.with(|r| {
+            let mut r = r.borrow_mut();
+            if r.as_ref().is_none_or(|replay| replay.id != self.id) {
+                let agent = board.agent_on(
+                    self.before_stream.belief.fork(),
+                    &self.before_stream,
+                    &Arc::new(AtomicBool::new(false)),
+                )?;
+                let resolver = Resolver::new(agent.domain.program.rules().clone());
+                *r = Some(Replay {
+                    id: self.id,
+                    agent,
+                    resolver,
+                    location: self.location.unshared(),
+                    inputs: Arc::new(AttemptInputs {
+                        object: self.inputs.object.unshared(),
+                        pick_up: self.inputs.pick_up.unshared(),
+                        fetch_seed: self.inputs.fetch_seed,
+                        start: self.inputs.start.as_ref().map(World::fork),
+                    }),
+                });
+            }
+            let replay = r.as_mut()?;
+            let location = replay
+                .resolver
+                .solution(&replay.location, k, &mut replay.agent)
+                .ok()
+                .flatten()?;
+            Some((location, replay.inputs.clone()))
+        })
+    }
+
+    /// Runs attempt `k` in a run of its own, from the start state with the
+    /// base where attempt `k - 1` drove to (as computed, if it was, else
+    /// the base location it drove to).
+    fn run_apart(
+        &self,
+        board: &AttemptBoard,
+        k: u32,
+        cancelled: &Arc<AtomicBool>,
+    ) -> Option<Computed> {
+        let previous = k.checked_sub(1)?;
+        let (location, inputs) = self.location(board, k)?;
+        let computed_before = self
+            .state
+            .lock()
+            .ok()
+            .and_then(|s| match s.slots.get(&previous) {
+                Some(Slot::Done(c)) => Some(c.report.state.pm.belief().state().base),
+                _ => None,
+            });
+        let start_base = match computed_before {
+            Some(b) => b,
+            None => base_pose(&self.location(board, previous)?.0)?,
+        };
+        let mut world = self.start.fork();
+        world
+            .set_base(start_base.x, start_base.y, start_base.yaw)
+            .ok()?;
+        let agent = board.agent_on(world, &self.before_stream, cancelled)?;
+        let program = agent.domain.program.clone();
+        let at = location.clone();
+        let report = program
+            .run(
+                agent,
+                RunConfig {
+                    root_name: "attempt".into(),
+                    observer: None,
+                },
+                async move |ctx| crate::plans::fetch_attempt(ctx, inputs, k, at).await,
+            )
+            .ok()?;
+        Some(Computed {
+            report,
+            location,
+            start_base,
+        })
+    }
+}
