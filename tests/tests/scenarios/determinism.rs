@@ -19,6 +19,17 @@ fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
         .install(f)
 }
 
+/// A projection's record and every rollout's task tree, as JSON, wall
+/// times removed.
+fn record_and_trees(r: &prospect_fetch_deliver::projected::ProjectionRecord) -> Value {
+    let trees: Vec<Value> = r
+        .rollouts
+        .iter()
+        .map(|x| serde_json::to_value(&x.tree).unwrap())
+        .collect();
+    without_wall_times(json!({ "record": r, "trees": trees }))
+}
+
 /// Everything a scenario run leaves, as JSON: the summary, the task tree,
 /// every projection with every rollout's task tree (wall times included).
 fn everything(run: &ScenarioRun) -> Value {
@@ -145,12 +156,7 @@ fn a_projection_is_the_same_whatever_order_its_rollouts_start_in() {
         let r = on_threads(threads, || {
             project(domain, &domain.scene.initial, &object, &target, &four, seed)
         });
-        let trees: Vec<Value> = r
-            .rollouts
-            .iter()
-            .map(|x| serde_json::to_value(&x.tree).unwrap())
-            .collect();
-        without_wall_times(json!({ "record": r, "trees": trees }))
+        record_and_trees(&r)
     };
     let expected = record(&fresh, 1);
     // Each run starts from the reversed memory (a run records its own
@@ -186,20 +192,12 @@ fn a_projection_is_the_same_on_the_calling_thread_and_its_helpers() {
             Some(threads) => on_threads(threads, go),
             None => go(),
         };
-        let trees: Vec<Value> = r
-            .rollouts
-            .iter()
-            .map(|x| serde_json::to_value(&x.tree).unwrap())
-            .collect();
         let on_caller = r
             .rollouts
             .iter()
             .filter(|x| x.wall_thread.is_none())
             .count();
-        (
-            without_wall_times(json!({ "record": r, "trees": trees })),
-            on_caller,
-        )
+        (record_and_trees(&r), on_caller)
     };
     let (expected, _) = record(&settings(), Some(1));
     for threads in [None, Some(1), Some(2), Some(64)] {
@@ -265,12 +263,7 @@ fn fetch_attempts_computed_apart_change_nothing() {
                     &settings,
                     seed,
                 );
-                let trees: Vec<Value> = r
-                    .rollouts
-                    .iter()
-                    .map(|x| serde_json::to_value(&x.tree).unwrap())
-                    .collect();
-                without_wall_times(json!({ "record": r, "trees": trees }))
+                record_and_trees(&r)
             };
             let expected = record(AttemptsAhead::Off, Some(1));
             let before = attempts_grafted();
