@@ -14,10 +14,10 @@
 //! drove to).
 //!
 //! How:
-//! - A rollout in a parallel batch takes its random stream and a fork of
-//!   its belief just before fetching's base-location stream begins
-//!   (`BeforeStream`), and opens a `LoopAhead` on the batch's
-//!   `AttemptBoard`.
+//! - A rollout in a parallel batch takes its random stream just before
+//!   fetching's base-location stream begins (`BeforeStream`; the belief it
+//!   begins with is the fetch's start state), and opens a `LoopAhead` on
+//!   the batch's `AttemptBoard`.
 //! - A worker with no rollout left to start (`AttemptBoard::help`) keeps
 //!   its own list of the open loops and looks at one only when its rollout
 //!   has moved on (so that its waiting takes no lock and the rollouts on
@@ -146,19 +146,18 @@ thread_local! {
 pub(crate) struct LoopAhead {
     /// Unique in the process (a worker's replay belongs to one loop).
     id: u64,
-    /// What every attempt starts from.
+    /// What every attempt starts from (its `start` is `Some`).
     inputs: Arc<AttemptInputs>,
-    /// The state every attempt starts from, but for the base.
-    start: World,
     /// The location designator the base locations come from.
     location: Designator,
-    /// The rollout's random stream and belief from before that stream
-    /// began: where a worker replays the stream from.
+    /// The rollout's random stream from before that stream began: with
+    /// the start state (the belief the stream began with), where a worker
+    /// replays the stream from.
     before_stream: BeforeStream,
     /// Attempts beyond this index never run.
     limit: u32,
-    /// The attempt the rollout runs or waits for, for idle workers to poll
-    /// without taking the lock (`state` has the same).
+    /// The attempt the rollout runs or waits for (written under `state`'s
+    /// lock; idle workers poll it without).
     rollout_at: AtomicU32,
     state: Mutex<Attempts>,
 }
@@ -173,15 +172,13 @@ impl std::fmt::Debug for LoopAhead {
 
 #[derive(Default)]
 struct Attempts {
-    /// The attempt the rollout runs or waits for.
-    rollout_at: u32,
     slots: BTreeMap<u32, Slot>,
     closed: bool,
 }
 
+/// An attempt taken by a worker (an attempt the rollout runs itself has
+/// none: workers take only attempts two or more ahead of it).
 enum Slot {
-    /// The rollout runs it itself.
-    Rollout,
     /// A worker computes it. The flag, set when the loop ends, stops that
     /// at its next motion, so that no worker is still busy with it when
     /// the batch ends (it is never set once the attempt is grafted).
@@ -192,16 +189,15 @@ enum Slot {
     Failed,
 }
 
-/// What a rollout's base-location stream begins from: the agent's random
-/// stream and the belief (a fork), taken just before.
+/// What a rollout's base-location stream begins from, besides the belief
+/// (the loop's start state): the agent's random stream and seed, taken
+/// just before.
 #[derive(Debug)]
 pub(crate) struct BeforeStream {
     /// The agent's random stream.
     pub rng: crate::random::Rng,
     /// The agent's seed.
     pub seed: u64,
-    /// A fork of the belief.
-    pub belief: World,
 }
 
 /// An attempt computed apart, with the inputs it was computed from.
@@ -258,13 +254,12 @@ impl AttemptBoard {
         })
     }
 
-    /// Opens a fetch whose attempts `0..limit` start from `inputs` (and
-    /// `start`, its start state), with base locations from `location`
-    /// grounded in `before_stream`.
+    /// Opens a fetch whose attempts `0..limit` start from `inputs` (with a
+    /// start state), with base locations from `location` grounded in
+    /// `before_stream`.
     pub(crate) fn open(
         &self,
         inputs: Arc<AttemptInputs>,
-        start: World,
         location: Designator,
         before_stream: BeforeStream,
         limit: u32,
@@ -273,7 +268,6 @@ impl AttemptBoard {
         let fetch = Arc::new(LoopAhead {
             id: IDS.fetch_add(1, Ordering::Relaxed),
             inputs,
-            start,
             location,
             before_stream,
             limit,
@@ -376,27 +370,21 @@ impl AttemptBoard {
         loop {
             let done = {
                 let mut s = fetch.state.lock().ok()?;
-                if s.rollout_at != k {
-                    s.rollout_at = k;
-                    fetch.rollout_at.store(k, Ordering::Release);
-                }
+                fetch.rollout_at.store(k, Ordering::Release);
                 match s.slots.remove(&k) {
                     Some(Slot::Done(c)) => Some(c),
                     Some(Slot::Computing(c)) => {
                         s.slots.insert(k, Slot::Computing(c));
                         None
                     }
-                    Some(Slot::Rollout) | None if self.always => {
+                    None if self.always => {
                         let cancelled = Arc::new(AtomicBool::new(false));
                         s.slots.insert(k, Slot::Computing(cancelled.clone()));
                         drop(s);
                         fetch.compute(self, k, &cancelled);
                         continue;
                     }
-                    Some(Slot::Rollout | Slot::Failed) | None => {
-                        s.slots.insert(k, Slot::Rollout);
-                        return None;
-                    }
+                    Some(Slot::Failed) | None => return None,
                 }
             };
             match done {
@@ -420,22 +408,22 @@ impl LoopAhead {
     /// the rollout runs, within the window and the limit, not taken.
     fn claimable(&self) -> Option<u32> {
         let s = self.state.lock().ok()?;
-        Self::free_ahead(&s, self.limit)
+        self.free_ahead(&s)
     }
 
-    fn free_ahead(s: &Attempts, limit: u32) -> Option<u32> {
+    fn free_ahead(&self, s: &Attempts) -> Option<u32> {
         if s.closed {
             return None;
         }
-        let from = s.rollout_at.saturating_add(2);
-        let to = from.saturating_add(WINDOW).min(limit);
+        let from = self.rollout_at.load(Ordering::Acquire).saturating_add(2);
+        let to = from.saturating_add(WINDOW).min(self.limit);
         (from..to).find(|k| !s.slots.contains_key(k))
     }
 
     /// Claims [`claimable`](Self::claimable)'s attempt.
     fn claim_ahead(&self) -> Option<(u32, Arc<AtomicBool>)> {
         let mut s = self.state.lock().ok()?;
-        let k = Self::free_ahead(&s, self.limit)?;
+        let k = self.free_ahead(&s)?;
         let cancelled = Arc::new(AtomicBool::new(false));
         s.slots.insert(k, Slot::Computing(cancelled.clone()));
         Some((k, cancelled))
@@ -462,7 +450,7 @@ impl LoopAhead {
             let mut r = r.borrow_mut();
             if r.as_ref().is_none_or(|replay| replay.id != self.id) {
                 let agent = board.agent_on(
-                    self.before_stream.belief.fork(),
+                    self.inputs.start.as_ref()?.fork(),
                     &self.before_stream,
                     &Arc::new(AtomicBool::new(false)),
                 )?;
@@ -513,7 +501,7 @@ impl LoopAhead {
             Some(b) => b,
             None => base_pose(&self.location(board, previous)?.0)?,
         };
-        let mut world = self.start.fork();
+        let mut world = inputs.start.as_ref()?.fork();
         world
             .set_base(start_base.x, start_base.y, start_base.yaw)
             .ok()?;

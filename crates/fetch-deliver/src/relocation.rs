@@ -47,7 +47,6 @@ impl Ahead {
             let before = BeforeStream {
                 rng: a.rng.clone(),
                 seed: a.seed,
-                belief: a.pm.belief().fork(),
             };
             Some((board, before))
         })
@@ -62,9 +61,9 @@ impl Ahead {
         location: &Designator,
         limit: u32,
     ) -> Option<Ahead> {
-        let (board, agent) = before?;
-        let start = inputs.start.as_ref()?.fork();
-        let lp = board.open(inputs.clone(), start, location.clone(), agent, limit);
+        let (board, before) = before?;
+        inputs.start.as_ref()?;
+        let lp = board.open(inputs.clone(), location.clone(), before, limit);
         Some(Ahead { lp, board })
     }
 }
