@@ -19,9 +19,17 @@ impl SimTime {
     /// The start of every run.
     pub const ZERO: SimTime = SimTime(0);
 
-    /// Seconds since the start of the run.
+    /// Seconds since the start of the run (a division, correctly rounded:
+    /// whole seconds come out whole).
+    ///
+    /// ```
+    /// use prospect_plan_core::SimTime;
+    /// // Regression: `ns * 1e-9` made this 15.000000000000002.
+    /// assert_eq!(SimTime(15_000_000_000).as_secs_f64(), 15.0);
+    /// assert_eq!(SimTime(1_500_000_000).as_secs_f64(), 1.5);
+    /// ```
     pub fn as_secs_f64(self) -> f64 {
-        self.0 as f64 * 1e-9
+        self.0 as f64 / 1e9
     }
 
     /// `self` advanced by `d` (saturating).
@@ -54,6 +62,6 @@ pub struct Timestamp {
 impl Timestamp {
     /// Wall-clock seconds since the start of the run.
     pub fn wall_secs_f64(self) -> f64 {
-        self.wall_ns as f64 * 1e-9
+        self.wall_ns as f64 / 1e9
     }
 }
