@@ -347,6 +347,7 @@ def run(
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
     projection_threads: Optional[int] = None,
+    attempts_ahead: str = "on-idle-cores",
 ) -> _NativeRun: ...
 def project(
     scene: Scene,
@@ -360,6 +361,7 @@ def project(
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
     projection_threads: Optional[int] = None,
+    attempts_ahead: str = "on-idle-cores",
 ) -> _NativeRecord: ...
 def experiment(
     scene: Scene,

@@ -120,6 +120,18 @@ def test_project_threads(scene: prospect.Scene) -> None:
         prospect.project(scene, "cup", projection_threads=0)
 
 
+def test_project_attempts_ahead(scene: prospect.Scene) -> None:
+    # Attempts computed apart and grafted change nothing in the result, whichever way.
+    def outcome(r: prospect.ProjectionRecord) -> list[tuple[bool, object, int]]:
+        return [(x.success, x.parameters, x.failures) for x in r.rollouts]
+
+    expected = outcome(prospect.project(scene, "milk", seed=3, attempts_ahead="off"))
+    for when in ("always", "on-idle-cores"):
+        assert outcome(prospect.project(scene, "milk", seed=3, attempts_ahead=when)) == expected, when
+    with pytest.raises(ValueError, match="attempts_ahead"):
+        prospect.project(scene, "milk", attempts_ahead="sometimes")
+
+
 def test_experiment(scene: prospect.Scene) -> None:
     seen: list[tuple[int, int]] = []
     report = prospect.experiment(scene, runs=3, seed=5, threads=2, progress=lambda done, total: seen.append((done, total)))
