@@ -239,9 +239,8 @@ def project(
     runs them all on the calling thread and leaves the other cores to the
     rest of the robot); without a deadline no result depends on it.
     `attempts_ahead` says when a core with no rollout left to start computes
-    the next attempts of a rollout's relocation loops (fetching's base
-    locations, delivering's target locations), to be grafted into its task
-    tree: "on-idle-cores" (the default), "off", or "always" (every attempt
+    the next fetch attempts (base locations) of a rollout still fetching, to
+    be grafted into its task tree: "on-idle-cores" (the default), "off", or "always" (every attempt
     computed apart, slower: to check that no result depends on it).
 
     >>> def fewest_failures_then_right_arm(rollout, base):

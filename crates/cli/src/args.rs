@@ -239,7 +239,7 @@ pub struct ProjectionArgs {
     /// on it.
     #[arg(long = "projection-threads", value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
-    /// When the attempts of a long rollout's relocation loops (fetching, delivering) are computed ahead on a
+    /// When the fetch attempts of a long rollout are computed ahead on a
     /// core that has no rollout left to start, and grafted into its task
     /// tree when it gets there. No result depends on it: `always` computes
     /// every attempt apart (slower), to check that.
@@ -247,7 +247,7 @@ pub struct ProjectionArgs {
     pub attempts_ahead: AttemptsAheadArg,
 }
 
-/// When `--attempts-ahead` computes relocation attempts apart.
+/// When `--attempts-ahead` computes fetch attempts apart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum AttemptsAheadArg {
     /// Never: every rollout runs its own attempts.

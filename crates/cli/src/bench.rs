@@ -28,7 +28,7 @@
 //!   and on a helper thread, the helper's also split into the first rollout
 //!   it runs in a projection and the later ones), when the helper thread
 //!   starts its first rollout and what follows the last one; and the same
-//!   projection on all cores with relocation attempts computed ahead off
+//!   projection on all cores with fetch attempts computed ahead off
 //!   (`parallel_efficiency_attempts_ahead_off`, timed right after, the same
 //!   way, the two taking turns to go first; see
 //!   `fetch_deliver::attempts_ahead`), the mean wall time of the projection
@@ -306,7 +306,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         attempts_ahead: prospect_fetch_deliver::attempts_ahead::AttemptsAhead::Off,
         ..settings(4)
     };
-    // Relocation attempts computed ahead on an idle core and grafted, per timed
+    // Fetch attempts computed ahead on an idle core and grafted, per timed
     // projection on all cores.
     let mut grafted: Vec<u64> = Vec::new();
     let mut deterministic = true;
@@ -339,7 +339,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             }
             let single = run(&alone);
             let cold = run(&four);
-            // The same on all cores with relocation attempts computed ahead off
+            // The same on all cores with fetch attempts computed ahead off
             // (what computing them buys), timed the same way. Whichever of
             // the two is timed second runs on a warmer helper (up to 0.03
             // more efficiency here), so they take turns going first.

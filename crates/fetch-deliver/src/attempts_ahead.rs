@@ -1,48 +1,42 @@
-//! Attempts computed ahead: a core that has no rollout left to start runs
-//! the next attempts of a rollout's relocation loop, each in a run of its
-//! own, and the rollout grafts them when it gets there. Two loops are split
-//! so: fetching's base locations (one attempt: drive, look, re-perceive,
-//! pick up with another arm or grasp on failure) and delivering's target
-//! locations (one attempt: place from one base location after another).
+//! Fetch attempts computed ahead: a core that has no rollout left to start
+//! runs the next base-location attempts of a rollout still fetching, each
+//! in a run of its own, and the rollout grafts them when it gets there.
 //!
 //! Why: a batch of rollouts ends with its longest rollout running alone,
-//! and most of a long rollout is relocation: fetching's (up to 50 base
-//! locations; the cup and the bowl spend 85–95% of their time there) or
-//! delivering's (the milk and the cereal spend 65–75% there, most of it in
-//! rollouts that try all three target locations, 21 base locations each,
-//! and fail). A whole rollout cannot be split, but its attempts can: every
-//! attempt starts from the loop's start state with only the base moved,
-//! draws from random streams of its own, and is at the k-th solution of a
+//! and most of a long rollout is fetching's relocations (up to 50 base
+//! locations; the cup and the bowl spend 85–95% of their time there). A
+//! whole rollout cannot be split, but its attempts can: every attempt
+//! starts from the fetch's start state with only the base moved, draws from
+//! a random stream of its own, and stands at the k-th base location of a
 //! stream that is a function of the belief it began with (see
-//! `plans::fetching`, `plans::delivering` and `relocation`). So attempt k
-//! is a function of the base it starts from, known before attempt k-1
-//! ends: where attempt k-1 drove to (a fetch attempt's base location; the
-//! last base location a delivery attempt's stream offers).
+//! `plans::fetching` and `relocation`). So attempt k is a function of the
+//! base it starts from, known before attempt k-1 ends (where attempt k-1
+//! drove to).
 //!
 //! How:
 //! - A rollout in a parallel batch takes its random stream just before
-//!   the loop's stream begins (`BeforeStream`; the belief it begins with
-//!   is the loop's start state), and opens a `LoopAhead` on the batch's
-//!   `AttemptBoard`.
+//!   fetching's base-location stream begins (`BeforeStream`; the belief it
+//!   begins with is the fetch's start state), and opens a `LoopAhead` on
+//!   the batch's `AttemptBoard`.
 //! - A worker with no rollout left to start (`AttemptBoard::help`) keeps
 //!   its own list of the open loops and looks at one only when its rollout
 //!   has moved on (so that its waiting takes no lock and the rollouts on
 //!   the other cores share nothing they write at every attempt). It takes
 //!   the lowest free attempt after the rollout's own next one (the first
 //!   after the one the rollout runs that nobody has taken: the rollout
-//!   grafts the taken ones on its way there), or that next one when it is
-//!   the loop's last; first replays the loop's stream up to it on copies of
-//!   its own, then runs it from the start state with the base where the
-//!   attempt before it left it. So the two alternate: while the rollout
-//!   runs one attempt, the worker runs the one after. (Taking the lowest
-//!   attempt two after the one the rollout runs, as at first, made the
-//!   rollout wait every other attempt: the worker, done with k+2 while the
-//!   rollout still ran k+1, took k+3, the rollout's next. In a throwaway
-//!   comparison over 40 seeds per object, with attempts ahead off and on in
-//!   turn, what they add to the cup's efficiency went from 0.055 to
-//!   0.09–0.11 with the change, the milk's from 0.02 to 0.04–0.06.)
+//!   grafts the taken ones on its way there), first replays the
+//!   base-location stream up to it on copies of its own, then runs it from
+//!   the start state with the base where the attempt before it drove to.
+//!   So the two alternate: while the rollout runs one attempt, the worker
+//!   runs the one after. (Taking the lowest attempt two after the one the
+//!   rollout runs, as at first, made the rollout wait every other attempt:
+//!   the worker, done with k+2 while the rollout still ran k+1, took k+3,
+//!   the rollout's next. In a throwaway comparison over 40 seeds per
+//!   object, with attempts ahead off and on in turn, what they add to the
+//!   cup's efficiency went from 0.055 to 0.09–0.11 with the change, the
+//!   milk's from 0.02 to 0.04–0.06.)
 //! - The rollout, at attempt k: grafts it if it was computed from the base
-//!   the rollout stands at and the solution it would use
+//!   the rollout stands at and the base location it would use
 //!   ([`prospect_plan_core::Ctx::graft`]); waits for it if it is being
 //!   computed; runs it itself otherwise. When the loop ends, what is still
 //!   being computed or replayed for it stops at its next motion or sample.
@@ -57,11 +51,20 @@
 //!
 //! What it buys (`prospect bench`, `parallel_efficiency` against
 //! `parallel_efficiency_attempts_ahead_off`, the same projections timed the
-//! same way in one run, taking turns to go first): see the README. The
-//! relocations inside a delivery attempt are not split: a place attempt
-//! (drive, place) costs little more than moving its task tree and world
-//! from the other core (in a trial the cereal's projections lost 0.02–0.05
-//! of efficiency).
+//! same way in one run, taking turns to go first): see the README. Placing's
+//! relocations could be split the same way, and were, in a trial: the
+//! cereal's projections lost 0.02–0.05 of efficiency, because a place
+//! attempt (drive, place) costs little more than moving its task tree and
+//! world from the other core, so they are not. Delivering's target
+//! locations (three attempts of up to 21 place attempts each, where the
+//! milk's and the cereal's long rollouts spend most of their time) were
+//! split too, in another trial (each starting from the delivery's start
+//! state, the nearby targets drawn from a stream of their own): the mean
+//! projection took 3.5% less wall time than with attempts ahead off,
+//! against 2.5% for fetching alone, but in six alternating `prospect bench`
+//! runs the median efficiency was 0.811 against 0.840, and 0.783–0.836
+//! against 0.819–0.844 with attempts ahead off: restarting every target
+//! attempt changed the rollouts, and their lengths balanced worse. Not kept.
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -80,32 +83,22 @@ use crate::rules::base_pose;
 /// Attempts grafted in this process so far (for benchmarks and tests).
 static GRAFTED: AtomicU64 = AtomicU64::new(0);
 
-/// How many attempts computed apart rollouts have used (grafted) in
+/// How many fetch attempts computed apart rollouts have used (grafted) in
 /// this process so far.
 pub fn attempts_grafted() -> u64 {
     GRAFTED.load(Ordering::Relaxed)
 }
 
-/// Delivery attempts among them (attempts grafted at another target).
-static GRAFTED_DELIVERY: AtomicU64 = AtomicU64::new(0);
-
-/// How many of [`attempts_grafted`] were delivery attempts (at another
-/// target location); the rest were fetch attempts.
-pub fn delivery_attempts_grafted() -> u64 {
-    GRAFTED_DELIVERY.load(Ordering::Relaxed)
-}
-
 /// How far past the rollout's own next attempt a worker computes.
 const WINDOW: u32 = 3;
 
-/// When rollouts compute attempts of their relocation loops ahead on other
-/// cores.
+/// When rollouts compute fetch attempts ahead on other cores.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub enum AttemptsAhead {
     /// Never: every rollout runs every attempt itself.
     Off,
     /// When a core has no rollout left to start (the default): it computes
-    /// attempts of the rollouts still fetching or delivering. Only from a caller outside
+    /// attempts of the rollouts still fetching. Only from a caller outside
     /// any rayon pool (a pool's threads have other work to steal), without
     /// a deadline and without recording.
     #[default]
@@ -116,63 +109,21 @@ pub enum AttemptsAhead {
     Always,
 }
 
-/// What every attempt of one relocation loop starts from (see
-/// `plans::fetching` and `plans::delivering`).
+/// What every attempt of one fetch starts from (see `plans::fetching`).
 #[derive(Debug)]
 pub(crate) struct AttemptInputs {
-    /// What one attempt does.
-    pub task: LoopTask,
+    /// The object to fetch, as believed when fetching began.
+    pub object: Designator,
+    /// The picking-up action to ground at each base location.
+    pub pick_up: Designator,
     /// The seed each attempt's streams derive from.
-    pub seed: u64,
+    pub fetch_seed: u64,
     /// The state every attempt starts from (only the base moves), if the
     /// backend can go back to it.
     pub start: Option<World>,
 }
 
-/// What the attempts of a relocation loop do.
-#[derive(Debug)]
-pub(crate) enum LoopTask {
-    /// Fetching: at one base location per attempt, pick the object up.
-    Fetch {
-        /// The object to fetch, as believed when fetching began.
-        object: Designator,
-        /// The picking-up action to ground at each base location.
-        pick_up: Designator,
-    },
-    /// Delivering: at one target location per attempt, place the object
-    /// from one base location after another.
-    Deliver {
-        /// The held object.
-        object: Designator,
-        /// The placing action to ground at each target location.
-        place: Designator,
-        /// Where to stand, if given (the target pose is added to it).
-        location: Option<Designator>,
-    },
-}
-
-impl LoopTask {
-    /// A copy sharing no designator with `self` (see [`Replay`]).
-    fn unshared(&self) -> LoopTask {
-        match self {
-            LoopTask::Fetch { object, pick_up } => LoopTask::Fetch {
-                object: object.unshared(),
-                pick_up: pick_up.unshared(),
-            },
-            LoopTask::Deliver {
-                object,
-                place,
-                location,
-            } => LoopTask::Deliver {
-                object: object.unshared(),
-                place: place.unshared(),
-                location: location.as_ref().map(Designator::unshared),
-            },
-        }
-    }
-}
-
-/// The attempts of the relocation loops running in one batch of rollouts.
+/// The attempts of the fetches running in one batch of rollouts.
 pub(crate) struct AttemptBoard {
     open: Mutex<Vec<Arc<LoopAhead>>>,
     /// The batch's domain and process modules as its rollouts have them
@@ -209,8 +160,7 @@ thread_local! {
     };
 }
 
-/// One relocation loop (a fetch, a delivery) whose attempts others may
-/// compute.
+/// One fetch (its relocation loop) whose attempts others may compute.
 pub(crate) struct LoopAhead {
     /// Unique in the process (a worker's replay belongs to one loop).
     id: u64,
@@ -227,8 +177,8 @@ pub(crate) struct LoopAhead {
     /// The attempt the rollout runs or waits for (written under `state`'s
     /// lock; idle workers poll it without).
     rollout_at: AtomicU32,
-    /// Set when the loop ends: a worker replaying its streams stops at the
-    /// next sample, so that the batch need not wait for it.
+    /// Set when the loop ends: a worker replaying its base-location stream
+    /// stops at the next sample, so that the batch need not wait for it.
     ended: AtomicBool,
     state: Mutex<Attempts>,
 }
@@ -279,7 +229,7 @@ struct Computed {
 }
 
 thread_local! {
-    /// A worker's replay of the stream of the loop it helps.
+    /// A worker's replay of the base-location stream of the fetch it helps.
     static REPLAY: RefCell<Option<Replay>> = const { RefCell::new(None) };
 }
 
@@ -325,9 +275,9 @@ impl AttemptBoard {
         })
     }
 
-    /// Opens a loop whose attempts `0..limit` start from `inputs` (with a
-    /// start state), at the solutions of `location` (base locations, target
-    /// locations) grounded in `before_stream`.
+    /// Opens a fetch whose attempts `0..limit` start from `inputs` (with a
+    /// start state), with base locations from `location` grounded in
+    /// `before_stream`.
     pub(crate) fn open(
         &self,
         inputs: Arc<AttemptInputs>,
@@ -367,7 +317,7 @@ impl AttemptBoard {
         Some(agent)
     }
 
-    /// Closes the loop `fetch`: nobody computes its attempts any more.
+    /// Closes `fetch`: nobody computes its attempts any more.
     pub(crate) fn close(&self, fetch: &Arc<LoopAhead>) {
         fetch.ended.store(true, Ordering::Relaxed);
         if let Ok(mut s) = fetch.state.lock() {
@@ -385,7 +335,7 @@ impl AttemptBoard {
         self.version.fetch_add(1, Ordering::Release);
     }
 
-    /// Computes one attempt ahead for an open loop; `false` if there was
+    /// Computes one attempt ahead for an open fetch; `false` if there was
     /// none to compute.
     pub(crate) fn help(&self) -> bool {
         let next = VIEW.with(|v| {
@@ -467,9 +417,6 @@ impl AttemptBoard {
                     let usable = same_location && c.start_base == base;
                     if usable {
                         GRAFTED.fetch_add(1, Ordering::Relaxed);
-                        if matches!(fetch.inputs.task, LoopTask::Deliver { .. }) {
-                            GRAFTED_DELIVERY.fetch_add(1, Ordering::Relaxed);
-                        }
                     }
                     return usable.then_some(c.report);
                 }
@@ -497,12 +444,7 @@ impl LoopAhead {
         let own = (at.saturating_add(1)..self.limit).find(|k| !s.slots.contains_key(k))?;
         let from = own.saturating_add(1);
         let to = from.saturating_add(WINDOW).min(self.limit);
-        // The rollout's own next one too, when it is the last: it then
-        // waits for what was begun before it got there (a delivery loop
-        // has three attempts, most of them long).
-        (from..to)
-            .find(|k| !s.slots.contains_key(k))
-            .or((from >= self.limit).then_some(own))
+        (from..to).find(|k| !s.slots.contains_key(k))
     }
 
     /// Claims [`claimable`](Self::claimable)'s attempt.
@@ -546,8 +488,9 @@ impl LoopAhead {
                     resolver,
                     location: self.location.unshared(),
                     inputs: Arc::new(AttemptInputs {
-                        task: self.inputs.task.unshared(),
-                        seed: self.inputs.seed,
+                        object: self.inputs.object.unshared(),
+                        pick_up: self.inputs.pick_up.unshared(),
+                        fetch_seed: self.inputs.fetch_seed,
                         start: self.inputs.start.as_ref().map(World::fork),
                     }),
                 });
@@ -570,40 +513,9 @@ impl LoopAhead {
         })
     }
 
-    /// Where attempt `k` leaves the base if it fails, as far as it can be
-    /// told without running it: a fetch attempt, at its base location; a
-    /// delivery attempt, at the last base location its stream offers to
-    /// place from (replayed here). If the attempt ends elsewhere, the
-    /// attempt after it is not used (its start base is checked).
-    fn end_base(&self, board: &AttemptBoard, k: u32) -> Option<BasePose> {
-        let (at, inputs) = self.location(board, k)?;
-        let LoopTask::Deliver { location, .. } = &inputs.task else {
-            return base_pose(&at);
-        };
-        let stand = crate::plans::place_location(location.as_ref(), &at).ok()?;
-        let mut agent = board.agent_on(
-            inputs.start.as_ref()?.fork(),
-            &self.before_stream,
-            &Arc::new(AtomicBool::new(false)),
-        )?;
-        crate::relocation::begin(&mut agent, inputs.seed, k, None);
-        let mut resolver = Resolver::new(agent.domain.program.rules().clone());
-        let mut last = None;
-        for n in 0..=agent.domain.retries.place_locations {
-            if self.ended.load(Ordering::Relaxed) {
-                return None;
-            }
-            match resolver.solution(&stand, n, &mut agent).ok().flatten() {
-                Some(l) => last = Some(l),
-                None => break,
-            }
-        }
-        base_pose(&last?)
-    }
-
     /// Runs attempt `k` in a run of its own, from the start state with the
-    /// base where attempt `k - 1` left it (as computed, if it was, else as
-    /// [`end_base`](Self::end_base) tells).
+    /// base where attempt `k - 1` drove to (as computed, if it was, else
+    /// the base location it drove to).
     fn run_apart(
         &self,
         board: &AttemptBoard,
@@ -622,7 +534,7 @@ impl LoopAhead {
             });
         let start_base = match computed_before {
             Some(b) => b,
-            None => self.end_base(board, previous)?,
+            None => base_pose(&self.location(board, previous)?.0)?,
         };
         let mut world = inputs.start.as_ref()?.fork();
         world
@@ -638,7 +550,7 @@ impl LoopAhead {
                     root_name: "attempt".into(),
                     observer: None,
                 },
-                async move |ctx| crate::plans::loop_attempt(ctx, inputs, k, at).await,
+                async move |ctx| crate::plans::fetch_attempt(ctx, inputs, k, at).await,
             )
             .ok()?;
         Some(Computed {

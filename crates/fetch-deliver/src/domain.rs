@@ -82,7 +82,7 @@ pub struct ProjectionSettings {
     /// the robot. Without a `deadline` no result depends on it; with one,
     /// fewer threads finish fewer rollouts in time.
     pub threads: Option<usize>,
-    /// When attempts of a long rollout's relocation loops (fetching, delivering) are computed ahead on cores
+    /// When fetch attempts of a long rollout are computed ahead on cores
     /// that have no rollout left to start (see [`crate::attempts_ahead`]);
     /// no result depends on it.
     pub attempts_ahead: crate::attempts_ahead::AttemptsAhead,
@@ -218,7 +218,7 @@ pub struct Agent {
     pub projected_from: Option<crate::projected::ProjectedFrom>,
     /// A place base chosen by a re-projection while fetching, for delivering.
     pub pending_place_base: Option<prospect_designators::Pose>,
-    /// Where other cores compute this rollout's relocation attempts ahead, in a
+    /// Where other cores compute this rollout's fetch attempts ahead, in a
     /// parallel batch of rollouts ([`crate::attempts_ahead`]).
     pub(crate) attempts_ahead: Option<Arc<crate::attempts_ahead::AttemptBoard>>,
 }

@@ -27,7 +27,7 @@ use prospect_plan_core::{
     with_failure_handling,
 };
 
-use crate::attempts_ahead::{AttemptInputs, LoopTask};
+use crate::attempts_ahead::AttemptInputs;
 use crate::domain::Agent;
 use crate::pose::{base_of, from_desig, to_desig};
 use crate::process_module::ProcessModules;
@@ -463,10 +463,11 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .map_err(|f| f.escalate(FailureClass::ObjectUnfetchable, "no base location"))?;
     let mut relocations = RetryCounter::new(retries.base_locations);
     let attempts = std::cell::Cell::new(0u32);
-    let (seed, start) = ctx.with(|a| (a.rng.next_u64(), a.pm.checkpoint()));
+    let (fetch_seed, start) = ctx.with(|a| (a.rng.next_u64(), a.pm.checkpoint()));
     let inputs = Arc::new(AttemptInputs {
-        task: LoopTask::Fetch { object, pick_up },
-        seed,
+        object,
+        pick_up,
+        fetch_seed,
         start,
     });
     let ahead = Ahead::open(
@@ -483,7 +484,7 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             if let Some(r) = relocation::grafted(&ctx, ahead.as_ref(), k, loc) {
                 return r;
             }
-            loop_attempt(ctx.clone(), inputs.clone(), k, loc.clone()).await
+            fetch_attempt(ctx.clone(), inputs.clone(), k, loc.clone()).await
         },
         async |loc: &mut Designator, f: Failure| {
             if (f.is_a(FailureClass::Navigation)
@@ -501,48 +502,26 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     .await
 }
 
-/// Attempt `attempt` of a relocation loop (fetching or delivering) at `at`
-/// (a base location, a target location), from the start state in `inputs`
-/// with the base where the last attempt left it and random streams of the
-/// attempt's own ([`relocation::begin`]). A function of those inputs and
-/// the base it starts from, so it may run apart, in a run of its own
-/// ([`crate::attempts_ahead`]).
-pub(crate) async fn loop_attempt(
+/// Attempt `attempt` of fetching: from the start state in `inputs` with
+/// the base where the last attempt left it, drive to base location `loc`,
+/// look, re-perceive the object and pick it up (another arm or grasp on
+/// failure). A function of those inputs and the base it starts from, so it
+/// may run apart, in a run of its own ([`crate::attempts_ahead`]).
+pub(crate) async fn fetch_attempt(
     ctx: Ctx<Agent>,
     inputs: Arc<AttemptInputs>,
-    attempt: u32,
-    at: Designator,
-) -> PlanResult {
-    ctx.with(|a| relocation::begin(a, inputs.seed, attempt, inputs.start.as_ref()));
-    match &inputs.task {
-        LoopTask::Fetch { object, pick_up } => {
-            fetch_attempt(ctx.clone(), object, pick_up, attempt, at).await
-        }
-        LoopTask::Deliver {
-            object,
-            place,
-            location,
-        } => deliver_attempt(&ctx, object, place, location.as_ref(), &at).await,
-    }
-}
-
-/// One attempt of fetching ([`loop_attempt`]): drive to base location
-/// `loc`, look, re-perceive the object and pick it up (another arm or grasp
-/// on failure).
-async fn fetch_attempt(
-    ctx: Ctx<Agent>,
-    object: &Designator,
-    pick_up: &Designator,
     attempt: u32,
     loc: Designator,
 ) -> PlanResult {
     let retries = ctx.with(|a| a.domain.retries.clone());
+    let object = &inputs.object;
+    ctx.with(|a| relocation::begin(a, inputs.fetch_seed, attempt, inputs.start.as_ref()));
     // Suggested arms and grasps hold for the first few base locations;
     // after that the plan reasons on its own.
     let pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
-        pick_up.clone()
+        inputs.pick_up.clone()
     } else {
-        pick_up.clone().without("suggested-grasps")
+        inputs.pick_up.clone().without("suggested-grasps")
     };
     ctx.perform(Designator::action("navigating").with("location", loc))
         .await?;
@@ -609,13 +588,6 @@ async fn fetch_attempt(
 /// Delivering: for the target (then nearby targets), stand at a base
 /// location and place the object; relocate on failure (nested recovery as in
 /// the paper); `object-undeliverable` when every target failed.
-///
-/// Like fetching's base locations, every target location is an attempt
-/// ([`deliver_attempt`]) that starts where the first one starts, with only
-/// the base where the last attempt left it, and samples from random streams
-/// of its own (the nearby targets too come from a stream of their own): so
-/// in a parallel batch of rollouts other cores may compute the attempts at
-/// later targets ahead ([`crate::attempts_ahead`]).
 async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     let object = d
         .get_designator("object")
@@ -626,42 +598,56 @@ async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .ok_or_else(|| missing("target", &d))?
         .clone();
     let retries = ctx.with(|a| a.domain.retries.clone());
-    let location = d.get_designator("robot-location").cloned();
+    let given_location = d.get_designator("robot-location").cloned();
     let place = d
         .get_designator("place-action")
         .cloned()
         .unwrap_or_else(|| Designator::action("placing"));
-    let before = Ahead::before_stream(&ctx);
     let mut goal = ctx
         .reference(&target)
         .map_err(|f| f.escalate(FailureClass::ObjectUndeliverable, "no target location"))?;
     let mut targets = RetryCounter::new(retries.target_locations);
-    let attempts = std::cell::Cell::new(0u32);
-    let (seed, start) = ctx.with(|a| (a.rng.next_u64(), a.pm.checkpoint()));
-    let inputs = Arc::new(AttemptInputs {
-        task: LoopTask::Deliver {
-            object,
-            place,
-            location,
-        },
-        seed,
-        start,
-    });
-    let ahead = Ahead::open(
-        before,
-        &inputs,
-        &target,
-        retries.target_locations.saturating_add(1),
-    );
     with_failure_handling(
         &mut goal,
         async |goal: &mut Designator| {
-            let k = attempts.get();
-            attempts.set(k + 1);
-            if let Some(r) = relocation::grafted(&ctx, ahead.as_ref(), k, goal) {
-                return r;
-            }
-            loop_attempt(ctx.clone(), inputs.clone(), k, goal.clone()).await
+            let pose = goal
+                .get_pose("pose")
+                .copied()
+                .ok_or_else(|| missing("target pose", goal))?;
+            let location = match &given_location {
+                Some(l) => l.clone().with("target-pose", pose),
+                None => Designator::location()
+                    .with("reachable-for", "robot")
+                    .with("target-pose", pose),
+            };
+            let mut loc = ctx.reference(&location)?;
+            let mut relocations = RetryCounter::new(retries.place_locations);
+            with_failure_handling(
+                &mut loc,
+                async |loc: &mut Designator| {
+                    ctx.perform(Designator::action("navigating").with("location", loc.clone()))
+                        .await?;
+                    let action = place
+                        .clone()
+                        .with("object", object.clone())
+                        .with("target", goal.clone());
+                    ctx.perform(action).await
+                },
+                async |loc: &mut Designator, f: Failure| {
+                    if (f.is_a(FailureClass::Navigation) || f.is_a(FailureClass::Manipulation))
+                        && relocations.take()
+                        && let Ok(Some(next)) = ctx.next_solution(loc)
+                    {
+                        *loc = next;
+                        return Recovery::Retry;
+                    }
+                    Recovery::Fail(f.escalate(
+                        FailureClass::ObjectUnreachable,
+                        "no base location to place from",
+                    ))
+                },
+            )
+            .await
         },
         async |goal: &mut Designator, f: Failure| {
             if f.is_a(FailureClass::Manipulation)
@@ -674,65 +660,6 @@ async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             Recovery::Fail(f.escalate(
                 FailureClass::ObjectUndeliverable,
                 "no target location worked",
-            ))
-        },
-    )
-    .await
-}
-
-/// Where to stand to place at target location `goal`: the given location
-/// with the target pose added, or any base location to place there from.
-pub(crate) fn place_location(
-    given: Option<&Designator>,
-    goal: &Designator,
-) -> Result<Designator, Failure> {
-    let pose = goal
-        .get_pose("pose")
-        .copied()
-        .ok_or_else(|| missing("target pose", goal))?;
-    Ok(match given {
-        Some(l) => l.clone().with("target-pose", pose),
-        None => Designator::location()
-            .with("reachable-for", "robot")
-            .with("target-pose", pose),
-    })
-}
-
-/// One attempt of delivering ([`loop_attempt`]): at target location
-/// `goal`, drive to a base location and place the object; another base
-/// location on failure (CRAM's relocation).
-async fn deliver_attempt(
-    ctx: &Ctx<Agent>,
-    object: &Designator,
-    place: &Designator,
-    given: Option<&Designator>,
-    goal: &Designator,
-) -> PlanResult {
-    let retries = ctx.with(|a| a.domain.retries.clone());
-    let mut loc = ctx.reference(&place_location(given, goal)?)?;
-    let mut relocations = RetryCounter::new(retries.place_locations);
-    with_failure_handling(
-        &mut loc,
-        async |loc: &mut Designator| {
-            ctx.perform(Designator::action("navigating").with("location", loc.clone()))
-                .await?;
-            let action = place
-                .clone()
-                .with("object", object.clone())
-                .with("target", goal.clone());
-            ctx.perform(action).await
-        },
-        async |loc: &mut Designator, f: Failure| {
-            if (f.is_a(FailureClass::Navigation) || f.is_a(FailureClass::Manipulation))
-                && relocations.take()
-                && let Ok(Some(next)) = ctx.next_solution(loc)
-            {
-                *loc = next;
-                return Recovery::Retry;
-            }
-            Recovery::Fail(f.escalate(
-                FailureClass::ObjectUnreachable,
-                "no base location to place from",
             ))
         },
     )

@@ -258,7 +258,7 @@ fn run_rollout(
     }
 }
 
-/// The board on which a batch's rollouts compute relocation attempts ahead for
+/// The board on which a batch's rollouts compute fetch attempts ahead for
 /// each other, if `settings` ask for it and the batch can (see
 /// [`AttemptsAhead`]): not under a deadline or while recording
 /// (`apart_not_allowed`), and for [`AttemptsAhead::OnIdleCores`] only with more than one

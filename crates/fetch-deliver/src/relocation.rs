@@ -1,12 +1,10 @@
 //! A relocation loop whose attempts are independent: fetching from one base
-//! location after another (CRAM's relocation), delivering to one target
-//! location after another.
+//! location after another (CRAM's relocation).
 //!
 //! Each attempt starts from the loop's start state with only the base where
 //! the attempt before it left it, and samples from a random stream of its
-//! own ([`begin`]), so that it is a function of its index, its solution of
-//! the loop's stream (base location, target location) and the base it
-//! starts from. In a parallel batch of rollouts that lets
+//! own ([`begin`]), so that it is a function of its index, its base location
+//! and the base it starts from. In a parallel batch of rollouts that lets
 //! other cores compute attempts ahead ([`crate::attempts_ahead`]): the loop
 //! opens itself on the batch's board ([`Ahead::open`]) and, before running
 //! an attempt in place, asks for it computed ahead ([`grafted`]), which it
@@ -33,7 +31,7 @@ pub(crate) fn begin(agent: &mut Agent, loop_seed: u64, k: u32, start: Option<&Wo
     agent.pm.begin_attempt(start, derive_seed(seed, 1));
 }
 
-/// A relocation loop open on a batch's attempt board, closed when dropped
+/// A fetch's relocation loop open on a batch's attempt board, closed when dropped
 /// (when the loop ends, however it ends).
 pub(crate) struct Ahead {
     lp: Arc<LoopAhead>,
@@ -54,8 +52,8 @@ impl Ahead {
         })
     }
 
-    /// Opens the loop whose attempts start from `inputs`, at the solutions
-    /// of `location` (base locations, target locations; grounded in what
+    /// Opens the fetch whose attempts start from `inputs`, with base
+    /// locations from `location` (grounded in what
     /// [`Ahead::before_stream`] took), at most `limit` of them.
     pub(crate) fn open(
         before: Option<(Arc<AttemptBoard>, BeforeStream)>,

@@ -113,7 +113,7 @@ pub fn threads() -> usize {
 /// `max_threads = Some(1)` or pools of their own.
 ///
 /// A worker left with no job to start calls `help`, if given (it does a
-/// piece of a running job's work, e.g. computes a relocation attempt ahead, and
+/// piece of a running job's work, e.g. computes a fetch attempt ahead, and
 /// says whether there was one), until every job has finished. Only from a
 /// caller outside any pool: a pool's threads leave for other work instead.
 pub(crate) fn self_scheduled<T: Send>(

@@ -233,37 +233,28 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     }
     if let Some(surface) = d.get_symbol("on").map(str::to_owned) {
         if let Some(target) = d.get_pose("target-pose").copied() {
-            let seed = agent.rng.next_u64();
-            return near_target(d, target, retries.target_locations, seed);
+            return near_target(d, target, retries.target_locations);
         }
         return surface_points(d, surface, retries.search_poses + 1);
     }
     Solutions::empty()
 }
 
-/// The requested target first, then poses within 4 cm and 0.2 rad of it,
-/// drawn from a random stream seeded with `seed` (so the k-th is known
-/// before the attempts at the ones before it have run).
-fn near_target(
-    d: &Designator,
-    target: prospect_designators::Pose,
-    count: u32,
-    seed: u64,
-) -> Solutions<Agent> {
+/// The requested target first, then poses within 4 cm and 0.2 rad of it.
+fn near_target(d: &Designator, target: prospect_designators::Pose, count: u32) -> Solutions<Agent> {
     let first = d.clone().with("pose", target);
     let d = d.clone();
     let mut left = count;
-    let mut rng = crate::random::Rng::new(seed);
-    Solutions::once(first).chain(Solutions::from_fn(move |_: &mut Agent| {
+    Solutions::once(first).chain(Solutions::from_fn(move |agent: &mut Agent| {
         if left == 0 {
             return None;
         }
         left -= 1;
         let t = from_desig(&target);
         let (dx, dy, dyaw) = (
-            rng.uniform(-0.04, 0.04),
-            rng.uniform(-0.04, 0.04),
-            rng.uniform(-0.2, 0.2),
+            agent.rng.uniform(-0.04, 0.04),
+            agent.rng.uniform(-0.04, 0.04),
+            agent.rng.uniform(-0.2, 0.2),
         );
         let moved = nalgebra::Isometry3::new(
             nalgebra::Vector3::new(dx, dy, 0.0),

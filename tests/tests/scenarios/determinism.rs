@@ -231,22 +231,19 @@ fn different_seeds_give_different_runs() {
     assert_ne!(a, b);
 }
 
-/// Relocation attempts (fetching's base locations, delivering's target
-/// locations) computed apart and grafted (issue 4: a long rollout's
+/// Fetch attempts computed apart and grafted (issue 4: a long rollout's
 /// attempts run ahead on a core with nothing else to do) leave every
 /// record and tree as running them in place does: every attempt after the
 /// first computed apart on the calling thread (`Always`), and computed
 /// ahead by the helpers where they are idle (`OnIdleCores`, from outside
 /// any pool), against none (`Off`), for every object and several seeds.
 #[test]
-fn relocation_attempts_computed_apart_change_nothing() {
-    use prospect_fetch_deliver::attempts_ahead::{
-        AttemptsAhead, attempts_grafted, delivery_attempts_grafted,
-    };
+fn fetch_attempts_computed_apart_change_nothing() {
+    use prospect_fetch_deliver::attempts_ahead::{AttemptsAhead, attempts_grafted};
     use prospect_fetch_deliver::plans::projection_inputs;
     use prospect_fetch_deliver::projected::project;
     let domain = breakfast();
-    let (mut grafted_somewhere, mut delivery_grafted) = (false, false);
+    let mut grafted_somewhere = false;
     for name in ["milk", "cup", "breakfast_cereal", "bowl", "spoon"] {
         let (object, target) = projection_inputs(&domain.scene, name).unwrap();
         for seed in [1, 2, 3] {
@@ -269,14 +266,13 @@ fn relocation_attempts_computed_apart_change_nothing() {
                 record_and_trees(&r)
             };
             let expected = record(AttemptsAhead::Off, Some(1));
-            let before = (attempts_grafted(), delivery_attempts_grafted());
+            let before = attempts_grafted();
             assert_eq!(
                 record(AttemptsAhead::Always, Some(1)),
                 expected,
                 "{name}, seed {seed}: every attempt apart"
             );
-            grafted_somewhere |= attempts_grafted() > before.0;
-            delivery_grafted |= delivery_attempts_grafted() > before.1;
+            grafted_somewhere |= attempts_grafted() > before;
             assert_eq!(
                 record(AttemptsAhead::OnIdleCores, None),
                 expected,
@@ -285,8 +281,4 @@ fn relocation_attempts_computed_apart_change_nothing() {
         }
     }
     assert!(grafted_somewhere, "no attempt computed apart was grafted");
-    assert!(
-        delivery_grafted,
-        "no delivery attempt (at another target) computed apart was grafted"
-    );
 }
