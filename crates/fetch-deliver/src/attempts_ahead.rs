@@ -426,6 +426,18 @@ impl AttemptBoard {
     }
 }
 
+/// The attempt a worker takes when the rollout is at attempt `at` of a loop
+/// of `limit` attempts and `taken(k)` says which are taken: the lowest free
+/// one after the rollout's own next attempt (the first after `at` that
+/// nobody has taken: the rollout grafts the taken ones on its way), within
+/// [`WINDOW`] of it, so that the two alternate.
+fn attempt_to_take(at: u32, limit: u32, taken: impl Fn(u32) -> bool) -> Option<u32> {
+    let own = (at.saturating_add(1)..limit).find(|&k| !taken(k))?;
+    let from = own.saturating_add(1);
+    let to = from.saturating_add(WINDOW).min(limit);
+    (from..to).find(|&k| !taken(k))
+}
+
 impl LoopAhead {
     /// The lowest attempt a worker may compute: after the rollout's own
     /// next one, within the window and the limit, not taken.
@@ -439,12 +451,7 @@ impl LoopAhead {
             return None;
         }
         let at = self.rollout_at.load(Ordering::Acquire);
-        // The rollout's own next attempt: the first after the one it is at
-        // that nobody has taken (it grafts the taken ones on its way).
-        let own = (at.saturating_add(1)..self.limit).find(|k| !s.slots.contains_key(k))?;
-        let from = own.saturating_add(1);
-        let to = from.saturating_add(WINDOW).min(self.limit);
-        (from..to).find(|k| !s.slots.contains_key(k))
+        attempt_to_take(at, self.limit, |k| s.slots.contains_key(&k))
     }
 
     /// Claims [`claimable`](Self::claimable)'s attempt.
@@ -558,5 +565,27 @@ impl LoopAhead {
             location,
             start_base,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::attempt_to_take;
+
+    #[test]
+    fn a_worker_takes_the_attempt_after_the_rollouts_own_next_one() {
+        // Nothing taken: the rollout runs 0, its next is 1, the worker takes 2.
+        assert_eq!(attempt_to_take(0, 51, |_| false), Some(2));
+        // Regression: with 2 computed while the rollout still runs 1, the
+        // rollout's own next is 3, so the worker takes 4 (it took 3 before,
+        // and the rollout waited for it).
+        assert_eq!(attempt_to_take(1, 51, |k| k == 2), Some(4));
+        // Several taken in a row are skipped on the way.
+        assert_eq!(attempt_to_take(1, 51, |k| (2..=4).contains(&k)), Some(6));
+        // Within the window after the rollout's next one, and the limit.
+        assert_eq!(attempt_to_take(0, 51, |k| (2..=4).contains(&k)), None);
+        assert_eq!(attempt_to_take(48, 51, |_| false), Some(50));
+        assert_eq!(attempt_to_take(49, 51, |_| false), None);
+        assert_eq!(attempt_to_take(50, 51, |_| false), None);
     }
 }
