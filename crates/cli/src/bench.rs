@@ -298,9 +298,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let (mut worker_first_slowdown, mut worker_later_slowdown) = (Vec::new(), Vec::new());
     let mut cold_efficiency = Vec::new();
     let mut efficiency_whole = Vec::new();
-    // Wall times of the projections on all cores with attempts computed
-    // ahead off: the mean (what long projections weigh in) of both ways.
-    let mut whole_ms: Vec<f64> = Vec::new();
+    // Per object, the wall times of the projections on all cores with
+    // attempts computed ahead and with them off: their means (what long
+    // projections weigh in) both ways.
     let mut ahead_per_object: Vec<(String, Vec<f64>, Vec<f64>)> = Vec::new();
     let whole = ProjectionSettings {
         attempts_ahead: prospect_fetch_deliver::attempts_ahead::AttemptsAhead::Off,
@@ -372,7 +372,6 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             rollouts_run += times.len();
             mine.extend(&times);
             parallel_ms.push(parallel.wall_ms);
-            whole_ms.push(without_ahead.wall_ms);
             mine_parallel.push(parallel.wall_ms);
             mine_whole.push(without_ahead.wall_ms);
             efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
@@ -468,6 +467,10 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let rollout_median_ms = median(rollout_ms.clone());
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
     let parallel_mean_ms = mean(&parallel_ms);
+    let whole_ms: Vec<f64> = ahead_per_object
+        .iter()
+        .flat_map(|(_, _, off)| off.iter().copied())
+        .collect();
     let whole_mean_ms = mean(&whole_ms);
     let parallel_median_ms = median(parallel_ms);
     let parallel_efficiency = median(efficiency);
@@ -492,7 +495,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "collision_scene_colliding_fraction": scene_hits,
         "fork_us": fork.median_us,
         "rollout_median_ms": rollout_median_ms,
-        "rollout_mean_ms": rollout_ms.iter().sum::<f64>() / rollout_ms.len().max(1) as f64,
+        "rollout_mean_ms": mean(&rollout_ms),
         "projected_task_tree_4_wall_ms_mean_per_object": ahead_per_object
             .iter()
             .map(|(n, on, off)| (n.clone(), json!({

@@ -177,8 +177,9 @@ pub(crate) struct LoopAhead {
     /// The attempt the rollout runs or waits for (written under `state`'s
     /// lock; idle workers poll it without).
     rollout_at: AtomicU32,
-    /// Set when the loop ends: a worker replaying its base-location stream
-    /// stops at the next sample, so that the batch need not wait for it.
+    /// Set when the loop ends: nobody takes its attempts any more, and a
+    /// worker replaying its base-location stream stops at the next sample,
+    /// so that the batch need not wait for it.
     ended: AtomicBool,
     state: Mutex<Attempts>,
 }
@@ -194,7 +195,6 @@ impl std::fmt::Debug for LoopAhead {
 #[derive(Default)]
 struct Attempts {
     slots: BTreeMap<u32, Slot>,
-    closed: bool,
 }
 
 /// An attempt taken by a worker (an attempt the rollout runs itself has
@@ -202,7 +202,9 @@ struct Attempts {
 enum Slot {
     /// A worker computes it. The flag, set when the loop ends, stops that
     /// at its next motion, so that no worker is still busy with it when
-    /// the batch ends (it is never set once the attempt is grafted).
+    /// the batch ends. It is the attempt's own, not the loop's `ended`: the
+    /// process modules of a grafted attempt go on in the rollout, and must
+    /// not fail once the loop has ended.
     Computing(Arc<AtomicBool>),
     /// Computed.
     Done(Box<Computed>),
@@ -319,14 +321,13 @@ impl AttemptBoard {
 
     /// Closes `fetch`: nobody computes its attempts any more.
     pub(crate) fn close(&self, fetch: &Arc<LoopAhead>) {
-        fetch.ended.store(true, Ordering::Relaxed);
+        fetch.ended.store(true, Ordering::Release);
         if let Ok(mut s) = fetch.state.lock() {
             for slot in s.slots.values() {
                 if let Slot::Computing(cancelled) = slot {
                     cancelled.store(true, Ordering::Relaxed);
                 }
             }
-            s.closed = true;
             s.slots.clear();
         }
         if let Ok(mut open) = self.open.lock() {
@@ -447,7 +448,7 @@ impl LoopAhead {
     }
 
     fn free_ahead(&self, s: &Attempts) -> Option<u32> {
-        if s.closed {
+        if self.ended.load(Ordering::Acquire) {
             return None;
         }
         let at = self.rollout_at.load(Ordering::Acquire);
@@ -469,7 +470,7 @@ impl LoopAhead {
             .ok()
             .flatten();
         if let Ok(mut s) = self.state.lock()
-            && !s.closed
+            && !self.ended.load(Ordering::Acquire)
         {
             let slot = computed.map_or(Slot::Failed, |c| Slot::Done(Box::new(c)));
             s.slots.insert(k, slot);
@@ -507,7 +508,7 @@ impl LoopAhead {
             // stop as soon as the loop ends.
             let mut location = None;
             for n in 0..=k {
-                if self.ended.load(Ordering::Relaxed) {
+                if self.ended.load(Ordering::Acquire) {
                     return None;
                 }
                 location = replay

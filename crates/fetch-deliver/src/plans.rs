@@ -518,7 +518,7 @@ pub(crate) async fn fetch_attempt(
     ctx.with(|a| relocation::begin(a, inputs.fetch_seed, attempt, inputs.start.as_ref()));
     // Suggested arms and grasps hold for the first few base locations;
     // after that the plan reasons on its own.
-    let pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
+    let mut pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
         inputs.pick_up.clone()
     } else {
         inputs.pick_up.clone().without("suggested-grasps")
@@ -539,7 +539,6 @@ pub(crate) async fn fetch_attempt(
         .unwrap_or_else(|| object.clone());
     // Beyond the paper: if re-perception moved the object too much,
     // project again from here and prefer what that projection found.
-    let mut pick_up = pick_up.clone();
     if let Some(s) = crate::projected::reproject_if_moved(&ctx, &seen) {
         pick_up = pick_up.with("suggested-grasps", grasps_value(&s.arm_grasps));
     }

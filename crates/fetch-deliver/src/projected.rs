@@ -351,8 +351,6 @@ pub fn project_recorded(
             deadline.is_some() || recording.is_some(),
         );
         let help = board.as_ref().map(|b| move || b.help());
-        let help_ref: Option<&(dyn Fn() -> bool + Sync)> =
-            help.as_ref().map(|h| h as &(dyn Fn() -> bool + Sync));
         let more = self_scheduled(
             &order,
             settings.threads,
@@ -384,7 +382,7 @@ pub fn project_recorded(
                 r.wall_thread = rayon::current_thread_index();
                 r
             },
-            help_ref,
+            help.as_ref().map(|h| h as _),
         );
         for (k, r) in more.into_iter().enumerate() {
             let i = first + k;
