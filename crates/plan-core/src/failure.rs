@@ -1,5 +1,7 @@
 //! Plan failures: a class, a message and the details a reasoner needs.
 
+use std::sync::Arc;
+
 use prospect_designators::{Pose, Value};
 use serde::{Deserialize, Serialize};
 
@@ -7,6 +9,12 @@ use crate::{FailureClass, TaskPath};
 
 /// A plan failure: a value, recorded in the task tree of the task that
 /// raised it and of every task it propagated through.
+///
+/// Its message and details are shared, not copied, by those records: a
+/// clone takes no allocation. (Copied, they were three quarters of a
+/// breakfast rollout's allocations: a failed place attempt's failure is
+/// recorded at its motion, its reach and its place task, with the
+/// colliding links and the key pose each time.)
 ///
 /// ```
 /// use prospect_plan_core::{Failure, FailureClass};
@@ -21,11 +29,11 @@ pub struct Failure {
     /// What kind of failure.
     pub class: FailureClass,
     /// A human-readable sentence.
-    pub message: String,
-    /// Typed details: colliding links, IK residual, pose, ... (boxed to keep
-    /// `Result<_, Failure>` small).
+    pub message: Arc<str>,
+    /// Typed details: colliding links, IK residual, pose, ... (behind a
+    /// pointer, to keep `Result<_, Failure>` small and clones cheap).
     #[serde(default)]
-    pub details: Box<FailureDetails>,
+    pub details: Arc<FailureDetails>,
     /// The path of the task that raised the failure, set when it is first
     /// recorded. Failures seen at other tasks propagated from there.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -59,8 +67,8 @@ impl Failure {
     pub fn new(class: FailureClass, message: impl Into<String>) -> Self {
         Failure {
             class,
-            message: message.into(),
-            details: Box::default(),
+            message: Arc::from(message.into()),
+            details: Arc::default(),
             origin: None,
             causes: Vec::new(),
         }
@@ -88,28 +96,32 @@ impl Failure {
     /// Adds a pair of colliding bodies.
     #[must_use]
     pub fn with_collision(mut self, a: impl Into<String>, b: impl Into<String>) -> Self {
-        self.details.colliding_links.push((a.into(), b.into()));
+        Arc::make_mut(&mut self.details)
+            .colliding_links
+            .push((a.into(), b.into()));
         self
     }
 
     /// Sets the IK residual.
     #[must_use]
     pub fn with_ik_residual(mut self, residual: f64) -> Self {
-        self.details.ik_residual = Some(residual);
+        Arc::make_mut(&mut self.details).ik_residual = Some(residual);
         self
     }
 
     /// Sets the pose that failed.
     #[must_use]
     pub fn with_pose(mut self, pose: Pose) -> Self {
-        self.details.pose = Some(pose);
+        Arc::make_mut(&mut self.details).pose = Some(pose);
         self
     }
 
     /// Adds a detail under `key`.
     #[must_use]
     pub fn with_detail(mut self, key: impl Into<String>, value: impl Into<Value>) -> Self {
-        self.details.extra.push((key.into(), value.into()));
+        Arc::make_mut(&mut self.details)
+            .extra
+            .push((key.into(), value.into()));
         self
     }
 
@@ -147,5 +159,43 @@ impl std::fmt::Display for Failure {
             write!(f, " [ik residual {r:.3e}]")?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::Failure;
+    use crate::FailureClass;
+
+    /// A clone shares the message and the details (recording a failure at
+    /// every task it passes copies nothing); adding a detail to one copy
+    /// leaves the other as it was.
+    #[test]
+    fn clones_share_the_payload_until_one_changes() {
+        let f = Failure::new(FailureClass::ManipulationGoalInCollision, "arm hits the shelf")
+            .with_collision("r_forearm_link", "shelf_2");
+        let g = f.clone();
+        assert!(Arc::ptr_eq(&f.message, &g.message));
+        assert!(Arc::ptr_eq(&f.details, &g.details));
+        let h = g.with_ik_residual(0.5);
+        assert!(!Arc::ptr_eq(&f.details, &h.details));
+        assert_eq!(f.details.ik_residual, None);
+        assert_eq!(h.details.ik_residual, Some(0.5));
+        assert_eq!(h.details.colliding_links, f.details.colliding_links);
+    }
+
+    /// The shared payload serializes as plain values, and reads back equal.
+    #[test]
+    fn a_failure_round_trips_through_json() {
+        let f = Failure::new(FailureClass::ManipulationPoseUnreachable, "too far")
+            .with_ik_residual(0.25)
+            .with_detail("arm", "left");
+        let json = serde_json::to_value(&f).unwrap();
+        assert_eq!(json["message"], "too far");
+        assert_eq!(json["details"]["ik_residual"], 0.25);
+        let back: Failure = serde_json::from_value(json).unwrap();
+        assert_eq!(back, f);
     }
 }

@@ -413,7 +413,7 @@ impl PyFailure {
     /// A human-readable sentence.
     #[getter]
     fn message(&self) -> String {
-        self.failure.message.clone()
+        self.failure.message.to_string()
     }
 
     /// The path of the task that raised it.
