@@ -174,8 +174,11 @@ mod tests {
     /// leaves the other as it was.
     #[test]
     fn clones_share_the_payload_until_one_changes() {
-        let f = Failure::new(FailureClass::ManipulationGoalInCollision, "arm hits the shelf")
-            .with_collision("r_forearm_link", "shelf_2");
+        let f = Failure::new(
+            FailureClass::ManipulationGoalInCollision,
+            "arm hits the shelf",
+        )
+        .with_collision("r_forearm_link", "shelf_2");
         let g = f.clone();
         assert!(Arc::ptr_eq(&f.message, &g.message));
         assert!(Arc::ptr_eq(&f.details, &g.details));
