@@ -157,6 +157,12 @@ def test_experiment(scene: prospect.Scene) -> None:
 
 
 def test_ctrl_c_stops_an_experiment_cleanly(scene: prospect.Scene) -> None:
+    # Python turns SIGINT into KeyboardInterrupt only if it was not ignored
+    # when Python started, and a job that a non-interactive shell starts in
+    # the background starts with it ignored: then this test waited for all
+    # 200,000 runs. Ctrl-C on a terminal is what it is about, so it installs
+    # Python's usual handler for the time of the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     start = time.perf_counter()
     timer.start()
@@ -165,6 +171,7 @@ def test_ctrl_c_stops_an_experiment_cleanly(scene: prospect.Scene) -> None:
             prospect.experiment(scene, runs=100_000, threads=1)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     # 200,000 runs would take hours: it stopped within a few runs of the signal.
     assert time.perf_counter() - start < 30
     # And prospect still works afterwards.
