@@ -23,8 +23,12 @@
 //!   projection's own work: forks, introspection, ranking); and what
 //!   limits it: the best any assignment of whole rollouts to the cores
 //!   could do, what taking them in index order gives, what the order the
-//!   projection chose (longest expected first) gives, how much longer the
-//!   rollouts take when they run beside each other (on the calling thread
+//!   projection chose (longest expected first) gives, the efficiency
+//!   measured when the projection knows its rollouts' lengths in hindsight
+//!   (`parallel_efficiency_hindsight_order`: its memory of lengths holds
+//!   this seed's own one-thread times, so it starts the longest first;
+//!   timed the same way, taking turns with the others to go first), the
+//!   median efficiency per object, how much longer the rollouts take when they run beside each other (on the calling thread
 //!   and on a helper thread, the helper's also split into the first rollout
 //!   it runs in a projection and the later ones), when the helper thread
 //!   starts its first rollout and what follows the last one; and the same
@@ -43,7 +47,10 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use prospect_fetch_deliver::projected::{ProjectionRecord, first_batch_order, project};
+use prospect_fetch_deliver::projected::{
+    ProjectionRecord, first_batch_order, first_choices, project,
+};
+use prospect_fetch_deliver::rollout_order::RolloutDurations;
 use prospect_fetch_deliver::scenario::run_scenario;
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_ik::IkConfig;
@@ -159,6 +166,27 @@ fn greedy_makespan(times: &[f64], cores: usize) -> f64 {
         }
     }
     free.iter().copied().fold(0.0, f64::max)
+}
+
+/// Records in `memory` the wall time of each rollout of `projection` (of
+/// `object` with `seed`) under its first choice, as the projection itself
+/// does. Into an empty memory, from the one-thread run: what a projection
+/// that knew its rollouts' lengths in advance would start first (rollouts
+/// that share a first choice, as the bowl's and the spoon's four share two,
+/// count as the moving average of theirs).
+fn remember(
+    memory: &RolloutDurations,
+    domain: &Domain,
+    object: &prospect_designators::Designator,
+    seed: u64,
+    projection: &ProjectionRecord,
+) {
+    let combos = first_choices(domain, object, seed);
+    let object_type = object.get_symbol("type").unwrap_or_default();
+    for r in &projection.rollouts {
+        let first = (!combos.is_empty()).then(|| combos[r.index % combos.len()].clone());
+        memory.record(object_type, &first, r.wall_ms);
+    }
 }
 
 fn settings(rollouts: usize) -> ProjectionSettings {
@@ -289,6 +317,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut per_object: Vec<(String, Vec<f64>)> = Vec::new();
     let mut parallel_ms = Vec::new();
     let mut efficiency = Vec::new();
+    let mut hindsight_efficiency = Vec::new();
+    let mut efficiency_per_object: Vec<(String, f64)> = Vec::new();
     let mut rollout_efficiency = Vec::new();
     let mut efficiency_bound = Vec::new();
     let (mut schedule_bound, mut greedy_bound, mut slowdown) = (Vec::new(), Vec::new(), Vec::new());
@@ -314,6 +344,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
     let mut rollouts_run = 0usize;
     for (name, t) in &transports {
         let mut mine = Vec::new();
+        let mut mine_efficiency = Vec::new();
         let (mut mine_parallel, mut mine_whole) = (Vec::new(), Vec::new());
         for k in 0..seeds_per_object {
             let seed = a.seed.wrapping_mul(1_000).wrapping_add(k);
@@ -353,6 +384,21 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
                     prospect_fetch_deliver::attempts_ahead::attempts_grafted() - before;
                 (r, grafted_here)
             };
+            // The same on all cores with the order known in hindsight:
+            // the projection's memory of rollout lengths holds this seed's
+            // own one-thread times, so it starts the longest first. It
+            // takes turns with the other two ways to go first.
+            let hindsight = RolloutDurations::default();
+            remember(&hindsight, &domain, &t.object, seed, &single);
+            let run_in_hindsight = || {
+                for _ in 0..a.warmups {
+                    domain.rollout_durations.restore(&hindsight);
+                    project(&domain, breakfast, &t.object, &t.target, &four, seed);
+                }
+                domain.rollout_durations.restore(&hindsight);
+                project(&domain, breakfast, &t.object, &t.target, &four, seed)
+            };
+            let hindsight_first = (k % 2 == 1).then(run_in_hindsight);
             let ((parallel, grafted_here), (without_ahead, _)) = if k % 2 == 0 {
                 let p = timed(&four, true);
                 (p, timed(&whole, false))
@@ -375,6 +421,20 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             mine_parallel.push(parallel.wall_ms);
             mine_whole.push(without_ahead.wall_ms);
             efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
+            mine_efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
+            let in_hindsight = hindsight_first.unwrap_or_else(run_in_hindsight);
+            // What the next seed's projections remember: what this one's
+            // did, and the lengths of its rollouts on all cores.
+            domain.rollout_durations.restore(&history);
+            remember(
+                &domain.rollout_durations,
+                &domain,
+                &t.object,
+                seed,
+                &parallel,
+            );
+            deterministic &= outcomes(&single) == outcomes(&in_hindsight);
+            hindsight_efficiency.push(single.wall_ms / (cores_used as f64 * in_hindsight.wall_ms));
             rollout_efficiency.push(sum / (cores_used as f64 * parallel.wall_ms));
             // The best any schedule of these rollouts could do: the longest
             // one, or the work spread evenly, whichever is longer.
@@ -445,6 +505,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         }
         rollout_ms.extend(&mine);
         per_object.push((name.clone(), mine));
+        efficiency_per_object.push((name.clone(), median(mine_efficiency)));
         ahead_per_object.push((name.clone(), mine_parallel, mine_whole));
     }
 
@@ -511,6 +572,11 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         "rollouts_measured": rollouts_run,
         "projected_task_tree_4_wall_ms": parallel_median_ms,
         "parallel_efficiency": parallel_efficiency,
+        "parallel_efficiency_hindsight_order": median(hindsight_efficiency),
+        "parallel_efficiency_per_object": efficiency_per_object
+            .iter()
+            .map(|(n, e)| (n.clone(), json!(e)))
+            .collect::<serde_json::Map<String, Value>>(),
         "parallel_efficiency_cold_pool": median(cold_efficiency),
         "parallel_efficiency_attempts_ahead_off": median(efficiency_whole),
         "projected_task_tree_4_wall_ms_mean": parallel_mean_ms,
