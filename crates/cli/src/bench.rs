@@ -28,7 +28,11 @@
 //!   (`parallel_efficiency_hindsight_order`: its memory of lengths holds
 //!   this seed's own one-thread times, so it starts the longest first;
 //!   timed the same way, taking turns with the others to go first), the
-//!   median efficiency per object, how much longer the rollouts take when they run beside each other (on the calling thread
+//!   median efficiency per object, what the machine gives two threads
+//!   running whole one-thread projections of their own
+//!   (`parallel_efficiency_independent_projections`, measured right after
+//!   the projections of 4: what the two cores cost each other at the
+//!   time), how much longer the rollouts take when they run beside each other (on the calling thread
 //!   and on a helper thread, the helper's also split into the first rollout
 //!   it runs in a projection and the later ones), when the helper thread
 //!   starts its first rollout and what follows the last one; and the same
@@ -187,6 +191,57 @@ fn remember(
         let first = (!combos.is_empty()).then(|| combos[r.index % combos.len()].clone());
         memory.record(object_type, &first, r.wall_ms);
     }
+}
+
+/// What this machine gives work of a projection's kind when nothing limits
+/// it but the machine: the same one-thread projections (10 seeds per
+/// breakfast object, every rollout on the thread that projects) run on one
+/// thread, then split in two halves on two threads that share nothing they
+/// write but the memory of rollout lengths (once a projection),
+/// `T₁ / (2 · T₂)`; the median of `rounds` alternating rounds.
+/// Whole projections balance to within one projection, and no rollout
+/// waits for another: what is lost is what the two cores cost each other
+/// on this machine at the time (on a shared virtual machine that changes
+/// from second to second, so it bounds `parallel_efficiency` only when the
+/// host is steady).
+fn independent_efficiency(
+    domain: &Arc<Domain>,
+    belief: &World,
+    transports: &[(String, Transport)],
+    one_thread: &ProjectionSettings,
+    seed: u64,
+    rounds: usize,
+) -> f64 {
+    let jobs: Vec<(&Transport, u64)> = transports
+        .iter()
+        .flat_map(|(_, t)| (0..10).map(move |k| (t, seed.wrapping_mul(7_919).wrapping_add(k))))
+        .collect();
+    let run = |jobs: &[(&Transport, u64)]| {
+        for (t, s) in jobs {
+            project(domain, belief, &t.object, &t.target, one_thread, *s);
+        }
+    };
+    // Interleaved, so that both halves hold every object.
+    let (mine, theirs): (Vec<_>, Vec<_>) = jobs.iter().enumerate().partition(|(i, _)| i % 2 == 0);
+    let mine: Vec<_> = mine.into_iter().map(|(_, j)| *j).collect();
+    let theirs: Vec<_> = theirs.into_iter().map(|(_, j)| *j).collect();
+    let history = domain.rollout_durations.snapshot();
+    run(&jobs);
+    let mut efficiency = Vec::new();
+    for _ in 0..rounds {
+        let start = Instant::now();
+        run(&jobs);
+        let one = start.elapsed().as_secs_f64();
+        let start = Instant::now();
+        std::thread::scope(|scope| {
+            scope.spawn(|| run(&theirs));
+            run(&mine);
+        });
+        let two = start.elapsed().as_secs_f64();
+        efficiency.push(one / (2.0 * two));
+    }
+    domain.rollout_durations.restore(&history);
+    median(efficiency)
 }
 
 fn settings(rollouts: usize) -> ProjectionSettings {
@@ -509,6 +564,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         ahead_per_object.push((name.clone(), mine_parallel, mine_whole));
     }
 
+    // ---- Whole projections on each core, sharing nothing they write ----
+    let independent = independent_efficiency(&domain, breakfast, &transports, &alone, a.seed, 5);
+
     // ---- Scenario runs ----
     let runs = 5u64;
     let scenario_ms = median(
@@ -578,6 +636,7 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             .map(|(n, e)| (n.clone(), json!(e)))
             .collect::<serde_json::Map<String, Value>>(),
         "parallel_efficiency_cold_pool": median(cold_efficiency),
+        "parallel_efficiency_independent_projections": independent,
         "parallel_efficiency_attempts_ahead_off": median(efficiency_whole),
         "projected_task_tree_4_wall_ms_mean": parallel_mean_ms,
         "projected_task_tree_4_wall_ms_mean_attempts_ahead_off": whole_mean_ms,
