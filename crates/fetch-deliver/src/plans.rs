@@ -299,10 +299,8 @@ async fn searching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             if (f.is_a(FailureClass::Perception)
                 || f.is_a(FailureClass::Navigation)
                 || f.is_a(FailureClass::DesignatorReferenceFailure))
-                && retries.take()
-                && let Ok(Some(next)) = ctx.next_solution(point)
+                && ctx.retry_with_next_solution(point, &mut retries)
             {
-                *point = next;
                 return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(FailureClass::ObjectNowhereToBeFound, "searched every point"))
@@ -490,10 +488,8 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             if (f.is_a(FailureClass::Navigation)
                 || f.is_a(FailureClass::Manipulation)
                 || f.is_a(FailureClass::Perception))
-                && relocations.take()
-                && let Ok(Some(next)) = ctx.next_solution(loc)
+                && ctx.retry_with_next_solution(loc, &mut relocations)
             {
-                *loc = next;
                 return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(FailureClass::ObjectUnfetchable, "gave up fetching"))
@@ -569,10 +565,8 @@ pub(crate) async fn fetch_attempt(
                 }
             }
             if f.is_a(FailureClass::Manipulation)
-                && grasps.take()
-                && let Ok(Some(next)) = ctx.next_solution(action)
+                && ctx.retry_with_next_solution(action, &mut grasps)
             {
-                *action = next;
                 return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(
@@ -634,10 +628,8 @@ async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
                 },
                 async |loc: &mut Designator, f: Failure| {
                     if (f.is_a(FailureClass::Navigation) || f.is_a(FailureClass::Manipulation))
-                        && relocations.take()
-                        && let Ok(Some(next)) = ctx.next_solution(loc)
+                        && ctx.retry_with_next_solution(loc, &mut relocations)
                     {
-                        *loc = next;
                         return Recovery::Retry;
                     }
                     Recovery::Fail(f.escalate(
@@ -650,10 +642,8 @@ async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         },
         async |goal: &mut Designator, f: Failure| {
             if f.is_a(FailureClass::Manipulation)
-                && targets.take()
-                && let Ok(Some(next)) = ctx.next_solution(goal)
+                && ctx.retry_with_next_solution(goal, &mut targets)
             {
-                *goal = next;
                 return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(

@@ -11,8 +11,8 @@ use prospect_designators::{Designator, Resolver};
 
 use crate::clock::{Clock, Sleep, YieldNow};
 use crate::{
-    Failure, FailureClass, NodeId, PlanError, PlanResult, Plans, Program, TaskPath, TaskTree,
-    TaskTreeBuilder, Timestamp,
+    Failure, FailureClass, NodeId, PlanError, PlanResult, Plans, Program, RetryCounter, TaskPath,
+    TaskTree, TaskTreeBuilder, Timestamp,
 };
 
 /// Everything one run owns. Lives on the run's thread only.
@@ -209,6 +209,63 @@ impl<S: 'static> Ctx<S> {
                 .next_solution(desig, &mut state)
         };
         r.map_err(|e| self.authoring_error(e.into()))
+    }
+
+    /// A failure handler's retry with the next solution (CRAM's
+    /// `(cpl:do-retry counter (setf d (next-solution d)) (cpl:retry))`):
+    /// takes a retry from `retries` and moves `desig` to its next
+    /// grounding. `true` when both worked: the handler then returns
+    /// [`Recovery::Retry`](crate::Recovery::Retry). `false`, leaving `desig`
+    /// as it was, when no retry is left or the rules have no more solutions
+    /// (a retry taken then stays taken): the handler gives up. A rule
+    /// that errs is recorded as the run's authoring error, as with
+    /// [`next_solution`](Self::next_solution).
+    ///
+    /// ```
+    /// use prospect_designators::{Designator, Kind, Rules, Solutions};
+    /// use prospect_plan_core::{Ctx, PlanResult, Plans, Program, RetryCounter};
+    ///
+    /// async fn counting(ctx: Ctx<()>, _d: Designator) -> PlanResult {
+    ///     let mut loc = ctx.reference(&Designator::location())?;
+    ///     let mut retries = RetryCounter::new(5);
+    ///     let mut seen = vec![loc.get_number("x")];
+    ///     while ctx.retry_with_next_solution(&mut loc, &mut retries) {
+    ///         seen.push(loc.get_number("x"));
+    ///     }
+    ///     // Three solutions: the first, then two retries; the third retry
+    ///     // found none.
+    ///     assert_eq!(seen, [Some(1.0), Some(2.0), Some(3.0)]);
+    ///     assert_eq!(retries.used(), 3);
+    ///     Ok(None)
+    /// }
+    ///
+    /// let mut plans = Plans::default();
+    /// plans.register_action("counting", counting);
+    /// let mut rules: Rules<()> = Rules::default();
+    /// rules.register_any(Kind::Location, |d: &Designator, _: &mut ()| {
+    ///     let d = d.clone();
+    ///     Solutions::from_iter((1..=3).map(move |x| d.clone().with("x", f64::from(x))))
+    /// });
+    /// let report = Program::new(plans, rules)
+    ///     .perform((), Designator::action("counting"))
+    ///     .unwrap();
+    /// assert!(report.outcome.is_ok());
+    /// ```
+    pub fn retry_with_next_solution(
+        &self,
+        desig: &mut Designator,
+        retries: &mut RetryCounter,
+    ) -> bool {
+        if !retries.take() {
+            return false;
+        }
+        match self.next_solution(desig) {
+            Ok(Some(next)) => {
+                *desig = next;
+                true
+            }
+            Ok(None) | Err(_) => false,
+        }
     }
 
     /// Performs `desig` as a child task of this one: creates the task,

@@ -1,4 +1,5 @@
-//! with_failure_handling with retry counters consuming next solutions.
+//! with_failure_handling with retry counters consuming next solutions
+//! (`Ctx::retry_with_next_solution`).
 
 use prospect_designators::{Designator, Kind, Solutions};
 use prospect_plan_core::{
@@ -37,10 +38,8 @@ async fn fetch_with(ctx: Ctx<Log>, retries: u32) -> PlanResult {
         },
         async |loc: &mut Designator, f: Failure| {
             if f.is_a(FailureClass::NavigationLowLevel)
-                && counter.take()
-                && let Ok(Some(next)) = ctx.next_solution(loc)
+                && ctx.retry_with_next_solution(loc, &mut counter)
             {
-                *loc = next;
                 return Recovery::Retry;
             }
             Recovery::Fail(f.escalate(FailureClass::ObjectUnfetchable, "no base location works"))

@@ -86,11 +86,7 @@ impl RetryCounter {
 ///             ctx.perform(Designator::action("navigating").with("target", loc.clone())).await
 ///         },
 ///         async |loc: &mut Designator, f: Failure| {
-///             if f.is_a(FailureClass::Navigation)
-///                 && retries.take()
-///                 && let Ok(Some(next)) = ctx.next_solution(loc)
-///             {
-///                 *loc = next;
+///             if f.is_a(FailureClass::Navigation) && ctx.retry_with_next_solution(loc, &mut retries) {
 ///                 return Recovery::Retry;
 ///             }
 ///             Recovery::Fail(f.escalate(FailureClass::ObjectUnfetchable, "no base location"))
