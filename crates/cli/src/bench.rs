@@ -777,6 +777,8 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
         ("parallel_efficiency_schedule_bound", 2),
         ("parallel_efficiency_in_order_bound", 2),
         ("parallel_efficiency_order_bound", 2),
+        ("parallel_efficiency_hindsight_order", 2),
+        ("parallel_efficiency_independent_projections", 2),
         ("parallel_rollout_slowdown_calling_thread", 2),
         ("parallel_rollout_slowdown_pool_thread", 2),
         ("parallel_rollout_slowdown_pool_thread_first", 2),
@@ -789,6 +791,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             .and_then(Value::as_f64)
             .unwrap_or(f64::NAN);
         row(&format!("  {name}"), f(value, digits));
+    }
+    for (name, e) in &efficiency_per_object {
+        row(&format!("  parallel_efficiency, {name}"), f(*e, 2));
     }
     row("scenario_run_ms", f(scenario_ms, 2));
     row("scenario_run_projection_ms", f(scenario_projection_ms, 2));
