@@ -32,9 +32,10 @@
 //!   running whole one-thread projections of their own
 //!   (`parallel_efficiency_independent_projections`, measured right after
 //!   the projections of 4: what the two cores cost each other at the
-//!   time), how much longer the rollouts take when they run beside each other (on the calling thread
-//!   and on a helper thread, the helper's also split into the first rollout
-//!   it runs in a projection and the later ones), when the helper thread
+//!   time), how much longer the rollouts take when they run beside each
+//!   other (on the calling thread and on a helper thread, the helper's
+//!   also split into the first rollout it runs in a projection and the
+//!   later ones), when the helper thread
 //!   starts its first rollout and what follows the last one; and the same
 //!   projection on all cores with fetch attempts computed ahead off
 //!   (`parallel_efficiency_attempts_ahead_off`, timed right after, the same
@@ -52,7 +53,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use prospect_fetch_deliver::projected::{
-    ProjectionRecord, first_batch_order, first_choices, project,
+    ProjectionRecord, first_batch_order, first_choice, first_choices, project,
 };
 use prospect_fetch_deliver::rollout_order::RolloutDurations;
 use prospect_fetch_deliver::scenario::run_scenario;
@@ -188,8 +189,7 @@ fn remember(
     let combos = first_choices(domain, object, seed);
     let object_type = object.get_symbol("type").unwrap_or_default();
     for r in &projection.rollouts {
-        let first = (!combos.is_empty()).then(|| combos[r.index % combos.len()].clone());
-        memory.record(object_type, &first, r.wall_ms);
+        memory.record(object_type, &first_choice(&combos, r.index), r.wall_ms);
     }
 }
 
@@ -212,6 +212,7 @@ fn independent_efficiency(
     seed: u64,
     rounds: usize,
 ) -> f64 {
+    // Seeds of their own (not the projections of 4's), 10 per object.
     let jobs: Vec<(&Transport, u64)> = transports
         .iter()
         .flat_map(|(_, t)| (0..10).map(move |k| (t, seed.wrapping_mul(7_919).wrapping_add(k))))
@@ -475,8 +476,9 @@ pub(crate) fn bench(a: BenchArgs) -> Result<()> {
             parallel_ms.push(parallel.wall_ms);
             mine_parallel.push(parallel.wall_ms);
             mine_whole.push(without_ahead.wall_ms);
-            efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
-            mine_efficiency.push(single.wall_ms / (cores_used as f64 * parallel.wall_ms));
+            let e = single.wall_ms / (cores_used as f64 * parallel.wall_ms);
+            efficiency.push(e);
+            mine_efficiency.push(e);
             let in_hindsight = hindsight_first.unwrap_or_else(run_in_hindsight);
             // What the next seed's projections remember: what this one's
             // did, and the lengths of its rollouts on all cores.

@@ -441,8 +441,23 @@ fn batch_choices(
     n: usize,
 ) -> Vec<Option<(String, String)>> {
     (first..first + n)
-        .map(|i| (!combos.is_empty()).then(|| combos[i % combos.len()].clone()))
+        .map(|i| first_choice(combos, i))
         .collect()
+}
+
+/// The (arm, grasp) that rollout `index` tries first, given the
+/// combinations of [`first_choices`] (`None` when the object allows none):
+/// the key under which [`crate::rollout_order::RolloutDurations`]
+/// remembers its length.
+///
+/// ```
+/// use prospect_fetch_deliver::projected::first_choice;
+/// let combos = [("left".to_string(), "top".to_string()), ("right".to_string(), "top".to_string())];
+/// assert_eq!(first_choice(&combos, 3), Some(combos[1].clone()));
+/// assert_eq!(first_choice(&[], 3), None);
+/// ```
+pub fn first_choice(combos: &[(String, String)], index: usize) -> Option<(String, String)> {
+    (!combos.is_empty()).then(|| combos[index % combos.len()].clone())
 }
 
 /// The order in which a batch whose rollouts make `choices` first is
