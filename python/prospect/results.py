@@ -6,13 +6,17 @@ dicts, other results); task trees are `prospect.TaskTree`s. `to_dict()`
 gives the JSON form, with the same keys as the CLI's `--json` output
 (`prospect run --json`, `prospect project --json`, `prospect experiment
 --json`), so `json.dumps(result.to_dict())` is what the CLI would print.
+
+The results that hold others (an experiment report, a projection record, a
+scenario run, a summary) print as short tables, in `repr()` (a REPL's or a
+notebook's echo) and `str()` alike; their attributes hold everything.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from prospect._native import TaskTree
 
@@ -31,6 +35,85 @@ __all__ = [
 # Field metadata: "json": False leaves a field out of to_dict (task trees,
 # records the CLI does not print); "omit": "none" / "empty" leaves it out when
 # it is None / empty, as the Rust serialisation does.
+
+# --- printing: the summary tables ---------------------------------------------
+
+#: The most rows a summary table prints; the rest are counted ("... 12 more").
+MAX_ROWS = 20
+#: The widest a text cell (a failure message) is printed.
+MAX_CELL = 40
+
+
+def _cell(text: str) -> str:
+    return text if len(text) <= MAX_CELL else text[: MAX_CELL - 3] + "..."
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]], align: str = "", what: str = "") -> List[str]:
+    """The lines of a table, indented, each column as wide as its widest
+    cell: aligned by `align` ("<" left, ">" right per column; by default the
+    first column left and the others right). Rows after `MAX_ROWS` are
+    counted in a last line "... N more `what`"."""
+    shown = list(rows[:MAX_ROWS])
+    widths = [max(len(r[i]) for r in [header, *shown]) for i in range(len(header))]
+    lines = []
+    for r in [header, *shown]:
+        cells = []
+        for i, (c, w) in enumerate(zip(r, widths)):
+            a = align[i] if i < len(align) else ("<" if i == 0 else ">")
+            cells.append(c.ljust(w) if a == "<" else c.rjust(w))
+        lines.append(("  " + "  ".join(cells)).rstrip())
+    if len(rows) > len(shown):
+        lines.append(f"  ... {len(rows) - len(shown)} more {what}".rstrip())
+    return lines
+
+
+def _ci(e: Optional["Estimate"], digits: int, scale: float = 1.0) -> str:
+    """`value [low, high]`, or "-" for no estimate."""
+    if e is None:
+        return "-"
+    return f"{e.value * scale:.{digits}f} [{e.ci_low * scale:.{digits}f}, {e.ci_high * scale:.{digits}f}]"
+
+
+def _ratio(without: float, other: float) -> str:
+    """How many times fewer (or more) failures `other` has than `without`."""
+    if without == 0.0 and other == 0.0:
+        return "-"
+    if other == 0.0:
+        return "none with"
+    if without == 0.0:
+        return "none without"
+    if without >= other:
+        return f"{without / other:.1f}x fewer"
+    return f"{other / without:.1f}x more"
+
+
+def _comparison(ways: Sequence[Tuple[str, "Summary"]]) -> List[str]:
+    """The lines of a table comparing ways of running (as `prospect
+    experiment`'s Figure 7): a column per way, each after the first with
+    its ratio of failures to the first."""
+    header = [""]
+    for i, (name, _) in enumerate(ways):
+        header += [name] if i == 0 else [name, "ratio"]
+
+    def row(label: str, cell: Callable[["Summary"], str], failures: Optional[Callable[["Summary"], float]] = None) -> List[str]:
+        first = ways[0][1]
+        out = [label, cell(first)]
+        for _, s in ways[1:]:
+            out += [cell(s), _ratio(failures(first), failures(s)) if failures is not None else ""]
+        return out
+
+    rows = [
+        row("runs", lambda s: str(s.failures_per_run.n)),
+        row("delivered [%]", lambda s: _ci(s.success_rate, 1, 100.0)),
+        row("failures per run", lambda s: _ci(s.failures_per_run, 2), lambda s: s.failures_per_run.value),
+        row("  collision", lambda s: _ci(s.collision_failures_per_run, 2), lambda s: s.collision_failures_per_run.value),
+        row("  reachability", lambda s: _ci(s.reachability_failures_per_run, 2), lambda s: s.reachability_failures_per_run.value),
+        row("runtime per run [s]", lambda s: _ci(s.sim_runtime_per_run_s, 1)),
+    ]
+    if any(s.projection_wall_ms_per_object is not None for _, s in ways):
+        rows.append(row("projection per object [ms]", lambda s: _ci(s.projection_wall_ms_per_object, 1)))
+        rows.append(row("rollouts per object", lambda s: _ci(s.rollouts_per_object, 1)))
+    return _table(header, rows)
 
 
 def _plain(value: Any) -> Any:
@@ -150,6 +233,34 @@ class ProjectionRecord(_Result):
             return None
         return self.rollouts[self.chosen].parameters
 
+    def __repr__(self) -> str:
+        """One line per rollout (the chosen one starred) and the choice."""
+        ok = sum(r.success for r in self.rollouts)
+        lines = [f"ProjectionRecord: {self.object}, {len(self.rollouts)} rollouts ({ok} succeeded), cost {self.cost_function}, {self.wall_ms:.1f} ms wall"]
+        rows = []
+        for r in self.rollouts:
+            p = r.parameters
+            rows.append(
+                [
+                    f"{r.index} *" if r.index == self.chosen else str(r.index),
+                    "succeeded" if r.success else _cell(r.outcome or "failed"),
+                    p.arm if p else "-",
+                    p.grasp if p else "-",
+                    str(r.failures),
+                    "-" if r.cost is None else f"{r.cost:.2f}",
+                    f"{r.wall_ms:.1f}",
+                ]
+            )
+        lines += _table(["rollout", "outcome", "arm", "grasp", "failures", "cost", "wall [ms]"], rows, "<<<<>>>", "rollouts (.rollouts)")
+        p = self.chosen_parameters
+        if self.chosen is None:
+            lines.append("  chosen: none, no rollout succeeded")
+        else:
+            cost = self.rollouts[self.chosen].cost
+            what = f"{p.arm} arm, {p.grasp} grasp" if p else "no parameters"
+            lines.append(f"  chosen: rollout {self.chosen}, {what}" + ("" if cost is None else f", cost {cost:.2f}"))
+        return "\n".join(lines)
+
     @staticmethod
     def from_native(native: Tuple[Mapping[str, Any], Sequence[Tuple[Mapping[str, Any], Optional[TaskTree]]]]) -> "ProjectionRecord":
         d, rollouts = native
@@ -229,6 +340,35 @@ class ScenarioRun(_Result):
         out["task_tree"] = self.tree.to_dict()["nodes"]
         return out
 
+    def __repr__(self) -> str:
+        """One line per transport, and where the tree and projections are."""
+        ok = sum(t.success for t in self.transports)
+        way = "with projection" if self.projection else "without projection"
+        lines = [
+            f"ScenarioRun: seed {self.seed}, {way}, {ok}/{len(self.transports)} delivered, "
+            f"{self.sim_time_s:.1f} s simulated, {self.wall_ms:.1f} ms wall"
+        ]
+        rows = []
+        for t in self.transports:
+            p = t.projection
+            rows.append(
+                [
+                    t.object,
+                    "delivered" if t.success else _cell(t.failure or "failed"),
+                    t.arm or "-",
+                    t.grasp or "-",
+                    str(t.collision_failures),
+                    str(t.reachability_failures),
+                    str(t.all_failures),
+                    f"{t.sim_time_s:.1f}",
+                    "-" if p is None else f"{p.successful_rollouts}/{p.rollouts}",
+                ]
+            )
+        header = ["object", "outcome", "arm", "grasp", "collision", "reachability", "all failures", "sim [s]", "rollouts ok"]
+        lines += _table(header, rows, "<<<<>>>>>", "transports (.transports)")
+        lines.append(f"  .tree: {self.tree!r}; .projections: {len(self.projections)} records")
+        return "\n".join(lines)
+
     @staticmethod
     def from_native(native: Tuple[Mapping[str, Any], TaskTree, Sequence[Any]]) -> "ScenarioRun":
         d, tree, projections = native
@@ -275,6 +415,30 @@ class Summary(_Result):
             per_object={k: Summary.from_dict(v) for k, v in d.get("per_object", {}).items()},
         )
 
+    def __repr__(self) -> str:
+        """One row for all objects and one per object, with intervals."""
+        lines = [f"Summary: {self.failures_per_run.n} runs, {self.success_rate.n} transports (95% intervals)"]
+        rows = []
+        for name, s in [("all", self), *self.per_object.items()]:
+            rows.append(
+                [
+                    name,
+                    _ci(s.success_rate, 1, 100.0),
+                    _ci(s.failures_per_run, 2),
+                    _ci(s.collision_failures_per_run, 2),
+                    _ci(s.reachability_failures_per_run, 2),
+                    _ci(s.sim_runtime_per_run_s, 1),
+                ]
+            )
+        header = ["object", "delivered [%]", "failures per run", "collision", "reachability", "runtime per run [s]"]
+        lines += _table(header, rows, what="objects (.per_object)")
+        if self.projection_wall_ms_per_object is not None:
+            lines.append(
+                f"  projection per object: {_ci(self.projection_wall_ms_per_object, 1)} ms, "
+                f"{_ci(self.rollouts_per_object, 1)} rollouts"
+            )
+        return "\n".join(lines)
+
 
 @dataclass(frozen=True)
 class ExperimentReport(_Result):
@@ -313,3 +477,17 @@ class ExperimentReport(_Result):
             with_reprojection=Summary.from_dict(d["with_reprojection"]) if d.get("with_reprojection") else None,
             reprojection_thresholds=tuple(d["reprojection_thresholds"]) if d.get("reprojection_thresholds") else None,  # type: ignore[arg-type]
         )
+
+    def __repr__(self) -> str:
+        """The ways of running side by side, as `prospect experiment`'s Figure 7."""
+        ways = [("without projection", self.without_projection), ("with projection", self.with_projection)]
+        if self.with_reprojection is not None:
+            metres = f" (> {self.reprojection_thresholds[0]:g} m)" if self.reprojection_thresholds else ""
+            ways.append((f"with re-projection{metres}", self.with_reprojection))
+        lines = [
+            f"ExperimentReport: {self.runs} runs each way, seed {self.seed}, {self.rollouts} rollouts per batch, "
+            f"cost {self.cost}, {self.wall_s:.1f} s wall (95% intervals)"
+        ]
+        lines += _comparison(ways)
+        lines.append("  per object: .without_projection, .with_projection; the first runs: .first_without, .first_with")
+        return "\n".join(lines)
