@@ -11,6 +11,7 @@ breakfast scene)::
     import prospect
     configs = prospect.grid(rollouts=[1, 4], cost=["distance", "failures"], runs=100)
     report = prospect.sweep(configs, "sweep.parquet")     # Ray if installed, else local
+    print(report)                                         # one row per configuration
     for c in report.configurations:
         print(c.config, c.with_projection.success_rate)
 
@@ -42,7 +43,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
-from prospect.results import Estimate, Summary
+from prospect.results import Estimate, Summary, _ci, _comparison, _ratio, _table
 
 __all__ = ["Configuration", "ConfigurationResult", "SweepReport", "grid", "sweep"]
 
@@ -261,6 +262,19 @@ def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -
     )
 
 
+def _config_cell(config: Configuration, key: str) -> str:
+    """The printed value of a configuration's `key`: the scene by its file name."""
+    v = getattr(config, key)
+    if key == "scene":
+        return "breakfast" if v is None else Path(v).name
+    return "-" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def _config_brief(config: Configuration) -> str:
+    """`key value` for every key with a value other than its default (`runs` always)."""
+    return ", ".join(f"{k} {_config_cell(config, k)}" for k in DEFAULTS if k == "runs" or getattr(config, k) != DEFAULTS[k])
+
+
 @dataclass(frozen=True)
 class ConfigurationResult:
     """The statistics of one configuration, as `prospect experiment` gives them."""
@@ -275,6 +289,12 @@ class ConfigurationResult:
             "without_projection": self.without_projection.to_dict(),
             "with_projection": self.with_projection.to_dict(),
         }
+
+    def __repr__(self) -> str:
+        """The configuration and its two ways of running side by side."""
+        lines = [f"ConfigurationResult: {_config_brief(self.config)} (key {self.config.key}, 95% intervals)"]
+        lines += _comparison([("without projection", self.without_projection), ("with projection", self.with_projection)])
+        return "\n".join(lines)
 
 
 @dataclass(frozen=True)
@@ -294,6 +314,33 @@ class SweepReport:
     def runs_per_second(self) -> float:
         """Runs run now per second of wall time."""
         return self.runs / self.wall_s if self.wall_s > 0 else float("nan")
+
+    def __repr__(self) -> str:
+        """One row per configuration: the keys some configuration sets, the
+        objects delivered and the failures per run without and with projection."""
+        where = f"rows in {self.out}" if self.out is not None else "rows in .rows only"
+        lines = [
+            f"SweepReport: {len(self.configurations)} configurations, {self.runs} runs now + {self.resumed_runs} resumed, "
+            f"{self.backend}, {self.wall_s:.1f} s wall ({self.runs_per_second:.1f} runs/s), {where}"
+        ]
+        keys = [k for k in DEFAULTS if k in ("runs", "rollouts", "cost") or any(getattr(c.config, k) != DEFAULTS[k] for c in self.configurations)]
+        rows = []
+        for c in self.configurations:
+            w, p = c.without_projection, c.with_projection
+            rows.append(
+                [_config_cell(c.config, k) for k in keys]
+                + [
+                    _ci(w.success_rate, 1, 100.0),
+                    _ci(p.success_rate, 1, 100.0),
+                    _ci(w.failures_per_run, 2),
+                    _ci(p.failures_per_run, 2),
+                    _ratio(w.failures_per_run.value, p.failures_per_run.value),
+                ]
+            )
+        header = keys + ["delivered without [%]", "delivered with [%]", "failures per run without", "failures per run with", "ratio"]
+        align = "".join("<" if k in ("scene", "cost") else ">" for k in keys) + ">>>>>"
+        lines += _table(header, rows, align, "configurations (.configurations)")
+        return "\n".join(lines)
 
     def to_dict(self) -> Dict[str, Any]:
         return {

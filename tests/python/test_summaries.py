@@ -1,7 +1,7 @@
 """Results print as short tables (repr and str alike): an experiment report,
-a projection record, a scenario run and a summary, each a few lines
-whatever the number of runs or rollouts, with the figures of its fields;
-the fields and to_dict are the full data."""
+a projection record, a scenario run, a summary and a sweep report, each a
+few lines whatever the number of runs, rollouts or configurations, with the
+figures of its fields; the fields and to_dict are the full data."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ import pytest
 
 import prospect
 from prospect import results
+from prospect import sweeps as sw
 
 
 def lines(value: Any) -> List[str]:
@@ -104,6 +105,26 @@ def test_many_rollouts_are_truncated() -> None:
     none = dataclasses.replace(record, rollouts=[dataclasses.replace(r, success=False, outcome="x" * 100) for r in record.rollouts], chosen=None)
     text = lines(none)
     assert text[-1] == "  chosen: none, no rollout succeeded" and all(len(line) < 120 for line in text)
+
+
+def test_a_sweep_report_has_a_row_per_configuration() -> None:
+    report = sw.sweep(sw.grid(runs=2, rollouts=[1, 4]), backend="local", workers=2)
+    text = lines(report)
+    assert len(text) == 2 + len(report.configurations) and text[0].startswith("SweepReport: 2 configurations, 8 runs now")
+    assert text[1].split()[:3] == ["runs", "rollouts", "cost"]
+    for line, c in zip(text[2:], report.configurations):
+        assert line.split()[:3] == ["2", str(c.config.rollouts), "distance"]
+        assert ci(c.with_projection.success_rate, 1, 100.0) in line and ci(c.with_projection.failures_per_run, 2) in line
+    many = dataclasses.replace(report, configurations=report.configurations * 500)
+    text = lines(many)
+    assert len(text) == 2 + results.MAX_ROWS + 1 and text[-1] == f"  ... {1000 - results.MAX_ROWS} more configurations (.configurations)"
+    # A key some configuration sets gets a column.
+    c = report.configurations[0]
+    other = dataclasses.replace(c, config=dataclasses.replace(c.config, reproject=0.05))
+    text = lines(dataclasses.replace(report, configurations=[c, other]))
+    assert text[1].split()[:4] == ["runs", "rollouts", "cost", "reproject"] and text[2].split()[3] == "-" and text[3].split()[3] == "0.05"
+    text = lines(c)
+    assert text[0] == f"ConfigurationResult: runs 2, rollouts 1 (key {c.config.key}, 95% intervals)" and len(text) <= 10
 
 
 def test_to_dict_is_the_data_not_the_table(report: prospect.ExperimentReport) -> None:
