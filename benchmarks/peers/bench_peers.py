@@ -382,6 +382,7 @@ def main() -> None:
         "fk_tool": fk_tool, "fk_all": fk_all, "fk_all_into": fk_all_into, "jacobian": jac, "ik": ik, "ik_params": vars(prm), "prospect_max_restarts": prospect_restarts,
         "collision": col_t, "collision_agreement": agreement, "collision_disagreements": disagreements, "colliding_fraction": colliding,
         "fork": fork, "native": native, "cli": cli, "wall_s": time.time() - started,
+        "commit": git_commit(),
     }
     (a.work / "results.json").write_text(json.dumps(report, indent=1, default=float))
     import report as rep  # noqa: E402
@@ -410,6 +411,15 @@ def update_readme(path: Path, line: str) -> None:
     _, tail = rest.split(README_END, 1)
     path.write_text(f"{head}{README_BEGIN}\n{line}\n{README_END}{tail}")
     print(f"updated the headline ratios in {path}")
+
+
+def git_commit() -> str:
+    """The checkout's commit (with `+changes` when tracked files differ from it)."""
+    def git(*args: str) -> str:
+        r = subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True)
+        return r.stdout.strip() if r.returncode == 0 else ""
+    head = git("rev-parse", "--short=12", "HEAD") or "unknown"
+    return head + ("+changes" if git("status", "--porcelain", "--untracked-files=no") else "")
 
 
 def median_of(runs: list[dict[str, Any]]) -> dict[str, Any]:
