@@ -1,52 +1,43 @@
-//! `prospect bench`: the headline speed figures of issues 2 and 4, measured
-//! in one run on prospect's own PR2 and breakfast scene.
+//! `prospect bench`: prospect's speed figures, measured in one run on its own
+//! PR2 and breakfast scene, each a median of repeated measurements.
 //!
 //! - IK, FK and Jacobian of the PR2's right arm on seeded random reachable
 //!   targets (the tool pose of a random configuration within the limits),
 //!   each solve seeded with the arm's park pose;
 //! - the collision check of the robot (FK of every link that has shapes
-//!   included) against the 12-box kitchen, and against the full breakfast
+//!   included) against the 12-box kitchen, and against the whole breakfast
 //!   scene (kitchen, five objects, itself);
 //! - a fork of the breakfast world;
 //! - transport rollouts (fetch and deliver of one object, with their
-//!   retries) on one core, the projection of 4 rollouts called from the
-//!   main thread (it and its helpers, one thread per core: see
-//!   `rollout_workers`), and its parallel efficiency: the speed-up over
-//!   the very same projection (same seeds, same first choices, same
-//!   outcomes) with every rollout on the main thread (`threads: Some(1)`),
-//!   divided by `cores_used` (`T₁ / (p · Tₚ)`), each timed right after
-//!   `--warmups` untimed runs of the same projection the same way (warm
-//!   caches), and the same with the first run on all cores after the
-//!   helper slept (`parallel_efficiency_cold_pool`); also the share of
-//!   that in the rollouts alone (their single-thread times over
-//!   `cores_used ×` the parallel wall time, which leaves out the
-//!   projection's own work: forks, introspection, ranking); and what
-//!   limits it: the best any assignment of whole rollouts to the cores
-//!   could do, what taking them in index order gives, what the order the
-//!   projection chose (longest expected first) gives, the efficiency
-//!   measured when the projection knows its rollouts' lengths in hindsight
-//!   (`parallel_efficiency_hindsight_order`: its memory of lengths holds
-//!   this seed's own one-thread times, so it starts the longest first;
-//!   timed the same way, taking turns with the others to go first), the
-//!   median efficiency per object, what the machine gives two threads
-//!   running whole one-thread projections of their own
-//!   (`parallel_efficiency_independent_projections`, measured right after
-//!   the projections of 4: what the two cores cost each other at the
-//!   time), how much longer the rollouts take when they run beside each
-//!   other (on the calling thread and on a helper thread, the helper's
-//!   also split into the first rollout it runs in a projection and the
-//!   later ones), when the helper thread
-//!   starts its first rollout and what follows the last one; and the same
-//!   projection on all cores with fetch attempts computed ahead off
-//!   (`parallel_efficiency_attempts_ahead_off`, timed right after, the same
-//!   way, the two taking turns to go first; see
-//!   `fetch_deliver::attempts_ahead`), the mean wall time of the projection
-//!   both ways (long projections, where attempts computed ahead help, weigh
-//!   more in it than in the median) and how many attempts computed ahead a
-//!   projection grafted;
+//!   retries) on one thread;
+//! - the projection of 4 rollouts called from the main thread (it and its
+//!   helpers, one thread per core: see `rollout_workers`) and its parallel
+//!   efficiency `T₁ / (p · Tₚ)`: the speed-up over the very same projection
+//!   (same seeds, first choices and outcomes) with every rollout on the main
+//!   thread (`threads: Some(1)`), divided by `cores_used`, each way timed
+//!   right after `--warmups` untimed runs of it; `parallel_efficiency_cold_pool`
+//!   is the first run on all cores after the helpers slept;
+//! - what limits that efficiency: the share of it in the rollouts alone, the
+//!   best any assignment of whole rollouts to the cores could do and what
+//!   index order and the projection's own order (longest expected first)
+//!   give, the efficiency with the rollouts' lengths known in hindsight
+//!   (`parallel_efficiency_hindsight_order`), per object, what two threads
+//!   running whole one-thread projections of their own get
+//!   (`parallel_efficiency_independent_projections`: what the cores cost
+//!   each other), how much longer rollouts take beside each other (on the
+//!   calling thread and on a helper, the helper's first rollout of a
+//!   projection apart), when the helper starts and what follows the last
+//!   rollout;
+//! - the same projection with fetch attempts computed ahead off
+//!   (`parallel_efficiency_attempts_ahead_off`, see
+//!   `fetch_deliver::attempts_ahead`), the two ways taking turns to go
+//!   first, the mean projection wall time both ways, and the attempts
+//!   grafted per projection;
 //! - scenario runs without and with projection.
 //!
-//! Every figure is a median of repeated measurements.
+//! The headline figures have goals (the table's `target` and `met` columns,
+//! `--json`'s `targets`); a goal missed is reported, never an error
+//! (docs/decisions/0004).
 
 use std::sync::Arc;
 use std::time::Instant;

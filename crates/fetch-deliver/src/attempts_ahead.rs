@@ -4,7 +4,8 @@
 //!
 //! Why: a batch of rollouts ends with its longest rollout running alone,
 //! and most of a long rollout is fetching's relocations (up to 50 base
-//! locations; the cup and the bowl spend 85–95% of their time there). A
+//! locations, where the cup's and the bowl's rollouts spend most of their
+//! time). A
 //! whole rollout cannot be split, but its attempts can: every attempt
 //! starts from the fetch's start state with only the base moved, draws from
 //! a random stream of its own, and stands at the k-th base location of a
@@ -28,13 +29,7 @@
 //!   base-location stream up to it on copies of its own, then runs it from
 //!   the start state with the base where the attempt before it drove to.
 //!   So the two alternate: while the rollout runs one attempt, the worker
-//!   runs the one after. (Taking the lowest attempt two after the one the
-//!   rollout runs, as at first, made the rollout wait every other attempt:
-//!   the worker, done with k+2 while the rollout still ran k+1, took k+3,
-//!   the rollout's next. In a throwaway comparison over 40 seeds per
-//!   object, with attempts ahead off and on in turn, what they add to the
-//!   cup's efficiency went from 0.055 to 0.09–0.11 with the change, the
-//!   milk's from 0.02 to 0.04–0.06.)
+//!   runs the one after.
 //! - The rollout, at attempt k: grafts it if it was computed from the base
 //!   the rollout stands at and the base location it would use
 //!   ([`prospect_plan_core::Ctx::graft`]); waits for it if it is being
@@ -49,22 +44,13 @@
 //! worker computed and the rollout does not use is time of a core that had
 //! nothing else to do.
 //!
-//! What it buys (`prospect bench`, `parallel_efficiency` against
-//! `parallel_efficiency_attempts_ahead_off`, the same projections timed the
-//! same way in one run, taking turns to go first): see the README. Placing's
-//! relocations could be split the same way, and were, in a trial: the
-//! cereal's projections lost 0.02–0.05 of efficiency, because a place
-//! attempt (drive, place) costs little more than moving its task tree and
-//! world from the other core, so they are not. Delivering's target
-//! locations (three attempts of up to 21 place attempts each, where the
-//! milk's and the cereal's long rollouts spend most of their time) were
-//! split too, in another trial (each starting from the delivery's start
-//! state, the nearby targets drawn from a stream of their own): the mean
-//! projection took 3.5% less wall time than with attempts ahead off,
-//! against 2.5% for fetching alone, but in six alternating `prospect bench`
-//! runs the median efficiency was 0.811 against 0.840, and 0.783–0.836
-//! against 0.819–0.844 with attempts ahead off: restarting every target
-//! attempt changed the rollouts, and their lengths balanced worse. Not kept.
+//! Only fetching's relocations are split. A place attempt (drive, place)
+//! costs little more than moving its task tree and world from the other
+//! core, and restarting each of delivering's target locations from the
+//! delivery's start state changes the rollouts, whose lengths then balance
+//! worse; docs/decisions/0005 has the figures, and `prospect bench` measures
+//! what attempts ahead buy (`parallel_efficiency` against
+//! `parallel_efficiency_attempts_ahead_off`).
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;

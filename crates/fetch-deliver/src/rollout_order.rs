@@ -2,8 +2,9 @@
 //! expected first, expected from how long earlier rollouts took.
 //!
 //! A batch has few rollouts (the paper: 4 on however many cores) and they
-//! differ in length by 10×: one whose first arm and grasp works ends after
-//! a few key poses, one whose first choice fails relocates many times.
+//! differ in length by an order of magnitude: one whose first arm and grasp
+//! works ends after a few key poses, one whose first choice fails relocates
+//! many times.
 //! Taken in index order, the longest one often starts last and runs alone
 //! while the other cores wait. Started first, it overlaps with the short
 //! ones (longest processing time first, Graham's rule).

@@ -2,9 +2,9 @@
 //! threads as there are cores besides it, each taking the next rollout when
 //! it is free.
 //!
-//! A batch has only a few rollouts, and they differ in length by 10× (a
-//! first grasp that works against several relocations). Three things
-//! decide how well it uses the cores:
+//! A batch has only a few rollouts, and they differ in length by an order
+//! of magnitude (a first grasp that works against several relocations).
+//! Three things decide how well it uses the cores:
 //!
 //! - **Whole rollouts, one at a time.** Splitting the batch in halves up
 //!   front, as a parallel iterator does, can leave one core idle while the
@@ -14,26 +14,21 @@
 //!   rayon pool works too: it starts at once instead of waiting for a pool
 //!   thread to wake. Its helpers are then a pool of one thread fewer than
 //!   the cores (`helpers`), not rayon's global pool: with the global
-//!   pool's threads and the caller there is one thread more than cores, and
-//!   an idle pool thread that wakes to look for work takes a core from a
-//!   rollout. On the breakfast bench (2 cores, 4 rollouts, three
-//!   alternating pairs of runs) the projection took 1.25–1.27 ms with the
-//!   global pool's threads as helpers and 1.16–1.21 ms with these (parallel
-//!   efficiency 0.77–0.79 and 0.80–0.82); rollouts on a helper ran
-//!   1.13–1.17× as long as alone with the global pool, 1.10× with these. A
-//!   caller inside a rayon pool (the experiment's runs, a user's
-//!   `pool.install`) shares that pool's threads as before.
+//!   pool's threads and the caller there would be one thread more than
+//!   cores, and an idle pool thread that wakes to look for work takes a core
+//!   from a rollout. A caller inside a rayon pool (the experiment's runs, a
+//!   user's `pool.install`) shares that pool's threads.
 //! - **A helper frees the trees it built, in its idle time.** A rollout's
 //!   task tree is most of what it allocates, and the caller drops the
 //!   record. Under mimalloc, memory another thread frees goes back to its
-//!   owner later, last touched by the other core, and the helper's next
-//!   rollouts ran slower for it. So a helper keeps a handle on up to
+//!   owner later, last touched by the other core, and the owner's next
+//!   rollouts run slower for it. So a helper keeps a handle on up to
 //!   [`KEPT_TREES`] trees it built, and once no batch runs it frees those
-//!   nobody else holds any more, 64 tasks at a time, stopping as soon as a
-//!   batch starts. In alternating bench runs the projection after a pause
-//!   (`parallel_efficiency_cold_pool`) went from 0.70 to 0.74–0.76, back to
-//!   back from 0.82 to 0.83, within the noise (three pairs). A released
-//!   tree waits for the end of the next batch to be freed.
+//!   nobody else holds any more, a few tasks at a time, stopping as soon as
+//!   a batch starts. A released tree waits for the end of the next batch to
+//!   be freed.
+//!
+//! docs/decisions/0007 has the figures behind these choices.
 //!
 //! Which thread runs what changes no result: every job is a function of its
 //! index, and results come back by index.
