@@ -44,10 +44,8 @@ fn main() -> ExitCode {
                 .parameters
                 .as_ref()
                 .map(|p| {
-                    format!(
-                        "base ({:.2}, {:.2}, {:.2}) arm {}",
-                        p.base.x, p.base.y, p.base.yaw, p.arm
-                    )
+                    let b = p.base_pose();
+                    format!("base ({:.2}, {:.2}, {:.2}) arm {}", b.x, b.y, b.yaw, p.arm)
                 })
                 .unwrap_or_default();
             let cost = r.cost.map(|c| format!("cost {c:.2}")).unwrap_or_default();

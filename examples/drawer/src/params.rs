@@ -1,13 +1,13 @@
 //! The parameters projection chooses, read back from a rollout's task
 //! tree, and what they cost.
 
+use prospect_designators::Pose;
 use prospect_introspect::{action_subtask, action_task_previous_sibling};
 use prospect_plan_core::{Status, TaskPath, TaskTree};
 use prospect_world::BasePose;
 
 use crate::PULL;
-use crate::process_modules::wrap_angle;
-use crate::rules::base_of_location;
+use crate::process_modules::{base_of, wrap_angle};
 
 /// Metres of driving that one radian of turning costs.
 pub const TURN_WEIGHT_M_PER_RAD: f64 = 0.3;
@@ -15,8 +15,9 @@ pub const TURN_WEIGHT_M_PER_RAD: f64 = 0.3;
 /// What projection chooses for opening the drawer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrawerParams {
-    /// Where the base stood.
-    pub base: BasePose,
+    /// Where the base stood: the pose of the location designator, as the
+    /// rollout used it (binding it back repeats the very same pose).
+    pub base: Pose,
     /// The arm that pulled.
     pub arm: String,
 }
@@ -48,15 +49,21 @@ impl DrawerParams {
         let nav = action_task_previous_sibling(tree, &root, pull, "navigating")?;
         let location = nav.designator()?.get_designator("location")?;
         Some(DrawerParams {
-            base: base_of_location(location)?,
+            base: *location.get_pose("pose")?,
             arm: pulling.get_symbol("arm")?.to_owned(),
         })
+    }
+
+    /// The base pose as a planar pose.
+    pub fn base_pose(&self) -> BasePose {
+        base_of(&self.base)
     }
 
     /// The cost of these parameters for a robot at `from`: the drive to
     /// the base pose, turning weighted by [`TURN_WEIGHT_M_PER_RAD`].
     pub fn cost(&self, from: BasePose) -> f64 {
-        let distance = (self.base.x - from.x).hypot(self.base.y - from.y);
-        distance + TURN_WEIGHT_M_PER_RAD * wrap_angle(self.base.yaw - from.yaw).abs()
+        let to = self.base_pose();
+        let distance = (to.x - from.x).hypot(to.y - from.y);
+        distance + TURN_WEIGHT_M_PER_RAD * wrap_angle(to.yaw - from.yaw).abs()
     }
 }

@@ -7,7 +7,7 @@ use prospect_plan_core::{Ctx, Failure, FailureClass, PlanResult, Plans, RetryCou
 use prospect_projection::{Binding, RolloutId, with_projected_task_tree};
 
 use crate::kitchen::PULL;
-use crate::process_modules::{going, moving_tool, parking, pose_of, pose_of_base};
+use crate::process_modules::{going, moving_tool, parking, pose_of};
 use crate::{DRAWER, DrawerParams, DrawerRun};
 
 /// How many other base poses opening tries after the first.
@@ -192,7 +192,7 @@ async fn opening_bound(
     if let Some(best) = binding.best() {
         let location = Designator::location()
             .with("to-open", drawer.as_str())
-            .with("pose", pose_of_base(best.base));
+            .with("pose", best.base);
         opening = opening
             .with("robot-location", location)
             .with("arm", best.arm.as_str());

@@ -8,7 +8,7 @@ use prospect_designators::{Designator, Kind, Rules, Solutions};
 use prospect_ik::rng::SplitMix64;
 use prospect_world::BasePose;
 
-use crate::process_modules::{base_of, pose_of_base};
+use crate::process_modules::pose_of_base;
 use crate::{DrawerRun, Kitchen};
 
 /// Base poses sampled per location designator.
@@ -84,9 +84,4 @@ pub fn base_poses(kitchen: Arc<Kitchen>, seed: u64) -> impl Iterator<Item = Base
             yaw: facing + rng.uniform(-TURN, TURN),
         }
     })
-}
-
-/// The base pose of a location designator, if it has one.
-pub fn base_of_location(location: &Designator) -> Option<BasePose> {
-    location.get_pose("pose").map(base_of)
 }

@@ -23,7 +23,9 @@ fn open(seed: u64) -> Report<DrawerRun> {
 
 #[test]
 fn projection_chooses_and_execution_succeeds_with_the_choice() {
-    let report = open(1);
+    // Seed 4: the chosen rollout recovered from failures before it
+    // succeeded; the execution repeats only its successful attempt.
+    let report = open(4);
     assert!(report.outcome.is_ok(), "{}", report.tree);
     let record = &report.state.projections[0];
     let best = record.best().expect("a rollout succeeded");
@@ -46,7 +48,8 @@ fn projection_chooses_and_execution_succeeds_with_the_choice() {
         "{}",
         report.tree
     );
-    assert_eq!(report.end.sim, chosen.sim_time);
+    assert!(chosen.failures.total > 0);
+    assert!(report.end.sim < chosen.sim_time);
 }
 
 #[test]
