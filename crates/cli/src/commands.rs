@@ -385,7 +385,9 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
             f(e.ci_high * scale, d)
         )
     };
-    println!("\n== Figure 7: without vs with projection (95% confidence intervals) ==");
+    println!(
+        "\n== Figure 7: without vs with projection (95% intervals: Wilson for rates, bootstrap for means) =="
+    );
     let mut t = Table::new(["", "without projection", "with projection", "ratio"]);
     t.row([
         "success rate [%]".to_string(),
