@@ -35,6 +35,8 @@ __all__ = [
     "experiment",
     "scenario_runs",
     "derive_run_seed",
+    "estimate_mean",
+    "estimate_proportion",
 ]
 
 __version__: str
@@ -388,3 +390,5 @@ def scenario_runs(
     threads: Optional[int] = None,
 ) -> list[dict[str, Any]]: ...
 def derive_run_seed(seed: int, index: int) -> int: ...
+def estimate_mean(samples: Sequence[float]) -> dict[str, Any]: ...
+def estimate_proportion(successes: int, trials: int) -> dict[str, Any]: ...

@@ -36,7 +36,6 @@ import concurrent.futures
 import hashlib
 import itertools
 import json
-import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -46,9 +45,6 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 from prospect.results import Estimate, Summary, _ci, _comparison, _ratio, _table
 
 __all__ = ["Configuration", "ConfigurationResult", "SweepReport", "grid", "sweep"]
-
-#: z for a two-sided 95% interval (as in crates/fetch-deliver/src/stats.rs).
-Z95 = 1.959963984540054
 
 #: The keys of a configuration and their defaults (those of `prospect experiment`).
 DEFAULTS: Dict[str, Any] = {
@@ -195,35 +191,19 @@ def _task(config: Dict[str, Any], projection: bool, start: int, stop: int, threa
 
 
 def _mean(samples: Sequence[float]) -> Estimate:
-    """`Estimate::mean` of the Rust crate, summed in the same order."""
-    n = len(samples)
-    if n == 0:
-        return Estimate(0.0, 0.0, 0.0, 0)
-    total = 0.0
-    for x in samples:
-        total += x
-    mean = total / n
-    half = 0.0
-    if n > 1:
-        var = 0.0
-        for x in samples:
-            var += (x - mean) ** 2
-        var /= n - 1
-        half = Z95 * math.sqrt(var / n)
-    return Estimate(mean, mean - half, mean + half, n)
+    """`Estimate::mean` of the Rust crate (a seeded bootstrap percentile
+    interval), called through the native module so that a sweep's means
+    equal `prospect experiment`'s for the same samples in the same order."""
+    from prospect import _native
+
+    return Estimate.from_dict(_native.estimate_mean([float(x) for x in samples]))
 
 
 def _proportion(successes: int, trials: int) -> Estimate:
     """`Estimate::proportion` (Wilson score interval) of the Rust crate."""
-    if trials == 0:
-        return Estimate(0.0, 0.0, 0.0, 0)
-    n = float(trials)
-    p = successes / n
-    z2 = Z95 * Z95
-    denom = 1.0 + z2 / n
-    centre = (p + z2 / (2.0 * n)) / denom
-    half = Z95 * math.sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n)) / denom
-    return Estimate(p, max(centre - half, 0.0), min(centre + half, 1.0), trials)
+    from prospect import _native
+
+    return Estimate.from_dict(_native.estimate_proportion(successes, trials))
 
 
 def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -> Summary:

@@ -11,7 +11,8 @@
 //!   designator resolution);
 //! - [`designator`]: `Designator` (text syntax, Python values);
 //! - [`tree`]: `TaskTree`, `Task`, `Failure` (introspection, queries);
-//! - [`plans`]: `run`, `project`, `experiment`, Python cost functions;
+//! - [`plans`]: `run`, `project`, `experiment`, Python cost functions, and
+//!   the experiment's statistics (`estimate_mean`, `estimate_proportion`);
 //! - [`backend`]: process modules written in Python;
 //! - [`json`]: results as plain Python values.
 
@@ -55,5 +56,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plans::experiment, m)?)?;
     m.add_function(wrap_pyfunction!(plans::scenario_runs, m)?)?;
     m.add_function(wrap_pyfunction!(plans::derive_run_seed, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::estimate_mean, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::estimate_proportion, m)?)?;
     Ok(())
 }

@@ -26,6 +26,7 @@ use prospect_fetch_deliver::plans::projection_inputs;
 use prospect_fetch_deliver::projected::{ProjectionRecord, Rollout, project as project_rust};
 use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_on};
 use prospect_fetch_deliver::seed::derive_seed;
+use prospect_fetch_deliver::stats::Estimate;
 use prospect_fetch_deliver::{FetchDeliverError, ProjectionSettings};
 use prospect_world::BasePose;
 use pyo3::exceptions::{PyException, PyTypeError};
@@ -534,4 +535,26 @@ pub fn scenario_runs(
 #[pyfunction]
 pub fn derive_run_seed(seed: u64, index: u64) -> u64 {
     derive_seed(seed, index)
+}
+
+/// The mean of `samples` with the 95% bootstrap interval of `prospect
+/// experiment` (`Estimate::mean` of the Rust crate), as the dict
+/// `{"value", "ci_low", "ci_high", "n"}`: `prospect.sweep` computes its
+/// means with it, so that they equal the experiment's bit for bit.
+#[pyfunction]
+pub fn estimate_mean(py: Python<'_>, samples: Vec<f64>) -> Result<Py<PyAny>, Error> {
+    let e = py.detach(|| Estimate::mean(&samples));
+    serialize(py, &e)
+}
+
+/// A rate `successes / trials` with the Wilson score 95% interval of
+/// `prospect experiment` (`Estimate::proportion` of the Rust crate), as the
+/// dict `{"value", "ci_low", "ci_high", "n"}`.
+#[pyfunction]
+pub fn estimate_proportion(
+    py: Python<'_>,
+    successes: usize,
+    trials: usize,
+) -> Result<Py<PyAny>, Error> {
+    serialize(py, &Estimate::proportion(successes, trials))
 }
