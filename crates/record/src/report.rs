@@ -167,15 +167,52 @@ struct Bar<'a> {
     color: &'a str,
 }
 
-/// A grouped bar chart with confidence-interval whiskers, as inline SVG.
-fn bar_chart(title: &str, unit: &str, scale: f64, bars: &[Bar<'_>]) -> String {
-    let (w, h, left, bottom, top) = (520.0, 300.0, 60.0, 50.0, 30.0);
-    let max = bars
+/// The value axis of a bar chart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Axis {
+    /// A rate in percent: 0 to 100, whatever the bars.
+    Percent,
+    /// Counts or durations: 0 to a round number at or above the highest
+    /// bar and whisker.
+    Fit,
+}
+
+/// The top of a fitted axis and its tick step for data up to `max`: a step
+/// of 1, 2, 2.5 or 5 times a power of ten giving at most four intervals,
+/// and the first multiple of it at or above `max`.
+fn fit_axis(max: f64) -> (f64, f64) {
+    if !max.is_finite() || max <= 0.0 {
+        return (1.0, 0.25);
+    }
+    let raw = max / 4.0;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
         .iter()
-        .map(|b| (b.estimate.ci_high.max(b.estimate.value)) * scale)
-        .fold(0.0f64, f64::max)
-        .max(1e-9)
-        * 1.1;
+        .map(|m| m * magnitude)
+        .find(|s| *s >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0 * magnitude);
+    let top = (max / step - 1e-9).ceil().max(1.0) * step;
+    (top, step)
+}
+
+/// A tick label: no decimals for whole numbers, else up to two, trailing
+/// zeros dropped.
+fn tick_label(v: f64) -> String {
+    let s = format!("{v:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// A grouped bar chart with confidence-interval whiskers, as inline SVG.
+fn bar_chart(title: &str, unit: &str, scale: f64, axis: Axis, bars: &[Bar<'_>]) -> String {
+    let (w, h, left, bottom, top) = (520.0, 300.0, 60.0, 50.0, 30.0);
+    let (max, step) = match axis {
+        Axis::Percent => (100.0, 25.0),
+        Axis::Fit => fit_axis(
+            bars.iter()
+                .map(|b| (b.estimate.ci_high.max(b.estimate.value)) * scale)
+                .fold(0.0f64, f64::max),
+        ),
+    };
     let plot_h = h - bottom - top;
     let y_of = |v: f64| top + plot_h * (1.0 - (v / max).clamp(0.0, 1.0));
     let mut s = String::new();
@@ -185,15 +222,17 @@ fn bar_chart(title: &str, unit: &str, scale: f64, bars: &[Bar<'_>]) -> String {
         t = escape(title),
         x = w / 2.0
     );
-    for k in 0..=4 {
-        let v = max * f64::from(k) / 4.0;
+    let ticks = (max / step).round() as u32;
+    for k in 0..=ticks {
+        let v = step * f64::from(k);
         let y = y_of(v);
         let _ = write!(
             s,
-            r##"<line x1="{left}" x2="{x2}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{tx}" y="{ty:.1}" text-anchor="end" class=tick>{v:.1}</text>"##,
+            r##"<line x1="{left}" x2="{x2}" y1="{y:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{tx}" y="{ty:.1}" text-anchor="end" class=tick>{l}</text>"##,
             x2 = w - 10.0,
             tx = left - 6.0,
-            ty = y + 4.0
+            ty = y + 4.0,
+            l = tick_label(v)
         );
     }
     let _ = write!(
@@ -462,7 +501,7 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
     );
     let _ = write!(
         s,
-        "<p>{} scenario runs without projection and {} with ({} rollouts per batch, cost function <code>{}</code>), seed {}; {:.1} s wall. Intervals are 95% confidence intervals (Wilson for rates, normal for means).</p>",
+        "<p>{} scenario runs without projection and {} with ({} rollouts per batch, cost function <code>{}</code>), seed {}; {:.1} s wall. Intervals are 95% confidence intervals: Wilson score intervals for rates, and for means per run or per transport seeded bootstrap percentile intervals (1999 resamples), which stay within the range of the data.</p>",
         report.runs,
         report.runs,
         report.rollouts,
@@ -476,6 +515,7 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
         "Success rate",
         "% of transports delivered",
         100.0,
+        Axis::Percent,
         &[
             Bar {
                 group: "",
@@ -495,6 +535,7 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
         "Failures per run",
         "failures per run",
         1.0,
+        Axis::Fit,
         &[
             Bar {
                 group: "collision",
@@ -575,4 +616,166 @@ pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
     s.push_str(&tree_html(&first.tree));
     s.push_str("</body></html>\n");
     s
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used)] // a test that cannot load its assets fails
+
+    use std::collections::BTreeMap;
+    use std::path::Path;
+
+    use prospect_fetch_deliver::Scene;
+    use prospect_plan_core::TaskTree;
+
+    use super::*;
+
+    fn breakfast() -> Scene {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/breakfast.toml");
+        Scene::load(&path).unwrap()
+    }
+
+    /// Per-run counts as the experiment sees them: mostly none, a few many.
+    fn skewed(scale: f64) -> Estimate {
+        let mut runs = vec![0.0; 17];
+        runs.extend([2.0 * scale, 9.0 * scale, 31.0 * scale]);
+        Estimate::mean(&runs)
+    }
+
+    fn summary(delivered: usize, scale: f64) -> Summary {
+        Summary {
+            success_rate: Estimate::proportion(delivered, 100),
+            failures_per_run: skewed(2.0 * scale),
+            collision_failures_per_run: skewed(scale),
+            reachability_failures_per_run: skewed(scale),
+            all_failures_per_run: skewed(3.0 * scale),
+            sim_runtime_per_run_s: Estimate::mean(&[400.0, 410.0, 395.0, 900.0]),
+            projection_wall_ms_per_object: None,
+            rollouts_per_object: None,
+            per_object: BTreeMap::new(),
+        }
+    }
+
+    fn empty_run(projection: bool) -> ScenarioRun {
+        ScenarioRun {
+            seed: 1,
+            projection,
+            transports: Vec::new(),
+            sim_time_s: 0.0,
+            wall_ms: 0.0,
+            tree: TaskTree::from_nodes(Vec::new()),
+            projections: Vec::new(),
+        }
+    }
+
+    fn report() -> ExperimentReport {
+        let mut without = summary(84, 1.0);
+        without
+            .per_object
+            .insert("milk".to_owned(), summary(96, 0.2));
+        ExperimentReport {
+            runs: 20,
+            seed: 1,
+            rollouts: 4,
+            cost: "distance".to_owned(),
+            without_projection: without,
+            // 100% delivered: the whisker ends at the top of the axis.
+            with_projection: summary(100, 0.1),
+            with_reprojection: None,
+            reprojection_thresholds: None,
+            wall_s: 1.0,
+            first_without: empty_run(false),
+            first_with: empty_run(true),
+        }
+    }
+
+    /// The value of attribute `name` in the start tag `tag`.
+    fn attr(tag: &str, name: &str) -> f64 {
+        let key = format!(" {name}=\"");
+        let from = tag.find(&key).expect(name) + key.len();
+        let to = from + tag[from..].find('"').expect(name);
+        tag[from..to].parse().expect(name)
+    }
+
+    /// Every `(start tag, text)` of the elements opened by `open` in `html`.
+    fn elements<'a>(html: &'a str, open: &str, close: &str) -> Vec<(&'a str, &'a str)> {
+        let mut out = Vec::new();
+        let mut rest = html;
+        while let Some(i) = rest.find(open) {
+            let tag_end = i + rest[i..].find('>').expect("a tag ends");
+            let text_end = tag_end + rest[tag_end..].find(close).expect("an element ends");
+            out.push((&rest[i..tag_end], &rest[tag_end + 1..text_end]));
+            rest = &rest[text_end..];
+        }
+        out
+    }
+
+    #[test]
+    fn the_report_draws_no_negative_interval_and_rates_up_to_100() {
+        let scene = breakfast();
+        let html = render("test", &report(), &scene.initial);
+
+        // Every interval printed lies in the data's range: none below zero.
+        let intervals = elements(&html, "<span class=ci>", "</span>");
+        assert_eq!(intervals.len(), 3 * 5, "two rows without, one with");
+        for (_, text) in &intervals {
+            let inner = text.trim_start_matches('[').trim_end_matches(']');
+            let (lo, hi) = inner.split_once(", ").expect("[low, high]");
+            let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+            assert!(0.0 <= lo && lo <= hi, "{text}");
+        }
+        assert!(html.contains("bootstrap") && !html.contains("normal for means"));
+
+        // The success-rate axis ends at 100%, the failures axis at a round
+        // number above the highest whisker.
+        let charts = elements(&html, "<figure class=chart>", "</figure>");
+        assert_eq!(charts.len(), 2);
+        let ticks = |chart: &str| -> Vec<f64> {
+            elements(chart, "<text", "</text>")
+                .into_iter()
+                .filter(|(tag, _)| {
+                    tag.contains("class=tick") && tag.contains("text-anchor=\"end\"")
+                })
+                .map(|(_, t)| t.parse().unwrap())
+                .collect()
+        };
+        assert_eq!(ticks(charts[0].1), [0.0, 25.0, 50.0, 75.0, 100.0]);
+        let failures = ticks(charts[1].1);
+        let highest = report().without_projection.failures_per_run.ci_high;
+        let top = failures.iter().copied().fold(0.0, f64::max);
+        assert!(
+            top >= highest && top < 2.0 * highest,
+            "{failures:?} for {highest}"
+        );
+        // Whiskers stay between the axis's ends (y 30 to 250 in the chart).
+        for (_, chart) in &charts {
+            for (tag, _) in elements(chart, "<line class=whisker", "/>") {
+                for y in [attr(tag, "y1"), attr(tag, "y2")] {
+                    assert!((30.0 - 1e-9..=250.0 + 1e-9).contains(&y), "{tag}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fitted_axes_end_on_round_numbers() {
+        let close =
+            |(a, b): (f64, f64), (c, d): (f64, f64)| (a - c).abs() < 1e-9 && (b - d).abs() < 1e-9;
+        assert!(
+            close(fit_axis(131.0), (150.0, 50.0)),
+            "{:?}",
+            fit_axis(131.0)
+        );
+        assert!(
+            close(fit_axis(100.0), (100.0, 25.0)),
+            "{:?}",
+            fit_axis(100.0)
+        );
+        assert!(close(fit_axis(0.36), (0.4, 0.1)), "{:?}", fit_axis(0.36));
+        assert!(close(fit_axis(7.0), (8.0, 2.0)), "{:?}", fit_axis(7.0));
+        assert!(close(fit_axis(0.0), (1.0, 0.25)), "{:?}", fit_axis(0.0));
+        assert_eq!(tick_label(100.0), "100");
+        assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(2.5), "2.5");
+    }
 }
