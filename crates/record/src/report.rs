@@ -271,6 +271,99 @@ fn bar_chart(title: &str, unit: &str, scale: f64, axis: Axis, bars: &[Bar<'_>]) 
     s
 }
 
+/// Font size of the map's labels (px): the `.surface` rule of the style.
+const LABEL_FONT_PX: f64 = 9.0;
+
+/// A box on the page (px): the estimated extent of a line of text, or a
+/// marker's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TextBox {
+    left: f64,
+    top: f64,
+    right: f64,
+    bottom: f64,
+}
+
+impl TextBox {
+    /// The box of `text` drawn centred on `x` with its baseline at `y` in a
+    /// sans-serif font of `font_px`, estimated from its length: 0.62 em per
+    /// character (more than the average advance of a sans-serif's lowercase
+    /// letters, digits and underscores), 0.8 em above the baseline, 0.25 em
+    /// below it, and 1 px of margin all round.
+    fn of_text(text: &str, x: f64, y: f64, font_px: f64) -> Self {
+        let half = 0.31 * font_px * text.chars().count() as f64 + 1.0;
+        Self {
+            left: x - half,
+            top: y - 0.8 * font_px - 1.0,
+            right: x + half,
+            bottom: y + 0.25 * font_px + 1.0,
+        }
+    }
+
+    fn overlaps(&self, other: &Self) -> bool {
+        self.left < other.right
+            && other.left < self.right
+            && self.top < other.bottom
+            && other.top < self.bottom
+    }
+
+    /// How far to move the box (right, down) to bring it onto a `w` by `h`
+    /// page, where it fits.
+    fn onto_page(&self, w: f64, h: f64) -> (f64, f64) {
+        let shift = |lo: f64, hi: f64, size: f64| {
+            if lo < 0.0 {
+                -lo
+            } else if hi > size {
+                (size - hi).max(-lo)
+            } else {
+                0.0
+            }
+        };
+        (
+            shift(self.left, self.right, w),
+            shift(self.top, self.bottom, h),
+        )
+    }
+}
+
+/// Places one-line labels greedily, in the order given: label `(text, x,
+/// y)` (centred on `x`, baseline at `y`) takes the first of its candidate
+/// positions — where it was asked for, then one, two and three lines above
+/// and below, then beside that point to the right and to the left — that,
+/// moved onto the `w` by `h` page if it sticks out, overlaps no label placed
+/// before it and none of the `obstacles` (markers the labels must not hide).
+/// A label with no such position is left out (the map's shapes still name
+/// themselves in their tooltips). Returns the placed labels' texts and
+/// positions, in the order given.
+fn place_labels<'a>(
+    labels: &[(&'a str, f64, f64)],
+    obstacles: &[TextBox],
+    font_px: f64,
+    w: f64,
+    h: f64,
+) -> Vec<(&'a str, f64, f64)> {
+    let mut placed: Vec<((&'a str, f64, f64), TextBox)> = Vec::new();
+    for &(text, x, y) in labels {
+        let asked = TextBox::of_text(text, x, y, font_px);
+        let (half, line) = (asked.right - x, asked.bottom - asked.top + 1.0);
+        let vertical = [0.0, -1.0, 1.0, -2.0, 2.0, -3.0, 3.0].map(|k| (0.0, k * line));
+        let beside = [half + 4.0, -half - 4.0].map(|dx| (dx, 0.0));
+        let spot = vertical.iter().chain(beside.iter()).find_map(|&(dx, dy)| {
+            let (cx, cy) = (x + dx, y + dy);
+            let (sx, sy) = TextBox::of_text(text, cx, cy, font_px).onto_page(w, h);
+            let (cx, cy) = (cx + sx, cy + sy);
+            let b = TextBox::of_text(text, cx, cy, font_px);
+            let free = !placed.iter().any(|(_, p)| p.overlaps(&b))
+                && !obstacles.iter().any(|o| o.overlaps(&b));
+            free.then_some(((text, cx, cy), b))
+        });
+        if let Some(p) = spot {
+            placed.push(p);
+        }
+    }
+    placed.into_iter().map(|(l, _)| l).collect()
+}
+
 /// The top-down map of `world` with `poses`, as inline SVG.
 pub fn scene_map(world: &World, poses: &[MapPose]) -> String {
     let env = world.statics().environment();
@@ -324,24 +417,21 @@ pub fn scene_map(world: &World, poses: &[MapPose]) -> String {
             n = escape(name)
         );
     }
-    for sfc in env.surfaces() {
-        let _ = write!(
-            s,
-            r##"<text x="{x:.1}" y="{y:.1}" text-anchor="middle" class=surface>{n}</text>"##,
-            x = px(sfc.center[0]),
-            y = py(sfc.center[1]),
-            n = escape(&sfc.name)
-        );
-    }
+    let mut objects = Vec::new();
     for o in world.statics().objects() {
         if let Ok(p) = world.object_pose(&o.name) {
+            let (x, y) = (px(p.translation.x), py(p.translation.y));
             let _ = write!(
                 s,
                 r##"<circle class=object cx="{x:.1}" cy="{y:.1}" r="4" fill="#f2c500" stroke="#222" stroke-width="0.5"><title>{n}</title></circle>"##,
-                x = px(p.translation.x),
-                y = py(p.translation.y),
                 n = escape(&o.name)
             );
+            objects.push(TextBox {
+                left: x - 5.0,
+                top: y - 5.0,
+                right: x + 5.0,
+                bottom: y + 5.0,
+            });
         }
     }
     for p in poses {
@@ -385,6 +475,32 @@ pub fn scene_map(world: &World, poses: &[MapPose]) -> String {
                 );
             }
         }
+    }
+    // Names of the surfaces on top, the larger first (furniture before what
+    // lies on it), each where it overlaps no name placed before it and no
+    // object.
+    let mut wanted: Vec<(f64, &str, f64, f64)> = env
+        .surfaces()
+        .iter()
+        .map(|sfc| {
+            (
+                sfc.half_extents[0] * sfc.half_extents[1],
+                sfc.name.as_str(),
+                px(sfc.center[0]),
+                // The baseline a third of the font below the centre: the
+                // text's middle on the centre.
+                py(sfc.center[1]) + LABEL_FONT_PX / 3.0,
+            )
+        })
+        .collect();
+    wanted.sort_by(|a, b| b.0.total_cmp(&a.0).then_with(|| a.1.cmp(b.1)));
+    let wanted: Vec<(&str, f64, f64)> = wanted.iter().map(|&(_, n, x, y)| (n, x, y)).collect();
+    for (name, x, y) in place_labels(&wanted, &objects, LABEL_FONT_PX, w, h) {
+        let _ = write!(
+            s,
+            r##"<text x="{x:.1}" y="{y:.1}" text-anchor="middle" class=surface>{n}</text>"##,
+            n = escape(name)
+        );
     }
     s.push_str("</svg><figcaption>");
     for (o, c) in OUTCOME_COLORS {
@@ -485,7 +601,7 @@ table{border-collapse:collapse;margin:1em 0}caption{text-align:left;font-weight:
 td,th{border:1px solid #ccc;padding:.3em .6em;text-align:right}td:first-child,th:first-child{text-align:left}\
 .ci{color:#777;font-size:.85em}.charts{display:flex;flex-wrap:wrap;gap:1em}\
 svg text{font-family:system-ui,sans-serif}.title{font-weight:bold;font-size:14px}.tick{font-size:11px;fill:#444}.value{font-size:11px}\
-.surface{font-size:9px;fill:#555}.key{margin-right:1em;white-space:nowrap}.swatch{display:inline-block;width:.9em;height:.9em;margin-right:.3em;vertical-align:middle}\
+.surface{font-size:9px;fill:#444;paint-order:stroke;stroke:#fbfaf7;stroke-width:2.5px;stroke-opacity:.85;stroke-linejoin:round}.key{margin-right:1em;white-space:nowrap}.swatch{display:inline-block;width:.9em;height:.9em;margin-right:.3em;vertical-align:middle}\
 .tree{font-family:ui-monospace,monospace;font-size:13px}.tree details,.tree .leaf{margin-left:1.2em}.tree summary{cursor:pointer}\
 .status.succeeded{color:#2e7d32}.status.failed{color:#c62828;font-weight:bold}.status.evaporated{color:#888}.failure{color:#c62828}.time{color:#777}";
 
@@ -711,7 +827,7 @@ mod tests {
     }
 
     #[test]
-    fn the_report_draws_no_negative_interval_and_rates_up_to_100() {
+    fn the_report_draws_no_negative_interval_rates_up_to_100_and_no_overlapping_label() {
         let scene = breakfast();
         let html = render("test", &report(), &scene.initial);
 
@@ -753,6 +869,90 @@ mod tests {
                 for y in [attr(tag, "y1"), attr(tag, "y2")] {
                     assert!((30.0 - 1e-9..=250.0 + 1e-9).contains(&y), "{tag}");
                 }
+            }
+        }
+
+        // The map names every surface of the scene, no two names overlapping
+        // and none on an object.
+        let labels: Vec<(String, TextBox)> = elements(&html, "<text", "</text>")
+            .into_iter()
+            .filter(|(tag, _)| tag.contains("class=surface"))
+            .map(|(tag, text)| {
+                let b = TextBox::of_text(text, attr(tag, "x"), attr(tag, "y"), LABEL_FONT_PX);
+                (text.to_owned(), b)
+            })
+            .collect();
+        let env = scene.initial.statics().environment();
+        assert_eq!(labels.len(), env.surfaces().len());
+        for sfc in env.surfaces() {
+            assert!(labels.iter().any(|(n, _)| *n == sfc.name), "{}", sfc.name);
+        }
+        let objects: Vec<(f64, f64)> = elements(&html, "<circle class=object", "</circle>")
+            .into_iter()
+            .map(|(tag, _)| (attr(tag, "cx"), attr(tag, "cy")))
+            .collect();
+        assert_eq!(objects.len(), scene.initial.statics().objects().len());
+        for (i, (a, ba)) in labels.iter().enumerate() {
+            for (x, y) in &objects {
+                let marker = TextBox {
+                    left: x - 4.0,
+                    top: y - 4.0,
+                    right: x + 4.0,
+                    bottom: y + 4.0,
+                };
+                assert!(
+                    !marker.overlaps(ba),
+                    "{a} {ba:?} hides the object at ({x}, {y})"
+                );
+            }
+            for (b, bb) in &labels[i + 1..] {
+                // Positions are printed to 0.1 px: boxes may touch by that much.
+                let shrunk = TextBox {
+                    left: ba.left + 0.1,
+                    top: ba.top + 0.1,
+                    right: ba.right - 0.1,
+                    bottom: ba.bottom - 0.1,
+                };
+                assert!(!shrunk.overlaps(bb), "{a} {ba:?} overlaps {b} {bb:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn crowded_labels_move_or_stay_out_but_never_overlap() {
+        // Twelve names asked for at one point, near a page edge.
+        let names: Vec<String> = (0..12)
+            .map(|i| format!("surface_{i}_of_a_long_name"))
+            .collect();
+        let asked: Vec<(&str, f64, f64)> = names.iter().map(|n| (n.as_str(), 15.0, 40.0)).collect();
+        let marker = TextBox {
+            left: 140.0,
+            top: 20.0,
+            right: 160.0,
+            bottom: 60.0,
+        };
+        let placed = place_labels(&asked, &[marker], 9.0, 300.0, 120.0);
+        assert!(
+            placed.len() >= 5 && placed.len() < asked.len(),
+            "{placed:?}"
+        );
+        // The first is where it was asked for, moved right onto the page.
+        assert!(
+            placed[0].1 > 15.0 && (placed[0].2 - 40.0).abs() < 1e-9,
+            "{placed:?}"
+        );
+        let boxes: Vec<TextBox> = placed
+            .iter()
+            .map(|&(t, x, y)| TextBox::of_text(t, x, y, 9.0))
+            .collect();
+        for (i, a) in boxes.iter().enumerate() {
+            assert!(
+                a.left >= 0.0 && a.right <= 300.0 && a.top >= 0.0 && a.bottom <= 120.0,
+                "{a:?}"
+            );
+            assert!(!a.overlaps(&marker), "{a:?}");
+            for b in &boxes[i + 1..] {
+                assert!(!a.overlaps(b), "{a:?} {b:?}");
             }
         }
     }
