@@ -40,19 +40,6 @@ impl Clock {
         }
     }
 
-    /// Whether a task waits on a timer.
-    pub(crate) fn has_timers(&self) -> bool {
-        self.timers.try_borrow().map_or(true, |t| !t.is_empty())
-    }
-
-    /// Moves simulated time on to `t` (never back); for grafting, where no
-    /// timer is set.
-    pub(crate) fn advance_to(&self, t: SimTime) {
-        if t > self.sim.get() {
-            self.sim.set(t);
-        }
-    }
-
     /// Fires the earliest timer: advances simulated time to its deadline and
     /// wakes its task. `false` if no timer is set.
     pub(crate) fn fire_next(&self) -> bool {

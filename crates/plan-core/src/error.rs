@@ -32,11 +32,6 @@ pub enum PlanError {
         /// The simulated time at which the run stalled.
         time: SimTime,
     },
-    /// [`Ctx::graft`](crate::Ctx::graft) was called while another branch
-    /// of the run waited on the clock (inside `par` or `pursue`): a segment
-    /// can only be grafted where the plan runs alone.
-    #[error("a segment was grafted while another branch of the run waited on the clock")]
-    GraftWhileWaiting,
     /// A [`Ctx`](crate::Ctx) handle outlived its run (it was stored in the
     /// run's state or observer), so the state cannot be handed back.
     #[error("a Ctx handle outlived its run; do not store Ctx in the run state")]

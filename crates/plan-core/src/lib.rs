@@ -7,7 +7,6 @@ mod error;
 mod executor;
 mod failure;
 mod failure_class;
-mod graft;
 mod observer;
 mod plans;
 mod program;
