@@ -149,7 +149,6 @@ def run(
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
     projection_threads: Optional[int] = None,
-    attempts_ahead: str = "on-idle-cores",
 ) -> ScenarioRun:
     """One scenario run: every transport of `scene` (default: the breakfast
     scene), in order, in the simulated reality seeded with `seed`; with
@@ -157,8 +156,8 @@ def run(
     (`with_projected_task_tree`: `rollouts` per batch, up to `max_rollouts`,
     ranked by `cost`). `reproject` (metres, or (metres, radians)) projects
     again when re-perception moved the object by more than that.
-    `pose_margin`, `deadline_ms`, `projection_threads` and `attempts_ahead`
-    are as for `project`.
+    `pose_margin`, `deadline_ms` and `projection_threads` are as for
+    `project`.
 
     `backend` replaces the simulated reality with process modules written in
     Python: an object with any of the methods `navigate(x, y, yaw)`,
@@ -202,7 +201,6 @@ def run(
         pose_margin=pose_margin,
         deadline_ms=deadline_ms,
         projection_threads=projection_threads,
-        attempts_ahead=attempts_ahead,
     )
     return ScenarioRun.from_native(native)
 
@@ -218,7 +216,6 @@ def project(
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
     projection_threads: Optional[int] = None,
-    attempts_ahead: str = "on-idle-cores",
 ) -> ProjectionRecord:
     """One projection of fetching and delivering `object` of `scene`
     (default: the breakfast scene) to its target, from the scene's initial
@@ -238,10 +235,6 @@ def project(
     run the rollouts, the calling one included (default: one per core; 1
     runs them all on the calling thread and leaves the other cores to the
     rest of the robot); without a deadline no result depends on it.
-    `attempts_ahead` says when a core with no rollout left to start computes
-    the next fetch attempts (base locations) of a rollout still fetching, to
-    be grafted into its task tree: "on-idle-cores" (the default), "off", or "always" (every attempt
-    computed apart, slower: to check that no result depends on it).
 
     >>> def fewest_failures_then_right_arm(rollout, base):
     ...     p = rollout.parameters
@@ -261,7 +254,6 @@ def project(
         pose_margin=pose_margin,
         deadline_ms=deadline_ms,
         projection_threads=projection_threads,
-        attempts_ahead=attempts_ahead,
     )
     return ProjectionRecord.from_native(native)
 

@@ -347,7 +347,6 @@ def run(
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
     projection_threads: Optional[int] = None,
-    attempts_ahead: str = "on-idle-cores",
 ) -> _NativeRun: ...
 def project(
     scene: Scene,
@@ -361,7 +360,6 @@ def project(
     pose_margin: float = 0.05,
     deadline_ms: Optional[float] = None,
     projection_threads: Optional[int] = None,
-    attempts_ahead: str = "on-idle-cores",
 ) -> _NativeRecord: ...
 def experiment(
     scene: Scene,

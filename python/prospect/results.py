@@ -173,6 +173,18 @@ class Parameters(_Result):
         return Parameters(dict(d["pick_base"]), d["arm"], d["grasp"], dict(d["place_base"]))
 
 
+def _outcome(d: Mapping[str, Any]) -> Optional[str]:
+    """A rollout's outcome as a string: `None` if it succeeded, its failure class if it failed,
+    else the outcome's name and why."""
+    outcome = d["outcome"]
+    if outcome == "succeeded":
+        return None
+    if outcome == "failed":
+        return str(d["failure"]["class"])
+    why = d.get("reason") or d.get("message")
+    return f"{outcome}: {why}" if why else str(outcome)
+
+
 @dataclass(frozen=True)
 class Rollout(_Result):
     """One rollout of a projection, with its task tree (`None` if it crashed)."""
@@ -182,16 +194,16 @@ class Rollout(_Result):
     success: bool
     parameters: Optional[Parameters]
     failures: int
-    collision_failures: int
-    reachability_failures: int
+    #: Why it was not chosen, if it did not succeed: the failure class it failed with
+    #: (`"object-unfetchable"`), or the outcome's kebab-case name and why (`"cost-failed: ..."`,
+    #: `"panicked: ..."`, `"not-run"`).
     outcome: Optional[str]
     cost: Optional[float]
     sim_time_s: float
     wall_ms: float
     #: When it started, in milliseconds after the projection started.
     wall_start_ms: float
-    #: The index of the worker thread that ran it, in its pool (the projection's helper threads, or
-    #: the pool the projection was called from); `None`: the thread that called the projection.
+    #: The index of the rayon thread that ran it, in its pool; `None` off any pool.
     wall_thread: Optional[int]
     tree: Optional[TaskTree] = field(default=None, metadata={"json": False}, compare=False)
 
@@ -201,14 +213,12 @@ class Rollout(_Result):
         return Rollout(
             index=d["index"],
             seed=d["seed"],
-            success=d["success"],
+            success=d["outcome"] == "succeeded",
             parameters=Parameters.from_dict(p) if p is not None else None,
-            failures=d["failures"],
-            collision_failures=d["collision_failures"],
-            reachability_failures=d["reachability_failures"],
-            outcome=d.get("outcome"),
+            failures=d["failures"]["total"],
+            outcome=_outcome(d),
             cost=d.get("cost"),
-            sim_time_s=d["sim_time_s"],
+            sim_time_s=d["sim_time"] / 1e9,
             wall_ms=d["wall_ms"],
             wall_start_ms=d["wall_start_ms"],
             wall_thread=d.get("wall_thread"),
@@ -285,7 +295,7 @@ class ProjectionSummary(_Result):
     @staticmethod
     def from_dict(d: Mapping[str, Any]) -> "ProjectionSummary":
         c = d.get("chosen")
-        return ProjectionSummary(d["successful_rollouts"], d["rollouts"], d["wall_ms"], (c[0], c[1]) if c else None)
+        return ProjectionSummary(d["successful_rollouts"], d["rollouts"], d["wall_ms"], (c["arm"], c["grasp"]) if c else None)
 
 
 @dataclass(frozen=True)

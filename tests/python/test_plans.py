@@ -89,10 +89,11 @@ def test_project(scene: prospect.Scene) -> None:
 
 
 def test_project_pose_margin_and_deadline(scene: prospect.Scene) -> None:
-    # A passed deadline runs no rollout; a run with it falls back to the plans' own reasoning.
+    # A passed deadline runs the first batch only, every rollout failing at its first motion; a
+    # run with it falls back to the plans' own reasoning.
     late = prospect.project(scene, "milk", seed=4, deadline_ms=0)
-    assert late.chosen is None
-    assert {r.outcome for r in late.rollouts} == {"not run: the projection deadline passed"}
+    assert late.chosen is None and len(late.rollouts) == 4
+    assert all(not r.success and r.outcome is not None for r in late.rollouts)
     assert len(prospect.run(scene, seed=4, project=True, deadline_ms=0).transports) == 5
     # A deadline nothing reaches, and the default margin spelt out, change nothing.
     same = prospect.project(scene, "milk", seed=4, deadline_ms=3_600_000, pose_margin=0.05)
@@ -107,10 +108,10 @@ def test_project_pose_margin_and_deadline(scene: prospect.Scene) -> None:
 
 
 def test_project_threads(scene: prospect.Scene) -> None:
-    # One thread runs every rollout on the calling thread; the result is the same as on every core.
+    # One thread runs every rollout on a pool of one; the result is the same as on every core.
     alone = prospect.project(scene, "cup", seed=7, projection_threads=1)
     shared = prospect.project(scene, "cup", seed=7)
-    assert all(r.wall_thread is None for r in alone.rollouts)
+    assert all(r.wall_thread == 0 for r in alone.rollouts)
     assert [(r.success, r.parameters, r.failures) for r in alone.rollouts] == [
         (r.success, r.parameters, r.failures) for r in shared.rollouts
     ]
@@ -118,18 +119,6 @@ def test_project_threads(scene: prospect.Scene) -> None:
     assert len(prospect.run(scene, seed=7, project=True, projection_threads=1).transports) == 5
     with pytest.raises(ValueError, match="projection_threads"):
         prospect.project(scene, "cup", projection_threads=0)
-
-
-def test_project_attempts_ahead(scene: prospect.Scene) -> None:
-    # Attempts computed apart and grafted change nothing in the result, whichever way.
-    def outcome(r: prospect.ProjectionRecord) -> list[tuple[bool, object, int]]:
-        return [(x.success, x.parameters, x.failures) for x in r.rollouts]
-
-    expected = outcome(prospect.project(scene, "milk", seed=3, attempts_ahead="off"))
-    for when in ("always", "on-idle-cores"):
-        assert outcome(prospect.project(scene, "milk", seed=3, attempts_ahead=when)) == expected, when
-    with pytest.raises(ValueError, match="attempts_ahead"):
-        prospect.project(scene, "milk", attempts_ahead="sometimes")
 
 
 def test_experiment(scene: prospect.Scene) -> None:

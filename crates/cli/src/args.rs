@@ -233,30 +233,12 @@ pub struct ProjectionArgs {
     /// machine.
     #[arg(long, value_name = "MS", value_parser = milliseconds)]
     pub deadline_ms: Option<f64>,
-    /// At most this many threads run each projection's rollouts, this one
-    /// included (default: one per core, or RAYON_NUM_THREADS). 1 runs them
-    /// all on the calling thread. Without --deadline-ms no result depends
-    /// on it.
+    /// Each projection runs its rollouts on a pool of this many threads
+    /// (default: rayon's, one thread per core, or RAYON_NUM_THREADS). 1
+    /// runs them one after the other. Without --deadline-ms no result
+    /// depends on it.
     #[arg(long = "projection-threads", value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
-    /// When the fetch attempts of a long rollout are computed ahead on a
-    /// core that has no rollout left to start, and grafted into its task
-    /// tree when it gets there. No result depends on it: `always` computes
-    /// every attempt apart (slower), to check that.
-    #[arg(long, value_name = "WHEN", value_enum, default_value_t = AttemptsAheadArg::OnIdleCores)]
-    pub attempts_ahead: AttemptsAheadArg,
-}
-
-/// When `--attempts-ahead` computes fetch attempts apart.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum AttemptsAheadArg {
-    /// Never: every rollout runs its own attempts.
-    Off,
-    /// On cores with no rollout left to start (the default).
-    OnIdleCores,
-    /// Every attempt after the first, on the rollout's own core if no other
-    /// computed it.
-    Always,
 }
 
 /// Parses a time budget: a finite number of milliseconds, not negative, at
@@ -302,9 +284,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub projections: u32,
     /// Untimed runs of each projection before each way (one thread, all
-    /// cores) is timed, back to back the same way. For the parallel way the
-    /// first of them follows the one-thread runs, while the helper thread
-    /// slept: that one gives the cold figure.
+    /// cores) is timed, back to back the same way.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=100))]
     pub warmups: u32,
 }

@@ -4,14 +4,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
-use prospect_fetch_deliver::attempts_ahead::AttemptsAhead;
 use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_recorded};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
-use crate::args::{
-    AttemptsAheadArg, Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs,
-};
+use crate::args::{Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs};
 use crate::output::{Table, f, print_json};
 
 /// Runs the command of `cli`.
@@ -47,11 +44,6 @@ pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
             .deadline_ms
             .map(|ms| std::time::Duration::from_secs_f64(ms / 1e3)),
         threads: p.threads.map(|t| t as usize),
-        attempts_ahead: match p.attempts_ahead {
-            AttemptsAheadArg::Off => AttemptsAhead::Off,
-            AttemptsAheadArg::OnIdleCores => AttemptsAhead::OnIdleCores,
-            AttemptsAheadArg::Always => AttemptsAhead::Always,
-        },
     }
 }
 
@@ -261,6 +253,7 @@ fn project(a: ProjectArgs) -> Result<()> {
     ]);
     for r in &record.rollouts {
         let p = r.parameters.as_ref();
+        let (collision, reach) = prospect_fetch_deliver::projected::paper_counts(&r.failures);
         let base = |b: prospect_world::BasePose| format!("{:.2} {:.2} {:.2}", b.x, b.y, b.yaw);
         t.row([
             format!(
@@ -272,20 +265,21 @@ fn project(a: ProjectArgs) -> Result<()> {
                     ""
                 }
             ),
-            if r.success {
-                "succeeded".into()
-            } else {
-                r.outcome.clone().unwrap_or_default()
+            match &r.outcome {
+                prospect_projection::RolloutOutcome::Failed { failure } => {
+                    failure.class.name().to_owned()
+                }
+                outcome => outcome.to_string(),
             },
             p.map_or("-".into(), |p| p.arm.clone()),
             p.map_or("-".into(), |p| p.grasp.clone()),
             p.map_or("-".into(), |p| base(p.pick_base_pose())),
             p.map_or("-".into(), |p| base(p.place_base_pose())),
-            r.collision_failures.to_string(),
-            r.reachability_failures.to_string(),
-            r.failures.to_string(),
+            collision.to_string(),
+            reach.to_string(),
+            r.failures.total.to_string(),
             r.cost.map_or("-".into(), |c| f(c, 2)),
-            f(r.sim_time_s, 1),
+            f(r.sim_time.as_secs_f64(), 1),
             f(r.wall_ms, 3),
         ]);
     }
@@ -308,10 +302,7 @@ fn project(a: ProjectArgs) -> Result<()> {
             .with_context(|| format!("--tree {i}: there are {} rollouts", record.rollouts.len()))?;
         match &r.tree {
             Some(t) => println!("\nTask tree of rollout {i}:\n{}", t.to_text()),
-            None => println!(
-                "\nrollout {i} has no task tree ({})",
-                r.outcome.as_deref().unwrap_or("?")
-            ),
+            None => println!("\nrollout {i} has no task tree ({})", r.outcome),
         }
     }
     Ok(())

@@ -1,6 +1,6 @@
-//! `prospect bench`: the JSON has every headline figure and the figures
-//! that say what limits the parallel efficiency, each a finite number in
-//! its range, and the same outcomes on one thread and on all cores. Tiny
+//! `prospect bench`: the JSON has every headline figure, each a finite
+//! number in its range, and the same outcomes on one thread and on all
+//! cores. Tiny
 //! settings: this checks what the bench reports, not how fast anything is
 //! (speed is for `cargo bench` and `prospect bench` themselves).
 
@@ -41,6 +41,7 @@ fn bench_json_has_every_figure_in_range() {
     };
     for k in [
         "rollout_median_ms",
+        "projected_task_tree_4_single_thread_ms",
         "projected_task_tree_4_wall_ms",
         "fk_tool_us",
         "ik_median_us",
@@ -50,39 +51,32 @@ fn bench_json_has_every_figure_in_range() {
         let x = number(k);
         assert!(x.is_finite() && x > 0.0, "{k} = {x}");
     }
-    // Efficiencies: a speed-up over the cores used, so above 0 and (bar
-    // noise and warm caches) not far above 1.
-    for k in [
-        "parallel_efficiency",
-        "parallel_efficiency_cold_pool",
-        "parallel_efficiency_attempts_ahead_off",
-        "parallel_efficiency_hindsight_order",
-        "parallel_efficiency_independent_projections",
-        "parallel_efficiency_rollouts",
-    ] {
-        let x = number(k);
-        assert!(x.is_finite() && x > 0.0 && x < 2.0, "{k} = {x}");
-    }
-    // Bounds of whole-rollout schedules: at most 1, the best the highest.
-    let (best, in_order, chosen) = (
-        number("parallel_efficiency_schedule_bound"),
-        number("parallel_efficiency_in_order_bound"),
-        number("parallel_efficiency_order_bound"),
+    // The efficiency: a speed-up over the cores used, so above 0 and (bar
+    // noise and warm caches) not far above 1; a figure, without a goal.
+    let e = number("parallel_efficiency");
+    assert!(
+        e.is_finite() && e > 0.0 && e < 2.0,
+        "parallel_efficiency = {e}"
     );
-    assert!(best <= 1.0 + 1e-9 && best > 0.0, "{best}");
-    assert!(in_order <= best + 1e-9 && chosen <= best + 1e-9);
-    let per_object = v["parallel_efficiency_per_object"].as_object().unwrap();
+    assert!(v["targets"].get("parallel_efficiency").is_none());
+    let per_object = v["projected_task_tree_4_single_thread_ms_per_object"]
+        .as_object()
+        .unwrap();
     let mut names: Vec<&str> = per_object.keys().map(String::as_str).collect();
     names.sort_unstable();
     assert_eq!(names, ["bowl", "breakfast_cereal", "cup", "milk", "spoon"]);
-    for (name, e) in per_object {
-        let e = e.as_f64().unwrap();
-        assert!(e.is_finite() && e > 0.0 && e < 2.0, "{name}: {e}");
+    for (name, ms) in per_object {
+        let ms = ms.as_f64().unwrap();
+        assert!(ms.is_finite() && ms > 0.0, "{name}: {ms}");
     }
     assert_eq!(v["parallel_same_outcomes"], Value::Bool(true));
-    let goal = &v["targets"]["parallel_efficiency"];
-    assert_eq!(goal["goal"], Value::from(">= 0.85"), "{goal}");
-    assert!(goal["met"].is_boolean());
+    for removed in [
+        "parallel_efficiency_attempts_ahead_off",
+        "parallel_efficiency_hindsight_order",
+        "parallel_efficiency_cold_pool",
+    ] {
+        assert!(v.get(removed).is_none(), "{removed} is still reported");
+    }
 }
 
 #[test]
@@ -97,8 +91,7 @@ fn bench_table_names_the_new_figures() {
     let table = String::from_utf8_lossy(&out.stdout);
     for row in [
         "parallel_efficiency",
-        "parallel_efficiency_hindsight_order",
-        "parallel_efficiency_independent_projections",
+        "projected_task_tree_4_single_thread_ms",
         "rollout_median_ms",
     ] {
         assert!(table.contains(row), "no {row} row in\n{table}");

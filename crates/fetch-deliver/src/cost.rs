@@ -51,7 +51,7 @@ impl CostFunction {
             }),
             CostFunction::Failures => {
                 let d = CostFunction::Distance.cost(rollout, from);
-                rollout.failures as f64 + d.min(1e6) * 1e-6
+                rollout.failures.total as f64 + d.min(1e6) * 1e-6
             }
             CostFunction::Custom(_, f) => f(rollout, from),
         }

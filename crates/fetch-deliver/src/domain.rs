@@ -1,6 +1,5 @@
-//! The domain of one scene, built once and shared by every run and rollout
-//! (`Arc`, read-only but for the rollout durations that order projection
-//! work), and the [`Agent`]: the state one run owns, which its plans reach
+//! The domain of one scene, built once and shared, read-only, by every run
+//! and rollout (`Arc`), and the [`Agent`]: the state one run owns, which its plans reach
 //! through their `Ctx`.
 
 use std::sync::Arc;
@@ -12,7 +11,6 @@ use crate::costmap::FloorPlan;
 use crate::error::FetchDeliverError;
 use crate::process_module::ProcessModules;
 use crate::random::Rng;
-use crate::rollout_order::RolloutDurations;
 use crate::scene::Scene;
 use crate::teleport::Kinematics;
 
@@ -74,18 +72,14 @@ pub struct ProjectionSettings {
     /// projection a function of its inputs only; with a deadline, how many
     /// rollouts finish depends on the machine.
     pub deadline: Option<std::time::Duration>,
-    /// At most this many threads run a batch of rollouts, the calling
-    /// thread included (0 counts as 1); `None` (the default) uses as many as
-    /// rayon's global pool has, one per core unless `RAYON_NUM_THREADS`
-    /// says otherwise (see [`crate::rollout_workers`]). `Some(1)` runs every
-    /// rollout on the calling thread, leaving the other cores to the rest of
-    /// the robot. Without a `deadline` no result depends on it; with one,
-    /// fewer threads finish fewer rollouts in time.
+    /// `Some(n)`: a projection runs its rollouts on a rayon pool of `n`
+    /// threads of its own (0 counts as 1), built for it; `Some(1)` runs
+    /// them one after the other, leaving the other cores to the rest of the
+    /// robot. `None` (the default): on the pool the caller runs in, else
+    /// rayon's global pool (one thread per core unless `RAYON_NUM_THREADS`
+    /// says otherwise). Without a `deadline` no result depends on it; with
+    /// one, fewer threads finish fewer rollouts in time.
     pub threads: Option<usize>,
-    /// When fetch attempts of a long rollout are computed ahead on cores
-    /// that have no rollout left to start (see [`crate::attempts_ahead`]);
-    /// no result depends on it.
-    pub attempts_ahead: crate::attempts_ahead::AttemptsAhead,
 }
 
 impl std::fmt::Debug for ProjectionSettings {
@@ -98,7 +92,6 @@ impl std::fmt::Debug for ProjectionSettings {
             .field("pose_margin_m", &self.pose_margin_m)
             .field("deadline", &self.deadline)
             .field("threads", &self.threads)
-            .field("attempts_ahead", &self.attempts_ahead)
             .finish()
     }
 }
@@ -113,7 +106,6 @@ impl Default for ProjectionSettings {
             pose_margin_m: 0.05,
             deadline: None,
             threads: None,
-            attempts_ahead: crate::attempts_ahead::AttemptsAhead::default(),
         }
     }
 }
@@ -134,10 +126,6 @@ pub struct Domain {
     pub torso_range: Option<(f64, f64)>,
     /// The plans and reasoning rules.
     pub program: Program<Agent>,
-    /// How long earlier rollouts took, by object type and first choice:
-    /// projections start the longest expected first. It orders the work
-    /// only; no result depends on it.
-    pub rollout_durations: RolloutDurations,
 }
 
 impl std::fmt::Debug for Domain {
@@ -194,7 +182,6 @@ impl Domain {
             retries,
             torso_range,
             program: crate::plans::program(),
-            rollout_durations: RolloutDurations::default(),
         }))
     }
 }
@@ -218,9 +205,6 @@ pub struct Agent {
     pub projected_from: Option<crate::projected::ProjectedFrom>,
     /// A place base chosen by a re-projection while fetching, for delivering.
     pub pending_place_base: Option<prospect_designators::Pose>,
-    /// Where other cores compute this rollout's fetch attempts ahead, in a
-    /// parallel batch of rollouts ([`crate::attempts_ahead`]).
-    pub(crate) attempts_ahead: Option<Arc<crate::attempts_ahead::AttemptBoard>>,
 }
 
 impl std::fmt::Debug for Agent {
@@ -244,7 +228,6 @@ impl Agent {
             projections: Vec::new(),
             projected_from: None,
             pending_place_base: None,
-            attempts_ahead: None,
         }
     }
 }

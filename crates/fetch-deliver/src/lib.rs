@@ -1,10 +1,9 @@
 //! The fetch-and-deliver domain of prospect: process modules (projection and
 //! simulated reality), reasoning rules, the searching / fetching / delivering
-//! / transporting plans, `with_projected_task_tree` with parallel rollouts,
+//! / transporting plans, `with_projected_task_tree` (on `prospect-projection`),
 //! scenes and the breakfast experiment. See ARCHITECTURE.md.
 #![warn(missing_docs)]
 
-pub mod attempts_ahead;
 pub mod builtin;
 pub mod cost;
 pub mod costmap;
@@ -21,9 +20,6 @@ pub mod projection;
 pub mod random;
 pub mod reality;
 pub mod recording;
-mod relocation;
-pub mod rollout_order;
-pub mod rollout_workers;
 pub mod rules;
 pub mod scenario;
 pub mod scene;

@@ -27,13 +27,18 @@ use prospect_plan_core::{
     with_failure_handling,
 };
 
-use crate::attempts_ahead::AttemptInputs;
 use crate::domain::Agent;
 use crate::pose::{base_of, from_desig, to_desig};
 use crate::process_module::ProcessModules;
-use crate::relocation::{self, Ahead};
 use crate::rules::pose_of;
-use std::sync::Arc;
+/// An arm and a grasp: how the robot holds an object.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, serde::Serialize)]
+pub struct ArmGrasp {
+    /// The arm.
+    pub arm: String,
+    /// The grasp.
+    pub grasp: String,
+}
 
 /// For how many base locations fetching keeps to the suggested arms and
 /// grasps before it considers every combination again.
@@ -429,12 +434,9 @@ async fn placing(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
 /// relocation); `object-unfetchable` when the budget is spent. Returns the
 /// held object's designator (with the arm and grasp used).
 ///
-/// Every attempt (one base location, [`fetch_attempt`]) starts where the
-/// first one starts, with only the base where the last attempt left it, and
-/// samples from a random stream of its own: so no attempt depends on what
-/// went on in the attempts before it (on a backend that can go back:
-/// projection), and in a parallel batch of rollouts other cores may compute
-/// attempts ahead ([`crate::attempts_ahead`]).
+/// Every attempt (one base location, [`fetch_attempt`]) goes on from where
+/// the one before it left the robot, in projection as in reality, and
+/// draws from the run's one random stream.
 async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     let object = d
         .get_designator("object")
@@ -453,36 +455,17 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .get_designator("pick-up-action")
         .cloned()
         .unwrap_or_else(|| Designator::action("picking-up"));
-    // Where others may compute attempts ahead: a copy of the state before
-    // the base-location stream begins, to replay it from.
-    let before = Ahead::before_stream(&ctx);
     let mut loc = ctx
         .reference(&location)
         .map_err(|f| f.escalate(FailureClass::ObjectUnfetchable, "no base location"))?;
     let mut relocations = RetryCounter::new(retries.base_locations);
     let attempts = std::cell::Cell::new(0u32);
-    let (fetch_seed, start) = ctx.with(|a| (a.rng.next_u64(), a.pm.checkpoint()));
-    let inputs = Arc::new(AttemptInputs {
-        object,
-        pick_up,
-        fetch_seed,
-        start,
-    });
-    let ahead = Ahead::open(
-        before,
-        &inputs,
-        &location,
-        retries.base_locations.saturating_add(1),
-    );
     with_failure_handling(
         &mut loc,
         async |loc: &mut Designator| {
             let k = attempts.get();
             attempts.set(k + 1);
-            if let Some(r) = relocation::grafted(&ctx, ahead.as_ref(), k, loc) {
-                return r;
-            }
-            fetch_attempt(ctx.clone(), inputs.clone(), k, loc.clone()).await
+            fetch_attempt(&ctx, &object, &pick_up, k, loc.clone()).await
         },
         async |loc: &mut Designator, f: Failure| {
             if (f.is_a(FailureClass::Navigation)
@@ -498,26 +481,23 @@ async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     .await
 }
 
-/// Attempt `attempt` of fetching: from the start state in `inputs` with
-/// the base where the last attempt left it, drive to base location `loc`,
-/// look, re-perceive the object and pick it up (another arm or grasp on
-/// failure). A function of those inputs and the base it starts from, so it
-/// may run apart, in a run of its own ([`crate::attempts_ahead`]).
-pub(crate) async fn fetch_attempt(
-    ctx: Ctx<Agent>,
-    inputs: Arc<AttemptInputs>,
+/// Attempt `attempt` of fetching: drive to base location `loc`, look,
+/// re-perceive the object and pick it up with `pick_up` (another arm or
+/// grasp on failure).
+async fn fetch_attempt(
+    ctx: &Ctx<Agent>,
+    object: &Designator,
+    pick_up: &Designator,
     attempt: u32,
     loc: Designator,
 ) -> PlanResult {
     let retries = ctx.with(|a| a.domain.retries.clone());
-    let object = &inputs.object;
-    ctx.with(|a| relocation::begin(a, inputs.fetch_seed, attempt, inputs.start.as_ref()));
     // Suggested arms and grasps hold for the first few base locations;
     // after that the plan reasons on its own.
     let mut pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
-        inputs.pick_up.clone()
+        pick_up.clone()
     } else {
-        inputs.pick_up.clone().without("suggested-grasps")
+        pick_up.clone().without("suggested-grasps")
     };
     ctx.perform(Designator::action("navigating").with("location", loc))
         .await?;
@@ -535,7 +515,7 @@ pub(crate) async fn fetch_attempt(
         .unwrap_or_else(|| object.clone());
     // Beyond the paper: if re-perception moved the object too much,
     // project again from here and prefer what that projection found.
-    if let Some(s) = crate::projected::reproject_if_moved(&ctx, &seen) {
+    if let Some(s) = crate::projected::reproject_if_moved(ctx, &seen) {
         pick_up = pick_up.with("suggested-grasps", grasps_value(&s.arm_grasps));
     }
     let mut action = ctx.reference(&pick_up.clone().with("object", seen.clone()))?;
@@ -662,14 +642,14 @@ pub struct Suggestion {
     /// Where to stand to pick up.
     pub pick_base: Option<prospect_designators::Pose>,
     /// Which arm and grasp to pick up with.
-    pub arm_grasps: Vec<(String, String)>,
+    pub arm_grasps: Vec<ArmGrasp>,
     /// Where to stand to place.
     pub place_base: Option<prospect_designators::Pose>,
     /// Where the successful rollouts stood to place, best first, each with
     /// the arm and grasp it held the object with: when reality picked the
     /// object up another way than the chosen rollout, delivering starts
     /// from a place base projected for the grasp it actually holds.
-    pub place_bases: Vec<(String, String, prospect_designators::Pose)>,
+    pub place_bases: Vec<(ArmGrasp, prospect_designators::Pose)>,
 }
 
 impl Suggestion {
@@ -682,8 +662,8 @@ impl Suggestion {
         }
         self.place_bases
             .iter()
-            .find(|(a, g, _)| a == arm && g == grasp)
-            .map(|(_, _, p)| *p)
+            .find(|(ag, _)| ag.arm == arm && ag.grasp == grasp)
+            .map(|(_, p)| *p)
     }
 }
 
@@ -691,19 +671,19 @@ impl From<&crate::projected::Parameters> for Suggestion {
     fn from(p: &crate::projected::Parameters) -> Self {
         Suggestion {
             pick_base: Some(p.pick_base),
-            arm_grasps: vec![(p.arm.clone(), p.grasp.clone())],
+            arm_grasps: vec![p.arm_grasp()],
             place_base: Some(p.place_base),
-            place_bases: vec![(p.arm.clone(), p.grasp.clone(), p.place_base)],
+            place_bases: vec![(p.arm_grasp(), p.place_base)],
         }
     }
 }
 
 /// `[[arm grasp] ...]`, as `suggested-grasps` holds them.
-pub fn grasps_value(pairs: &[(String, String)]) -> Value {
+pub fn grasps_value(pairs: &[ArmGrasp]) -> Value {
     Value::List(
         pairs
             .iter()
-            .map(|(a, g)| Value::List(vec![Value::symbol(a), Value::symbol(g)]))
+            .map(|p| Value::List(vec![Value::symbol(&p.arm), Value::symbol(&p.grasp)]))
             .collect(),
     )
 }

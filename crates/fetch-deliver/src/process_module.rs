@@ -81,25 +81,6 @@ pub trait ProcessModules: Send {
         None
     }
 
-    /// What [`begin_attempt`](Self::begin_attempt) can start later attempts
-    /// from: the state now, if this backend can go back to it. Projection
-    /// can (a fork of its world); a backend acting on the real world cannot,
-    /// and returns `None` (the default).
-    fn checkpoint(&self) -> Option<World> {
-        None
-    }
-
-    /// Starts one attempt of a plan's relocation loop (fetching from one
-    /// base location) so that it depends on no earlier attempt: a backend
-    /// that can returns to `from` (a [`checkpoint`](Self::checkpoint)),
-    /// keeping only where the base stands, and samples from a stream seeded
-    /// with `seed`. Projection does both, which lets an attempt be computed
-    /// ahead, apart from the attempts before it. The default does nothing: a
-    /// real robot goes on from where the last attempt left it.
-    fn begin_attempt(&mut self, from: Option<&World>, seed: u64) {
-        let _ = (from, seed);
-    }
-
     /// Drives the base to `goal`.
     fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure>;
 

@@ -1,32 +1,31 @@
-//! `with_projected_task_tree`: project a segment of a plan several times in
-//! forks of the belief state, read the parameters of each successful rollout
-//! back from its task tree by introspection, rank them with a cost function,
-//! and run the segment for real with the best ones suggested.
+//! `with_projected_task_tree` for fetch and deliver: project the transport
+//! with [`prospect_projection::project`] in forks of the belief, read each
+//! successful rollout's parameters back from its task tree by
+//! introspection, rank them with the settings' cost function, and run the
+//! transport for real with the best ones suggested.
 //!
-//! Rollouts run concurrently on rayon (see [`crate::rollout_workers`]). Each has its own fork, process
-//! modules, RNG (seeded from the run seed and the rollout index) and task
-//! tree; nothing mutable is shared, so the choice is the same on any number
-//! of threads. A rollout that panics (a bug, a user callback) is recorded as
-//! a failed rollout with its cause; the others go on.
+//! Each rollout has its own fork, process modules, RNG (seeded from the run
+//! seed and the rollout index) and task tree; nothing mutable is shared, so
+//! the choice is the same on any number of threads. A rollout that panics
+//! (a bug, a user callback) is recorded as
+//! [`RolloutOutcome::Panicked`](prospect_projection::RolloutOutcome::Panicked);
+//! the others go on.
 
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
-use std::time::Instant;
 
 use prospect_designators::{Designator, Pose};
 use prospect_introspect::{FailureStats, successful_fetch_and_deliver_params};
 use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig, TaskPath, TaskTree};
+use prospect_projection::{ProjectionOptions, RolloutId, RolloutStart};
 use prospect_world::{BasePose, World};
 use serde::Serialize;
 
-use crate::attempts_ahead::{AttemptBoard, AttemptsAhead};
 use crate::domain::{Agent, Domain, ProjectionSettings};
-use crate::plans::{Suggestion, fetch_and_deliver};
+use crate::plans::{ArmGrasp, Suggestion, fetch_and_deliver};
 use crate::pose::base_of;
 use crate::process_module::ProcessModules;
 use crate::projection::Projection;
-use crate::recording::{ProjectionContext, Recorded, RecorderFactory, RunRecorder};
-use crate::rollout_workers::self_scheduled;
+use crate::recording::{ProjectionContext, Recorded, RecorderFactory};
 use crate::seed::derive_seed;
 
 /// The parameters projection chooses: the paper's four.
@@ -53,6 +52,14 @@ impl Parameters {
         base_of(&self.place_base)
     }
 
+    /// The arm and grasp it picked with.
+    pub fn arm_grasp(&self) -> ArmGrasp {
+        ArmGrasp {
+            arm: self.arm.clone(),
+            grasp: self.grasp.clone(),
+        }
+    }
+
     /// The parameters of a successful rollout's task tree, by introspection
     /// (the paper's `successful_fetch_and_deliver_params`).
     pub fn from_tree(tree: &TaskTree) -> Option<Parameters> {
@@ -72,97 +79,37 @@ impl Parameters {
     }
 }
 
-/// One rollout of a projection.
-#[derive(Debug, Clone, Serialize)]
-pub struct Rollout {
-    /// Its index in the projection.
-    pub index: usize,
-    /// Its seed.
-    pub seed: u64,
-    /// Whether fetch and deliver succeeded.
-    pub success: bool,
-    /// The parameters it used, if it succeeded.
-    pub parameters: Option<Parameters>,
-    /// Failures raised in it (handled ones included).
-    pub failures: usize,
-    /// Collision failures among them.
-    pub collision_failures: usize,
-    /// Reachability failures among them.
-    pub reachability_failures: usize,
-    /// Why it failed, if it did: the top-level failure class.
-    pub outcome: Option<String>,
-    /// Its cost, if it succeeded.
-    pub cost: Option<f64>,
-    /// Simulated time the segment would take (seconds).
-    pub sim_time_s: f64,
-    /// Wall time of the rollout (milliseconds).
-    pub wall_ms: f64,
-    /// When it started, in milliseconds after the projection started.
-    pub wall_start_ms: f64,
-    /// The index of the rayon thread that ran it, in its pool (the caller's
-    /// pool, or the helpers of [`crate::rollout_workers`]); `None` for the
-    /// thread that called the projection from outside any pool. Like the
-    /// wall times, it depends on scheduling, not on the seed.
-    pub wall_thread: Option<usize>,
-    /// Its task tree.
-    #[serde(skip)]
-    pub tree: Option<TaskTree>,
-}
+/// One rollout of a projection of fetch and deliver: the generic rollout
+/// with fetch and deliver's [`Parameters`].
+pub type Rollout = prospect_projection::Rollout<Parameters>;
 
-impl Rollout {
-    /// A rollout that ended before it had a task tree (an authoring error,
-    /// a panic), with why.
-    fn failed(index: usize, seed: u64, outcome: String, wall_ms: f64) -> Rollout {
-        Rollout {
-            index,
-            seed,
-            success: false,
-            parameters: None,
-            failures: 0,
-            collision_failures: 0,
-            reachability_failures: 0,
-            outcome: Some(outcome),
-            cost: None,
-            sim_time_s: 0.0,
-            wall_ms,
-            wall_start_ms: 0.0,
-            wall_thread: None,
-            tree: None,
-        }
-    }
-}
-
-/// What one projection did.
+/// What one projection did: the generic record, with the object it
+/// projected for and the cost function that ranked it. It dereferences to
+/// the generic record (`rollouts`, `chosen`, `ranked`, `wall_ms`).
 #[derive(Debug, Clone, Serialize)]
 pub struct ProjectionRecord {
     /// The object projected for.
     pub object: String,
-    /// Every rollout, in index order.
-    pub rollouts: Vec<Rollout>,
-    /// The index of the chosen rollout, if any succeeded.
-    pub chosen: Option<usize>,
-    /// Wall time of the whole projection (milliseconds).
-    pub wall_ms: f64,
     /// The cost function used.
     pub cost_function: String,
+    /// Every rollout, the ranking and the choice.
+    #[serde(flatten)]
+    pub record: prospect_projection::ProjectionRecord<Parameters>,
+}
+
+impl std::ops::Deref for ProjectionRecord {
+    type Target = prospect_projection::ProjectionRecord<Parameters>;
+
+    fn deref(&self) -> &Self::Target {
+        &self.record
+    }
 }
 
 impl ProjectionRecord {
     /// The chosen parameters.
     pub fn chosen_parameters(&self) -> Option<&Parameters> {
-        self.chosen
-            .and_then(|i| self.rollouts.get(i))
-            .and_then(|r| r.parameters.as_ref())
+        self.record.best()
     }
-}
-
-/// The message of a caught panic.
-fn panic_message(cause: &(dyn std::any::Any + Send)) -> String {
-    cause
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| cause.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
 }
 
 /// Counts of collision and reachability failures as the paper tables them.
@@ -175,124 +122,25 @@ pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
     (collision, reach)
 }
 
-#[allow(clippy::too_many_arguments)] // one rollout's inputs, passed once
-fn run_rollout(
-    domain: &Arc<Domain>,
-    belief: World,
-    (object, target): (&Designator, &Designator),
-    first: Option<(String, String)>,
-    index: usize,
-    seed: u64,
-    (pose_margin_m, deadline): (f64, Option<Instant>),
-    recorder: Option<RunRecorder>,
-    attempts_ahead: Option<Arc<AttemptBoard>>,
-) -> Rollout {
-    let start = Instant::now();
-    let pm = Projection::new(
-        belief,
-        domain.kinematics.clone(),
-        domain.scene.timing.clone(),
-        derive_seed(seed, 0),
-    )
-    .with_pose_margin(pose_margin_m)
-    .with_deadline(deadline);
-    let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
-        None => (Box::new(pm), None),
-        Some(r) => (
-            Box::new(Recorded::new(Box::new(pm), r.key_poses, None)),
-            Some(r.observer),
-        ),
-    };
-    let mut agent = Agent::new(pm, domain.clone(), derive_seed(seed, 1));
-    agent.attempts_ahead = attempts_ahead;
-    // The rollout's own copies: the plans clone the object and the target
-    // all the time, and clones of the caller's would update reference
-    // counts that the rollouts on the other cores update too.
-    let (object, target) = (&object.unshared(), &target.unshared());
-    let config = RunConfig {
-        root_name: "projection".into(),
-        observer,
-    };
-    let run = catch_unwind(AssertUnwindSafe(|| {
-        let suggestion = Suggestion {
-            arm_grasps: first.into_iter().collect(),
-            ..Suggestion::default()
-        };
-        domain.program.run(agent, config, |ctx| async move {
-            fetch_and_deliver(&ctx, object, target, &suggestion).await
-        })
-    }));
-    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
-    let failed = |outcome: String| Rollout::failed(index, seed, outcome, wall_ms);
-    let report = match run {
-        Ok(Ok(r)) => r,
-        Ok(Err(e)) => return failed(format!("authoring-error: {e}")),
-        Err(cause) => return failed(format!("panic: {}", panic_message(&*cause))),
-    };
-    let stats = FailureStats::from_trees([&report.tree]);
-    let (collision, reach) = paper_counts(&stats);
-    let parameters = if report.outcome.is_ok() {
-        Parameters::from_tree(&report.tree)
-    } else {
-        None
-    };
-    Rollout {
-        index,
-        seed,
-        success: parameters.is_some(),
-        parameters,
-        failures: stats.total,
-        collision_failures: collision,
-        reachability_failures: reach,
-        outcome: report
-            .outcome
-            .as_ref()
-            .err()
-            .map(|f| f.class.name().to_owned()),
-        cost: None,
-        sim_time_s: report.end.sim.as_secs_f64(),
-        wall_ms,
-        wall_start_ms: 0.0,
-        wall_thread: None,
-        tree: Some(report.tree),
+/// The options of [`prospect_projection::project`] for `settings`: batches
+/// of `rollouts`, at most `max_rollouts` (never fewer than one batch), the
+/// deadline, and for `threads: Some(n)` a pool of `n` threads (0 counts as
+/// 1) built for this projection; `None` runs on the caller's pool.
+fn options(settings: &ProjectionSettings) -> ProjectionOptions {
+    let batch = settings.rollouts.max(1);
+    let pool = settings.threads.and_then(|n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .ok()
+            .map(Arc::new)
+    });
+    ProjectionOptions {
+        batch,
+        max_rollouts: settings.max_rollouts.max(batch),
+        deadline: settings.deadline,
+        pool,
     }
-}
-
-/// The board on which a batch's rollouts compute fetch attempts ahead for
-/// each other, if `settings` ask for it and the batch can (see
-/// [`AttemptsAhead`]): not under a deadline or while recording
-/// (`apart_not_allowed`), and for [`AttemptsAhead::OnIdleCores`] only with more than one
-/// worker from outside any pool.
-fn attempt_board(
-    domain: &Arc<Domain>,
-    belief: &World,
-    settings: &ProjectionSettings,
-    apart_not_allowed: bool,
-) -> Option<Arc<AttemptBoard>> {
-    if apart_not_allowed {
-        return None;
-    }
-    let always = match settings.attempts_ahead {
-        AttemptsAhead::Off => return None,
-        AttemptsAhead::Always => true,
-        AttemptsAhead::OnIdleCores => {
-            let workers =
-                crate::rollout_workers::threads().min(settings.threads.unwrap_or(usize::MAX));
-            if rayon::current_thread_index().is_some() || workers < 2 {
-                return None;
-            }
-            false
-        }
-    };
-    // The rollouts' process modules (see `run_rollout`), on any world.
-    let template = Projection::new(
-        belief.fork(),
-        domain.kinematics.clone(),
-        domain.scene.timing.clone(),
-        0,
-    )
-    .with_pose_margin(settings.pose_margin_m);
-    Some(AttemptBoard::new(domain.clone(), template, always))
 }
 
 /// Projects fetching and delivering `object` to `target` from the belief
@@ -326,187 +174,93 @@ pub fn project_recorded(
     seed: u64,
     recording: Option<(&dyn RecorderFactory, &ProjectionContext)>,
 ) -> ProjectionRecord {
-    let start = Instant::now();
     let from = belief.state().base;
     let combos = first_choices(domain, object, seed);
-    let object_type = object.get_symbol("type").unwrap_or_default().to_owned();
-    let batch = settings.rollouts.max(1);
-    let limit = settings.max_rollouts.max(batch);
-    let mut rollouts: Vec<Rollout> = Vec::new();
-    let deadline = settings.deadline.map(|d| start + d);
-    let late = || deadline.is_some_and(|d| Instant::now() >= d);
-    // The first batch always runs (its rollouts record a passed deadline);
-    // another follows while none has succeeded and there is time.
-    while rollouts.len() < limit
-        && (rollouts.is_empty() || !(late() || rollouts.iter().any(|r| r.success)))
-    {
-        let first = rollouts.len();
-        let n = batch.min(limit - first);
-        let choices = batch_choices(&combos, first, n);
-        let order = batch_order(domain, &object_type, &choices, settings);
-        let board = attempt_board(
-            domain,
-            belief,
-            settings,
-            deadline.is_some() || recording.is_some(),
-        );
-        let help = board.as_ref().map(|b| move || b.help());
-        let more = self_scheduled(
-            &order,
-            settings.threads,
-            |k| {
-                let i = first + k;
-                let wall_start_ms = start.elapsed().as_secs_f64() * 1e3;
-                let mut r = if late() {
-                    let why = "not run: the projection deadline passed".to_owned();
-                    Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
-                } else {
-                    let fork = belief.fork();
-                    let recorder = recording.and_then(|(f, p)| f.rollout(p, i, &fork));
-                    run_rollout(
-                        domain,
-                        fork,
-                        (object, target),
-                        choices[k].clone(),
-                        i,
-                        derive_seed(seed, i as u64),
-                        (settings.pose_margin_m, deadline),
-                        recorder,
-                        board.clone(),
-                    )
-                };
-                if let Some(tree) = &r.tree {
-                    crate::rollout_workers::free_here_later(tree);
-                }
-                r.wall_start_ms = wall_start_ms;
-                r.wall_thread = rayon::current_thread_index();
-                r
-            },
-            help.as_ref().map(|h| h as _),
-        );
-        for (k, r) in more.into_iter().enumerate() {
-            let i = first + k;
-            if let Some(r) = r.as_ref().filter(|r| r.tree.is_some()) {
-                domain
-                    .rollout_durations
-                    .record(&object_type, &choices[k], r.wall_ms);
-            }
-            let lost = || {
-                let why = "lost: its worker returned no result".to_owned();
-                Rollout::failed(i, derive_seed(seed, i as u64), why, 0.0)
-            };
-            rollouts.push(r.unwrap_or_else(lost));
-        }
-    }
-    let mut chosen: Option<(usize, f64)> = None;
-    for r in &mut rollouts {
-        if !r.success {
-            continue;
-        }
-        let c = match catch_unwind(AssertUnwindSafe(|| settings.cost.cost(r, from))) {
-            Ok(c) if !c.is_nan() => c,
-            Ok(_) => {
-                r.success = false;
-                r.outcome = Some("cost function failed: it returned NaN".into());
-                continue;
-            }
-            Err(cause) => {
-                r.success = false;
-                r.outcome = Some(format!(
-                    "cost function failed: panic: {}",
-                    panic_message(&*cause)
-                ));
-                continue;
-            }
+    let options = options(settings);
+    let fork = |id: RolloutId| {
+        let world = belief.fork();
+        let recorder = recording.and_then(|(f, p)| f.rollout(p, id.index, &world));
+        let pm = Projection::new(
+            world,
+            domain.kinematics.clone(),
+            domain.scene.timing.clone(),
+            derive_seed(id.seed, 0),
+        )
+        .with_pose_margin(settings.pose_margin_m)
+        .with_deadline(id.deadline);
+        let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
+            None => (Box::new(pm), None),
+            Some(r) => (
+                Box::new(Recorded::new(Box::new(pm), r.key_poses, None)),
+                Some(r.observer),
+            ),
         };
-        r.cost = Some(c);
-        if chosen.is_none_or(|(_, best)| c < best) {
-            chosen = Some((r.index, c));
+        RolloutStart {
+            state: Agent::new(pm, domain.clone(), derive_seed(id.seed, 1)),
+            config: RunConfig {
+                root_name: "projection".into(),
+                observer,
+            },
         }
-    }
+    };
+    let record = prospect_projection::project(
+        &domain.program,
+        &options,
+        seed,
+        fork,
+        |ctx, id| {
+            // The rollout's own copies: the plans clone the object and the
+            // target all the time, and clones of the caller's would update
+            // reference counts that the rollouts on the other cores update too.
+            let (object, target) = (object.unshared(), target.unshared());
+            let suggestion = Suggestion {
+                arm_grasps: first_choice(&combos, id.index).into_iter().collect(),
+                ..Suggestion::default()
+            };
+            async move { fetch_and_deliver(&ctx, &object, &target, &suggestion).await }
+        },
+        Parameters::from_tree,
+        |rollout| settings.cost.cost(rollout, from),
+    );
     ProjectionRecord {
         object: object.get_symbol("name").unwrap_or("?").to_owned(),
-        rollouts,
-        chosen: chosen.map(|(i, _)| i),
-        wall_ms: start.elapsed().as_secs_f64() * 1e3,
         cost_function: settings.cost.name().to_owned(),
+        record,
     }
-}
-
-/// The first choice of rollouts `first..first + n`: the combinations in
-/// turn.
-fn batch_choices(
-    combos: &[(String, String)],
-    first: usize,
-    n: usize,
-) -> Vec<Option<(String, String)>> {
-    (first..first + n)
-        .map(|i| first_choice(combos, i))
-        .collect()
 }
 
 /// The (arm, grasp) that rollout `index` tries first, given the
-/// combinations of [`first_choices`] (`None` when the object allows none):
-/// the key under which [`crate::rollout_order::RolloutDurations`]
-/// remembers its length.
+/// combinations of [`first_choices`] (`None` when the object allows none).
 ///
 /// ```
+/// use prospect_fetch_deliver::plans::ArmGrasp;
 /// use prospect_fetch_deliver::projected::first_choice;
-/// let combos = [("left".to_string(), "top".to_string()), ("right".to_string(), "top".to_string())];
-/// assert_eq!(first_choice(&combos, 3), Some(combos[1].clone()));
+/// let combo = |arm: &str| ArmGrasp { arm: arm.into(), grasp: "top".into() };
+/// let combos = [combo("left"), combo("right")];
+/// assert_eq!(first_choice(&combos, 3), Some(combo("right")));
 /// assert_eq!(first_choice(&[], 3), None);
 /// ```
-pub fn first_choice(combos: &[(String, String)], index: usize) -> Option<(String, String)> {
+pub fn first_choice(combos: &[ArmGrasp], index: usize) -> Option<ArmGrasp> {
     (!combos.is_empty()).then(|| combos[index % combos.len()].clone())
-}
-
-/// The order in which a batch whose rollouts make `choices` first is
-/// started: longest expected first, which keeps the cores busy to the end;
-/// under a deadline, index order, so that which rollouts run in time does
-/// not depend on what earlier projections took.
-fn batch_order(
-    domain: &Domain,
-    object_type: &str,
-    choices: &[Option<(String, String)>],
-    settings: &ProjectionSettings,
-) -> Vec<usize> {
-    match settings.deadline {
-        None => domain.rollout_durations.longest_first(object_type, choices),
-        Some(_) => (0..choices.len()).collect(),
-    }
-}
-
-/// The order in which [`project`] with these arguments would start the
-/// rollouts of its first batch now (indices into the batch): what the
-/// bench compares with the best order in hindsight.
-pub fn first_batch_order(
-    domain: &Domain,
-    object: &Designator,
-    settings: &ProjectionSettings,
-    seed: u64,
-) -> Vec<usize> {
-    let combos = first_choices(domain, object, seed);
-    let object_type = object.get_symbol("type").unwrap_or_default();
-    let n = settings.rollouts.max(1).min(settings.max_rollouts.max(1));
-    batch_order(domain, object_type, &batch_choices(&combos, 0, n), settings)
 }
 
 /// Every (arm, grasp) combination the object allows, in a seeded order:
 /// rollout `i` of a projection with `seed` tries combination
 /// `i % len` first.
-pub fn first_choices(domain: &Domain, object: &Designator, seed: u64) -> Vec<(String, String)> {
+pub fn first_choices(domain: &Domain, object: &Designator, seed: u64) -> Vec<ArmGrasp> {
     let name = object.get_symbol("name").unwrap_or_default();
     let Some(o) = domain.scene.objects.iter().find(|o| o.name == name) else {
         return Vec::new();
     };
-    let mut combos: Vec<(String, String)> = domain
+    let mut combos: Vec<ArmGrasp> = domain
         .kinematics
         .arms
         .iter()
         .flat_map(|a| {
-            o.grasps
-                .iter()
-                .map(move |g| (a.name.clone(), g.as_str().to_owned()))
+            o.grasps.iter().map(move |g| ArmGrasp {
+                arm: a.name.clone(),
+                grasp: g.as_str().to_owned(),
+            })
         })
         .collect();
     crate::random::Rng::new(derive_seed(seed, u64::MAX)).shuffle(&mut combos);
@@ -594,24 +348,11 @@ pub fn ranked_suggestion(record: &ProjectionRecord) -> Suggestion {
         return Suggestion::default();
     };
     let mut s = Suggestion::from(best);
-    let mut others: Vec<&Rollout> = record
-        .rollouts
-        .iter()
-        .filter(|r| r.cost.is_some() && Some(r.index) != record.chosen)
-        .collect();
-    others.sort_by(|a, b| {
-        a.cost
-            .unwrap_or(f64::INFINITY)
-            .total_cmp(&b.cost.unwrap_or(f64::INFINITY))
-    });
-    for r in others {
-        if let Some(p) = &r.parameters {
-            let pair = (p.arm.clone(), p.grasp.clone());
-            if !s.arm_grasps.contains(&pair) {
-                s.arm_grasps.push(pair);
-                s.place_bases
-                    .push((p.arm.clone(), p.grasp.clone(), p.place_base));
-            }
+    for p in record.ranked_parameters().skip(1) {
+        let pair = p.arm_grasp();
+        if !s.arm_grasps.contains(&pair) {
+            s.arm_grasps.push(pair.clone());
+            s.place_bases.push((pair, p.place_base));
         }
     }
     s

@@ -5,7 +5,6 @@
 //! use them.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use nalgebra::{Isometry3, Point3};
@@ -25,9 +24,6 @@ pub struct Projection {
     timing: Timing,
     rng: Rng,
     deadline: Option<Instant>,
-    /// Set when what this projection computes is no longer wanted (an
-    /// attempt computed ahead for a loop that ended).
-    cancelled: Option<Arc<AtomicBool>>,
 }
 
 /// The simulated time of driving from `from` to `to`: turn, drive, turn.
@@ -62,7 +58,6 @@ impl Projection {
             timing,
             rng: Rng::new(seed),
             deadline: None,
-            cancelled: None,
         }
     }
 
@@ -74,18 +69,8 @@ impl Projection {
         self
     }
 
-    /// `Err` once the deadline has passed or the work was cancelled.
+    /// `Err` once the deadline has passed.
     fn on_time(&self) -> Result<(), Failure> {
-        if self
-            .cancelled
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-        {
-            return Err(Failure::new(
-                FailureClass::PlanFailure,
-                "cancelled: the loop this attempt was computed for has ended",
-            ));
-        }
         match self.deadline {
             Some(d) if Instant::now() >= d => Err(Failure::new(
                 FailureClass::PlanFailure,
@@ -99,20 +84,6 @@ impl Projection {
     /// projection and reads back what a real robot reports).
     pub fn belief_mut(&mut self) -> &mut World {
         &mut self.world
-    }
-
-    /// A copy acting on `world` (a fork of the belief) with buffers of its
-    /// own, whose motions fail once `cancelled` is set: for running a
-    /// segment of plan apart ([`crate::attempts_ahead`]).
-    pub(crate) fn fork_on(&self, world: World, cancelled: Arc<AtomicBool>) -> Projection {
-        Projection {
-            world,
-            teleporter: self.teleporter.with_same_settings(),
-            timing: self.timing.clone(),
-            rng: self.rng.clone(),
-            deadline: self.deadline,
-            cancelled: Some(cancelled),
-        }
     }
 
     /// Accepts a key pose only if it stays reachable with the target moved
@@ -132,21 +103,6 @@ impl Projection {
 impl ProcessModules for Projection {
     fn belief(&self) -> &World {
         &self.world
-    }
-
-    fn checkpoint(&self) -> Option<World> {
-        Some(self.world.fork())
-    }
-
-    fn begin_attempt(&mut self, from: Option<&World>, seed: u64) {
-        if let Some(from) = from {
-            let base = self.world.state().base;
-            let mut world = from.fork();
-            if world.set_base(base.x, base.y, base.yaw).is_ok() {
-                self.world = world;
-            }
-        }
-        self.rng = Rng::new(seed);
     }
 
     fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure> {

@@ -192,14 +192,6 @@ impl ProcessModules for Recorded {
         self.rollouts.as_ref()
     }
 
-    fn checkpoint(&self) -> Option<World> {
-        self.inner.checkpoint()
-    }
-
-    fn begin_attempt(&mut self, from: Option<&World>, seed: u64) {
-        self.inner.begin_attempt(from, seed);
-    }
-
     fn navigate(&mut self, goal: BasePose) -> Result<Duration, Failure> {
         let r = self.inner.navigate(goal);
         self.tell(Motion::Navigate, &[base_target(goal)], r, |d| *d)

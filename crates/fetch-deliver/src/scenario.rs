@@ -57,18 +57,16 @@ pub struct ProjectionSummary {
     /// Wall time of the projection (milliseconds).
     pub wall_ms: f64,
     /// The chosen arm and grasp, if any rollout succeeded.
-    pub chosen: Option<(String, String)>,
+    pub chosen: Option<crate::plans::ArmGrasp>,
 }
 
 impl From<&ProjectionRecord> for ProjectionSummary {
     fn from(r: &ProjectionRecord) -> Self {
         ProjectionSummary {
-            successful_rollouts: r.rollouts.iter().filter(|x| x.success).count(),
+            successful_rollouts: r.succeeded(),
             rollouts: r.rollouts.len(),
             wall_ms: r.wall_ms,
-            chosen: r
-                .chosen_parameters()
-                .map(|p| (p.arm.clone(), p.grasp.clone())),
+            chosen: r.chosen_parameters().map(|p| p.arm_grasp()),
         }
     }
 }

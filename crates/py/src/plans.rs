@@ -19,7 +19,6 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
-use prospect_fetch_deliver::attempts_ahead::AttemptsAhead;
 use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment_until};
 use prospect_fetch_deliver::plans::projection_inputs;
@@ -146,25 +145,13 @@ fn settings(
 }
 
 /// `s` with the pose margin (metres), the wall-clock deadline
-/// (milliseconds), the thread cap and when attempts are computed ahead of
-/// `run` and `project`, checked.
+/// (milliseconds) and the thread count of `run` and `project`, checked.
 fn with_budget(
     s: ProjectionSettings,
     pose_margin: f64,
     deadline_ms: Option<f64>,
     projection_threads: Option<usize>,
-    attempts_ahead: &str,
 ) -> Result<ProjectionSettings, Error> {
-    let attempts_ahead = match attempts_ahead {
-        "on-idle-cores" => AttemptsAhead::OnIdleCores,
-        "off" => AttemptsAhead::Off,
-        "always" => AttemptsAhead::Always,
-        other => {
-            return Err(Error::Value(format!(
-                "attempts_ahead must be \"on-idle-cores\", \"off\" or \"always\", got {other:?}"
-            )));
-        }
-    };
     if projection_threads == Some(0) {
         return Err(Error::Value(
             "projection_threads must be at least 1 (the calling thread), got 0".into(),
@@ -190,7 +177,6 @@ fn with_budget(
         pose_margin_m: pose_margin,
         deadline,
         threads: projection_threads,
-        attempts_ahead,
         ..s
     })
 }
@@ -249,7 +235,7 @@ fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
 /// fetch when `project` is true. Returns `(run dict, task tree,
 /// projections)`.
 #[pyfunction]
-#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None, pose_margin=0.05, deadline_ms=None, projection_threads=None, attempts_ahead="on-idle-cores"))]
+#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None, pose_margin=0.05, deadline_ms=None, projection_threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
@@ -265,7 +251,6 @@ pub fn run(
     pose_margin: f64,
     deadline_ms: Option<f64>,
     projection_threads: Option<usize>,
-    attempts_ahead: &str,
 ) -> Result<PyRun, Error> {
     let fatal = Fatal::default();
     let s = settings(
@@ -276,13 +261,7 @@ pub fn run(
         reproject_of(reproject)?,
         &fatal,
     )?;
-    let s = with_budget(
-        s,
-        pose_margin,
-        deadline_ms,
-        projection_threads,
-        attempts_ahead,
-    )?;
+    let s = with_budget(s, pose_margin, deadline_ms, projection_threads)?;
     let domain = scene.domain.clone();
     let f = fatal.clone();
     let result = py.detach(move || -> Result<ScenarioRun, FetchDeliverError> {
@@ -309,7 +288,7 @@ pub fn run(
 /// the belief a search would leave (the scene's initial state). Returns
 /// `(record dict, [(rollout dict, task tree or None), ...])`.
 #[pyfunction]
-#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, pose_margin=0.05, deadline_ms=None, projection_threads=None, attempts_ahead="on-idle-cores"))]
+#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, pose_margin=0.05, deadline_ms=None, projection_threads=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn project(
     py: Python<'_>,
@@ -323,17 +302,10 @@ pub fn project(
     pose_margin: f64,
     deadline_ms: Option<f64>,
     projection_threads: Option<usize>,
-    attempts_ahead: &str,
 ) -> Result<PyRecord, Error> {
     let fatal = Fatal::default();
     let s = settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?;
-    let s = with_budget(
-        s,
-        pose_margin,
-        deadline_ms,
-        projection_threads,
-        attempts_ahead,
-    )?;
+    let s = with_budget(s, pose_margin, deadline_ms, projection_threads)?;
     let domain = scene.domain.clone();
     let sc = &domain.scene;
     let (obj, target) = projection_inputs(sc, object)?;

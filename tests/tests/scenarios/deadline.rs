@@ -1,6 +1,6 @@
 //! The projection deadline: a wall-clock budget for a robot that must
-//! decide in time. A deadline that has already passed runs no rollout and
-//! chooses nothing (the transport falls back to the plan's own reasoning);
+//! decide in time. A deadline that has already passed runs one batch,
+//! whose rollouts fail at their first motion, and chooses nothing (the transport falls back to the plan's own reasoning);
 //! a deadline nothing reaches changes nothing.
 
 use std::sync::Arc;
@@ -19,7 +19,7 @@ fn milk(domain: &Domain) -> (Designator, Designator) {
 }
 
 #[test]
-fn a_passed_deadline_runs_no_rollout_and_chooses_nothing() {
+fn a_passed_deadline_runs_one_batch_and_chooses_nothing() {
     let domain = Domain::new(common::breakfast()).unwrap();
     let (object, target) = milk(&domain);
     let settings = ProjectionSettings {
@@ -36,11 +36,15 @@ fn a_passed_deadline_runs_no_rollout_and_chooses_nothing() {
     );
     assert_eq!(p.rollouts.len(), settings.rollouts, "one batch, no more");
     assert!(p.chosen.is_none());
+    // The first batch runs, every rollout failing at its first motion.
     for r in &p.rollouts {
-        assert!(!r.success);
-        assert_eq!(
-            r.outcome.as_deref(),
-            Some("not run: the projection deadline passed")
+        assert!(
+            matches!(
+                r.outcome,
+                prospect_projection::RolloutOutcome::Failed { .. }
+            ),
+            "{}",
+            r.outcome
         );
     }
     // The scenario still runs: each transport falls back to the plan's own

@@ -118,61 +118,11 @@ fn an_experiment_report_is_the_same_on_one_thread_and_on_two() {
     );
 }
 
-/// The rollout durations a domain remembers order the work, never the
-/// result: a projection whose rollouts start in the opposite order (a
-/// memory that says the last ones are the longest) gives the same record,
-/// on one thread and on two.
+/// Projection on the caller's pool, on a pool of its own of one thread
+/// (every rollout on it), of two or of many: the record and the trees are
+/// the same.
 #[test]
-fn a_projection_is_the_same_whatever_order_its_rollouts_start_in() {
-    use prospect_fetch_deliver::plans::projection_inputs;
-    use prospect_fetch_deliver::projected::{first_batch_order, first_choices, project};
-    let fresh = breakfast();
-    let reordered = breakfast();
-    let (object, target) = projection_inputs(&fresh.scene, "cup").unwrap();
-    let four = ProjectionSettings {
-        rollouts: 4,
-        max_rollouts: 4,
-        ..ProjectionSettings::default()
-    };
-    let seed = 3;
-    assert_eq!(
-        first_batch_order(&fresh, &object, &four, seed),
-        vec![0, 1, 2, 3]
-    );
-    // Teach the second domain that the later a rollout, the longer it takes.
-    let firsts = first_choices(&reordered, &object, seed);
-    assert!(firsts.len() >= 4, "{firsts:?}");
-    for (k, first) in firsts.iter().take(4).enumerate() {
-        reordered
-            .rollout_durations
-            .record("cup", &Some(first.clone()), 10.0 * (k + 1) as f64);
-    }
-    assert_eq!(
-        first_batch_order(&reordered, &object, &four, seed),
-        vec![3, 2, 1, 0],
-        "the memory reverses the order"
-    );
-    let record = |domain: &Arc<Domain>, threads| {
-        let r = on_threads(threads, || {
-            project(domain, &domain.scene.initial, &object, &target, &four, seed)
-        });
-        record_and_trees(&r)
-    };
-    let expected = record(&fresh, 1);
-    // Each run starts from the reversed memory (a run records its own
-    // durations).
-    let taught = reordered.rollout_durations.snapshot();
-    for threads in [1, 2] {
-        reordered.rollout_durations.restore(&taught);
-        assert_eq!(record(&reordered, threads), expected, "{threads} threads");
-    }
-}
-
-/// Called from outside any pool, a projection runs on the calling thread
-/// and its helpers; capped to one thread, on the calling thread alone.
-/// Either way the record and the trees are those of a one-thread pool.
-#[test]
-fn a_projection_is_the_same_on_the_calling_thread_and_its_helpers() {
+fn a_projection_is_the_same_on_any_number_of_threads() {
     use prospect_fetch_deliver::plans::projection_inputs;
     use prospect_fetch_deliver::projected::project;
     let domain = breakfast();
@@ -192,34 +142,21 @@ fn a_projection_is_the_same_on_the_calling_thread_and_its_helpers() {
             Some(threads) => on_threads(threads, go),
             None => go(),
         };
-        let on_caller = r
-            .rollouts
-            .iter()
-            .filter(|x| x.wall_thread.is_none())
-            .count();
-        (record_and_trees(&r), on_caller)
+        let threads: Vec<Option<usize>> = r.rollouts.iter().map(|x| x.wall_thread).collect();
+        (record_and_trees(&r), threads)
     };
     let (expected, _) = record(&settings(), Some(1));
     for threads in [None, Some(1), Some(2), Some(64)] {
-        let capped = ProjectionSettings {
+        let own = ProjectionSettings {
             threads,
             ..settings()
         };
-        let (got, on_caller) = record(&capped, None);
+        let (got, ran_on) = record(&own, None);
         assert_eq!(got, expected, "threads {threads:?}");
-        // Which thread ran what depends on timing, but with one thread the
-        // caller runs them all.
         if threads == Some(1) {
-            let all = got["record"]["rollouts"].as_array().map_or(0, Vec::len);
-            assert_eq!(on_caller, all, "one thread: every rollout on the caller");
+            assert!(ran_on.iter().all(|t| *t == Some(0)), "{ran_on:?}");
         }
     }
-    // The first projection here ran inside a one-thread pool; the helpers
-    // are still sized by the global pool.
-    assert_eq!(
-        prospect_fetch_deliver::rollout_workers::threads(),
-        rayon::current_num_threads()
-    );
 }
 
 #[test]
@@ -229,56 +166,4 @@ fn different_seeds_give_different_runs() {
     let a = without_wall_times(everything(&run_scenario(&domain, 5, None).unwrap()));
     let b = without_wall_times(everything(&run_scenario(&domain, 7, None).unwrap()));
     assert_ne!(a, b);
-}
-
-/// Fetch attempts computed apart and grafted (issue 4: a long rollout's
-/// attempts run ahead on a core with nothing else to do) leave every
-/// record and tree as running them in place does: every attempt after the
-/// first computed apart on the calling thread (`Always`), and computed
-/// ahead by the helpers where they are idle (`OnIdleCores`, from outside
-/// any pool), against none (`Off`), for every object and several seeds.
-#[test]
-fn fetch_attempts_computed_apart_change_nothing() {
-    use prospect_fetch_deliver::attempts_ahead::{AttemptsAhead, attempts_grafted};
-    use prospect_fetch_deliver::plans::projection_inputs;
-    use prospect_fetch_deliver::projected::project;
-    let domain = breakfast();
-    let mut grafted_somewhere = false;
-    for name in ["milk", "cup", "breakfast_cereal", "bowl", "spoon"] {
-        let (object, target) = projection_inputs(&domain.scene, name).unwrap();
-        for seed in [1, 2, 3] {
-            let record = |attempts_ahead, threads| {
-                let settings = ProjectionSettings {
-                    rollouts: 4,
-                    max_rollouts: 4,
-                    threads,
-                    attempts_ahead,
-                    ..ProjectionSettings::default()
-                };
-                let r = project(
-                    &domain,
-                    &domain.scene.initial,
-                    &object,
-                    &target,
-                    &settings,
-                    seed,
-                );
-                record_and_trees(&r)
-            };
-            let expected = record(AttemptsAhead::Off, Some(1));
-            let before = attempts_grafted();
-            assert_eq!(
-                record(AttemptsAhead::Always, Some(1)),
-                expected,
-                "{name}, seed {seed}: every attempt apart"
-            );
-            grafted_somewhere |= attempts_grafted() > before;
-            assert_eq!(
-                record(AttemptsAhead::OnIdleCores, None),
-                expected,
-                "{name}, seed {seed}: attempts ahead on idle cores"
-            );
-        }
-    }
-    assert!(grafted_somewhere, "no attempt computed apart was grafted");
 }

@@ -13,6 +13,7 @@ use prospect_fetch_deliver::scenario::run_scenario;
 use prospect_fetch_deliver::{Agent, Domain, ProjectionSettings};
 use prospect_introspect::successful_fetch_and_deliver_params;
 use prospect_plan_core::{Ctx, PlanResult, Plans, Program, TaskPath};
+use prospect_projection::RolloutOutcome;
 use prospect_world::BasePose;
 
 use crate::common;
@@ -100,7 +101,7 @@ fn project_milk(
 }
 
 fn panicked(r: &Rollout) -> bool {
-    r.outcome.as_deref().is_some_and(|o| o.starts_with("panic"))
+    matches!(r.outcome, RolloutOutcome::Panicked { .. })
 }
 
 #[test]
@@ -130,11 +131,11 @@ fn a_rollout_whose_plan_panics_is_a_failed_rollout_and_the_others_go_on() {
         let bad: Vec<&Rollout> = record.rollouts.iter().filter(|r| panicked(r)).collect();
         assert_eq!(bad.len(), 1, "{threads} threads: {:?}", record.rollouts);
         let bad = bad[0];
-        assert!(!bad.success && bad.parameters.is_none() && bad.cost.is_none());
-        let outcome = bad.outcome.as_deref().unwrap();
+        assert!(!bad.outcome.is_success() && bad.parameters.is_none() && bad.cost.is_none());
+        let outcome = bad.outcome.to_string();
         assert!(outcome.contains(PLAN_PANIC), "the cause is lost: {outcome}");
         for r in record.rollouts.iter().filter(|r| r.index != bad.index) {
-            assert!(r.success, "rollout {}: {:?}", r.index, r.outcome);
+            assert!(r.outcome.is_success(), "rollout {}: {}", r.index, r.outcome);
             assert!(r.parameters.is_some() && r.cost.is_some_and(f64::is_finite));
             let tree = r.tree.as_ref().unwrap();
             assert_eq!(
@@ -191,7 +192,11 @@ fn a_cost_function_that_panics_does_not_take_the_projection_down() {
     let one = &record.rollouts[1];
     assert!(one.cost.is_none(), "rollout 1 was ranked: {:?}", one.cost);
     assert_ne!(record.chosen, Some(1));
-    assert!(one.outcome.is_some(), "rollout 1's failure is not recorded");
+    assert!(
+        matches!(one.outcome, RolloutOutcome::CostFailed { .. }),
+        "rollout 1's failure is not recorded: {}",
+        one.outcome
+    );
     let others: Vec<&Rollout> = record.rollouts.iter().filter(|r| r.index != 1).collect();
     for r in &others {
         assert_eq!(r.cost.is_some(), body_succeeded(r), "rollout {}", r.index);
@@ -211,10 +216,10 @@ fn a_cost_function_that_panics_is_recorded_with_its_cause() {
     let record = record_with_rollout_1_ranked();
     let one = &record.rollouts[1];
     assert!(
-        !one.success,
+        !one.outcome.is_success(),
         "rollout 1 counts as successful although it could not be ranked"
     );
-    let outcome = one.outcome.as_deref().unwrap_or_default();
+    let outcome = one.outcome.to_string();
     assert!(
         outcome.contains(COST_PANIC),
         "the cause is lost: {outcome:?}"

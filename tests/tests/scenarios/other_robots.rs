@@ -125,7 +125,7 @@ fn panda_projects_a_pick_and_place_without_a_mobile_base() {
             &ProjectionSettings::default(),
             7,
         );
-        let ok = record.rollouts.iter().filter(|r| r.success).count();
+        let ok = record.succeeded();
         eprintln!(
             "Panda projection of {object}: {ok} of {} rollouts succeeded",
             record.rollouts.len()
