@@ -231,10 +231,10 @@ def project(
     paper's projection). `deadline_ms` bounds the projection's wall time:
     rollouts still running then stop at their next motion and the best one
     that succeeded in time is chosen (the default, None, keeps the result a
-    function of the seed alone). `projection_threads` caps the threads that
-    run the rollouts, the calling one included (default: one per core; 1
-    runs them all on the calling thread and leaves the other cores to the
-    rest of the robot); without a deadline no result depends on it.
+    function of the seed alone). `projection_threads` runs the rollouts on
+    a pool of that many threads (default: rayon's, one per core; 1 runs
+    them one after the other and leaves the other cores to the rest of the
+    robot); without a deadline no result depends on it.
 
     >>> def fewest_failures_then_right_arm(rollout, base):
     ...     p = rollout.parameters

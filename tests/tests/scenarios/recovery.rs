@@ -102,8 +102,12 @@ fn blocked_base_location_leads_to_relocation() {
 #[test]
 fn unreachable_grasp_leads_to_another_grasp_or_arm() {
     let domain = common::domain("unreachable_grasp");
+    // More seeds than the other tests: a run regrasps at the base location
+    // it stands at only when its first base location leaves another grasp
+    // or arm reachable.
+    let seeds = [1, 2, 3, 4, 5, 6];
     let mut regrasped = 0;
-    for seed in SEEDS {
+    for seed in seeds {
         let run = run_scenario(&domain, seed, None).unwrap();
         let tree = &run.tree;
         // A pick-up that failed for a manipulation reason, followed at the
@@ -162,7 +166,7 @@ fn unreachable_grasp_leads_to_another_grasp_or_arm() {
     assert!(
         regrasped >= 2,
         "only {regrasped} of {} runs took another grasp or arm after an unreachable one",
-        SEEDS.len()
+        seeds.len()
     );
 }
 
