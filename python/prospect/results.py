@@ -173,18 +173,6 @@ class Parameters(_Result):
         return Parameters(dict(d["pick_base"]), d["arm"], d["grasp"], dict(d["place_base"]))
 
 
-def _outcome(d: Mapping[str, Any]) -> Optional[str]:
-    """A rollout's outcome as a string: `None` if it succeeded, its failure class if it failed,
-    else the outcome's name and why."""
-    outcome = d["outcome"]
-    if outcome == "succeeded":
-        return None
-    if outcome == "failed":
-        return str(d["failure"]["class"])
-    why = d.get("reason") or d.get("message")
-    return f"{outcome}: {why}" if why else str(outcome)
-
-
 @dataclass(frozen=True)
 class Rollout(_Result):
     """One rollout of a projection, with its task tree (`None` if it crashed)."""
@@ -213,12 +201,12 @@ class Rollout(_Result):
         return Rollout(
             index=d["index"],
             seed=d["seed"],
-            success=d["outcome"] == "succeeded",
+            success=d["success"],
             parameters=Parameters.from_dict(p) if p is not None else None,
-            failures=d["failures"]["total"],
-            outcome=_outcome(d),
+            failures=d["failures"],
+            outcome=d["outcome"],
             cost=d.get("cost"),
-            sim_time_s=d["sim_time"] / 1e9,
+            sim_time_s=d["sim_time_s"],
             wall_ms=d["wall_ms"],
             wall_start_ms=d["wall_start_ms"],
             wall_thread=d.get("wall_thread"),
@@ -296,6 +284,13 @@ class ProjectionSummary(_Result):
     def from_dict(d: Mapping[str, Any]) -> "ProjectionSummary":
         c = d.get("chosen")
         return ProjectionSummary(d["successful_rollouts"], d["rollouts"], d["wall_ms"], (c["arm"], c["grasp"]) if c else None)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The JSON form: `chosen` is `{"arm": ..., "grasp": ...}`, as in the CLI's `--json`."""
+        out = super().to_dict()
+        if self.chosen is not None:
+            out["chosen"] = {"arm": self.chosen[0], "grasp": self.chosen[1]}
+        return out
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,9 @@ use std::time::Duration;
 use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment_until};
 use prospect_fetch_deliver::plans::projection_inputs;
-use prospect_fetch_deliver::projected::{ProjectionRecord, Rollout, project as project_rust};
+use prospect_fetch_deliver::projected::{
+    ProjectionRecord, Rollout, RolloutJson, project as project_rust,
+};
 use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_on};
 use prospect_fetch_deliver::seed::derive_seed;
 use prospect_fetch_deliver::stats::Estimate;
@@ -82,7 +84,7 @@ fn cost_function(
         name,
         Arc::new(move |rollout: &Rollout, from: BasePose| -> f64 {
             let outcome = Python::attach(|py| -> PyResult<f64> {
-                let d = serialize(py, rollout).map_err(PyErr::from)?;
+                let d = serialize(py, &RolloutJson::from(rollout)).map_err(PyErr::from)?;
                 let tree = rollout.tree.clone().map(|tree| PyTaskTree { tree });
                 f.bind(py)
                     .call1((d, tree, (from.x, from.y, from.yaw)))?
@@ -202,7 +204,7 @@ fn record_to_py(py: Python<'_>, r: &ProjectionRecord) -> Result<PyRecord, Error>
         .iter()
         .map(|x| {
             Ok((
-                serialize(py, x)?,
+                serialize(py, &RolloutJson::from(x))?,
                 x.tree.clone().map(|tree| PyTaskTree { tree }),
             ))
         })
