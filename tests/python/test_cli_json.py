@@ -27,6 +27,10 @@ def without_wall(v: Any) -> Any:
 
 
 def cli() -> Optional[Path]:
+    # The CLI of the same build as the extension (scripts/test sets it).
+    env = os.environ.get("PROSPECT_BIN")
+    if env:
+        return Path(env)
     targets = [Path(os.environ["CARGO_TARGET_DIR"])] if os.environ.get("CARGO_TARGET_DIR") else []
     targets.append(REPO / "target")
     for t in targets:
