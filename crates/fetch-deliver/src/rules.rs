@@ -87,12 +87,11 @@ fn ring_stream(
     // seed: every sample is drawn from its own random stream and checked
     // against the parked robot of that belief, whatever the plan did in
     // between (a relocation loop's attempts do not change the objects; the
-    // robot parks before it drives). So the k-th base location is known
-    // before the attempts ahead of it have run. The collision buffers and
-    // the parked robot's world live as long as the stream; nothing shared is
-    // cloned per sample: the rollouts on every core share the domain and the
-    // static world, and each clone of theirs bounces a reference count
-    // between the cores.
+    // robot parks before it drives). The collision buffers and the parked
+    // robot's world live as long as the stream; nothing shared is cloned per
+    // sample: the rollouts on every core share the domain and the static
+    // world, and each clone of theirs bounces a reference count between the
+    // cores.
     let mut rng = crate::random::Rng::new(seed);
     let mut scratch = None;
     let mut parked = None;
