@@ -10,7 +10,7 @@
 //! - a fork of the breakfast world;
 //! - transport rollouts (fetch and deliver of one object, with their
 //!   retries) on one thread;
-//! - the projection of 4 rollouts on one thread (`threads: Some(1)`, median
+//! - the projection of 4 rollouts on one thread (`with_threads(1)`, median
 //!   per object and overall) and on rayon's global pool, and the parallel
 //!   efficiency `T₁ / (p · Tₚ)` of the very same projection (same seeds,
 //!   same outcomes), `p` the cores used;
@@ -29,8 +29,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use prospect_fetch_deliver::projected::{ProjectionRecord, project};
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::projected::{ProjectRequest, ProjectionRecord, project};
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_ik::IkConfig;
 use prospect_world::{CollisionQuery, StaticWorld, World, bench as wb, loader};
@@ -255,10 +255,7 @@ struct ProjectionFigures {
 fn projection_figures(a: &BenchArgs, domain: &Arc<Domain>) -> Result<ProjectionFigures> {
     let breakfast = &domain.scene.initial;
     let four = settings(4);
-    let alone = ProjectionSettings {
-        threads: Some(1),
-        ..settings(4)
-    };
+    let alone = settings(4).with_threads(1)?;
     let mut out = ProjectionFigures {
         rollout_ms: Vec::new(),
         rollout_ms_per_object: Vec::new(),
@@ -275,9 +272,21 @@ fn projection_figures(a: &BenchArgs, domain: &Arc<Domain>) -> Result<ProjectionF
             let seed = a.seed.wrapping_mul(1_000).wrapping_add(k);
             let run = |s: &ProjectionSettings| {
                 for _ in 0..a.warmups {
-                    project(domain, breakfast, &t.object, &t.target, s, seed);
+                    project(
+                        domain,
+                        breakfast,
+                        &t.object,
+                        &t.target,
+                        ProjectRequest::new(s, seed),
+                    );
                 }
-                project(domain, breakfast, &t.object, &t.target, s, seed)
+                project(
+                    domain,
+                    breakfast,
+                    &t.object,
+                    &t.target,
+                    ProjectRequest::new(s, seed),
+                )
             };
             let single = run(&alone);
             let parallel = run(&four);
@@ -302,7 +311,13 @@ fn scenario_figures(a: &BenchArgs, domain: &Arc<Domain>) -> Result<(f64, f64)> {
     let time = |settings: Option<ProjectionSettings>| -> Result<f64> {
         Ok(median(
             (0..runs)
-                .map(|s| run_scenario(domain, a.seed + s, settings.clone()).map(|r| r.wall_ms))
+                .map(|s| {
+                    run_scenario(
+                        domain,
+                        RunOptions::new(a.seed + s).projecting(settings.clone()),
+                    )
+                    .map(|r| r.wall_ms)
+                })
                 .collect::<Result<_, _>>()?,
         ))
     };

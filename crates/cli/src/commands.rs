@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::cost::CostFunction;
-use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_recorded};
+use prospect_fetch_deliver::projected::ProjectRequest;
+use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
 use crate::args::{Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs};
@@ -33,8 +34,8 @@ pub(crate) fn load_domain(args: &SceneArgs) -> Result<Arc<Domain>> {
     Ok(Domain::new(scene)?)
 }
 
-pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
-    ProjectionSettings {
+pub(crate) fn settings_of(p: &ProjectionArgs) -> Result<ProjectionSettings> {
+    let settings = ProjectionSettings {
         rollouts: p.rollouts as usize,
         max_rollouts: p.max_rollouts.max(p.rollouts) as usize,
         cost: cost_of(p.cost),
@@ -43,8 +44,12 @@ pub(crate) fn settings_of(p: &ProjectionArgs) -> ProjectionSettings {
         deadline: p
             .deadline_ms
             .map(|ms| std::time::Duration::from_secs_f64(ms / 1e3)),
-        threads: p.threads.map(|t| t as usize),
-    }
+        pool: None,
+    };
+    Ok(match p.threads {
+        Some(t) => settings.with_threads(t as usize)?,
+        None => settings,
+    })
 }
 
 pub(crate) fn cost_of(c: CostArg) -> CostFunction {
@@ -56,13 +61,16 @@ pub(crate) fn cost_of(c: CostArg) -> CostFunction {
 
 fn run(a: RunArgs) -> Result<()> {
     let domain = load_domain(&a.scene)?;
-    let settings = a.project.then(|| settings_of(&a.projection));
+    let settings = a.project.then(|| settings_of(&a.projection)).transpose()?;
     let r = match &a.record {
-        None => run_scenario(&domain, a.scene.seed, settings)?,
+        None => run_scenario(&domain, RunOptions::new(a.scene.seed).projecting(settings))?,
         Some(path) => {
             let open = crate::record::Open::create(path)?;
             let recorders = open.recording().scenario(None, &domain.scene.initial)?;
-            let r = run_scenario_recorded(&domain, a.scene.seed, settings, Some(recorders))?;
+            let options = RunOptions::new(a.scene.seed)
+                .projecting(settings)
+                .recorded(recorders);
+            let r = run_scenario(&domain, options)?;
             open.close()?;
             r
         }
@@ -190,7 +198,7 @@ fn project(a: ProjectArgs) -> Result<()> {
     // no perception noise).
     let belief = scene.initial.fork();
     let (obj, target) = prospect_fetch_deliver::plans::projection_inputs(scene, &a.object)?;
-    let settings = settings_of(&a.projection);
+    let settings = settings_of(&a.projection)?;
     let open = a
         .record
         .as_deref()
@@ -205,15 +213,12 @@ fn project(a: ProjectArgs) -> Result<()> {
         object: a.object.clone(),
         sim_start_s: 0.0,
     };
-    let record = prospect_fetch_deliver::projected::project_recorded(
-        &domain,
-        &belief,
-        &obj,
-        &target,
-        &settings,
-        a.scene.seed,
-        factory.as_deref().map(|f| (f, &context)),
-    );
+    let request = ProjectRequest {
+        recording: factory.as_deref().map(|f| (f, &context)),
+        ..ProjectRequest::new(&settings, a.scene.seed)
+    };
+    let record =
+        prospect_fetch_deliver::projected::project(&domain, &belief, &obj, &target, request);
     if let Some(o) = open {
         o.close()?;
     }
@@ -318,7 +323,7 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
         projection: ProjectionSettings {
             // The column "with projection" is the paper's policy; re-projection is the third way.
             reproject: None,
-            ..settings_of(&a.projection)
+            ..settings_of(&a.projection)?
         },
         reprojection: a
             .with_reprojection
@@ -368,7 +373,7 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
     println!("\n== Averages over {} runs with projection ==", report.runs);
     print_averages(&report.with_projection, report.runs);
     let (w, p) = (&report.without_projection, &report.with_projection);
-    let ci = |e: &prospect_fetch_deliver::stats::Estimate, scale: f64, d: usize| {
+    let ci = |e: &prospect_introspect::Estimate, scale: f64, d: usize| {
         format!(
             "{} [{}, {}]",
             f(e.value * scale, d),
@@ -483,7 +488,7 @@ fn record_runs(
 ) -> Result<()> {
     let open = crate::record::Open::create(path)?;
     for i in 0..n.min(config.runs) {
-        let seed = prospect_fetch_deliver::seed::derive_seed(config.seed, i as u64);
+        let seed = prospect_plan_core::derive_seed(config.seed, i as u64);
         for projects in [false, true] {
             let label = format!(
                 "run_{i}_{}",
@@ -496,12 +501,10 @@ fn record_runs(
             let recorders = open
                 .recording()
                 .scenario(Some(&label), &domain.scene.initial)?;
-            run_scenario_recorded(
-                domain,
-                seed,
-                projects.then(|| config.projection.clone()),
-                Some(recorders),
-            )?;
+            let options = RunOptions::new(seed)
+                .projecting(projects.then(|| config.projection.clone()))
+                .recorded(recorders);
+            run_scenario(domain, options)?;
         }
     }
     open.close()

@@ -16,7 +16,7 @@ pub(crate) fn report(a: ReportArgs) -> Result<()> {
     let config = ExperimentConfig {
         runs: a.runs as usize,
         seed: a.seed,
-        projection: settings_of(&a.projection),
+        projection: settings_of(&a.projection)?,
         reprojection: None,
     };
     let report = run_experiment(&domain, &config, &|| {})?;

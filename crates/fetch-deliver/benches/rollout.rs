@@ -18,8 +18,8 @@
 use std::sync::{Arc, OnceLock};
 
 use prospect_designators::Designator;
-use prospect_fetch_deliver::projected::project;
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::projected::{ProjectRequest, project};
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
 const OBJECTS: [&str; 5] = ["milk", "cup", "breakfast_cereal", "bowl", "spoon"];
@@ -56,14 +56,17 @@ fn settings(rollouts: usize) -> ProjectionSettings {
 fn rollout(bencher: divan::Bencher, name: &str) {
     let domain = domain();
     let (object, target) = inputs(name);
-    let one = ProjectionSettings {
-        threads: Some(1),
-        ..settings(1)
-    };
+    let one = settings(1).with_threads(1).unwrap();
     let mut seed = 0u64;
     bencher.bench_local(|| {
         seed += 1;
-        project(domain, &domain.scene.initial, &object, &target, &one, seed)
+        project(
+            domain,
+            &domain.scene.initial,
+            &object,
+            &target,
+            ProjectRequest::new(&one, seed),
+        )
     });
 }
 
@@ -76,7 +79,13 @@ fn projection_4(bencher: divan::Bencher, name: &str) {
     let mut seed = 0u64;
     bencher.bench_local(|| {
         seed += 1;
-        project(domain, &domain.scene.initial, &object, &target, &four, seed)
+        project(
+            domain,
+            &domain.scene.initial,
+            &object,
+            &target,
+            ProjectRequest::new(&four, seed),
+        )
     });
 }
 
@@ -87,6 +96,10 @@ fn scenario_run(bencher: divan::Bencher, projection: bool) {
     let mut seed = 0u64;
     bencher.bench_local(|| {
         seed += 1;
-        run_scenario(domain, seed, projection.then(ProjectionSettings::default)).unwrap()
+        run_scenario(
+            domain,
+            RunOptions::new(seed).projecting(projection.then(ProjectionSettings::default)),
+        )
+        .unwrap()
     });
 }

@@ -1,7 +1,7 @@
 //! Prints the task tree of the first rollout of every failed projection of
 //! one scenario run (a debugging aid): `cargo run --example debug_projection -- SEED [SCENE]`
 //! (the built-in breakfast scene's file if no SCENE is given).
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -17,7 +17,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std::path::PathBuf::from,
     );
     let domain = Domain::new(Scene::load(&path)?)?;
-    let run = run_scenario(&domain, seed, Some(ProjectionSettings::default()))?;
+    let run = run_scenario(
+        &domain,
+        RunOptions::new(seed).projecting(Some(ProjectionSettings::default())),
+    )?;
     for p in &run.projections {
         if p.chosen.is_none() {
             println!("projection of {} failed; rollout 0:", p.object);

@@ -4,7 +4,7 @@
 //! scene's file if no SCENE is given).
 use std::collections::BTreeMap;
 
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_introspect::FailureStats;
 
@@ -34,7 +34,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 reproject,
                 ..ProjectionSettings::default()
             };
-            let run = run_scenario(&domain, seed, projects.then(|| settings.clone()))?;
+            let run = run_scenario(
+                &domain,
+                RunOptions::new(seed).projecting(projects.then(|| settings.clone())),
+            )?;
             stats.add_tree(&run.tree);
             count_by_phase(&run.tree, &mut phases);
             for t in &run.transports {

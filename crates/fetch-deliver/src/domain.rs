@@ -72,14 +72,44 @@ pub struct ProjectionSettings {
     /// projection a function of its inputs only; with a deadline, how many
     /// rollouts finish depends on the machine.
     pub deadline: Option<std::time::Duration>,
-    /// `Some(n)`: a projection runs its rollouts on a rayon pool of `n`
-    /// threads of its own (0 counts as 1), built for it; `Some(1)` runs
+    /// The rayon pool that projections run their rollouts on, built once
+    /// by the caller ([`with_threads`](Self::with_threads)) and shared by
+    /// every projection made with these settings; a pool of one thread runs
     /// them one after the other, leaving the other cores to the rest of the
     /// robot. `None` (the default): on the pool the caller runs in, else
     /// rayon's global pool (one thread per core unless `RAYON_NUM_THREADS`
     /// says otherwise). Without a `deadline` no result depends on it; with
     /// one, fewer threads finish fewer rollouts in time.
-    pub threads: Option<usize>,
+    pub pool: Option<Arc<rayon::ThreadPool>>,
+}
+
+impl ProjectionSettings {
+    /// These settings with projections on a pool of their own of `threads`
+    /// threads (at least 1).
+    ///
+    /// ```
+    /// use prospect_fetch_deliver::ProjectionSettings;
+    /// let s = ProjectionSettings::default().with_threads(1).unwrap();
+    /// assert_eq!(s.threads(), Some(1));
+    /// assert_eq!(ProjectionSettings::default().threads(), None);
+    /// ```
+    pub fn with_threads(mut self, threads: usize) -> Result<Self, FetchDeliverError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.max(1))
+            .build()
+            .map_err(|e| {
+                FetchDeliverError::Invalid(format!(
+                    "cannot start {threads} projection threads: {e}"
+                ))
+            })?;
+        self.pool = Some(Arc::new(pool));
+        Ok(self)
+    }
+
+    /// The number of threads of [`pool`](Self::pool), if the settings have one.
+    pub fn threads(&self) -> Option<usize> {
+        self.pool.as_ref().map(|p| p.current_num_threads())
+    }
 }
 
 impl std::fmt::Debug for ProjectionSettings {
@@ -91,7 +121,7 @@ impl std::fmt::Debug for ProjectionSettings {
             .field("reproject", &self.reproject)
             .field("pose_margin_m", &self.pose_margin_m)
             .field("deadline", &self.deadline)
-            .field("threads", &self.threads)
+            .field("threads", &self.threads())
             .finish()
     }
 }
@@ -105,7 +135,7 @@ impl Default for ProjectionSettings {
             reproject: None,
             pose_margin_m: 0.05,
             deadline: None,
-            threads: None,
+            pool: None,
         }
     }
 }

@@ -11,9 +11,9 @@ use serde::Serialize;
 
 use crate::domain::{Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
-use crate::scenario::{ScenarioRun, TransportResult, run_scenario};
-use crate::seed::derive_seed;
-use crate::stats::Estimate;
+use crate::scenario::{RunOptions, ScenarioRun, TransportResult, run_scenario};
+use prospect_introspect::Estimate;
+use prospect_plan_core::derive_seed;
 
 /// What an experiment runs.
 #[derive(Debug, Clone)]
@@ -199,7 +199,10 @@ pub fn run_experiment_until(
             if stop() {
                 return Err(FetchDeliverError::Interrupted);
             }
-            let run = run_scenario(domain, derive_seed(config.seed, i as u64), settings(way))?;
+            let run = run_scenario(
+                domain,
+                RunOptions::new(derive_seed(config.seed, i as u64)).projecting(settings(way)),
+            )?;
             progress();
             let transports = run.transports.clone();
             Ok((way, transports, (i == 0).then_some(run)))

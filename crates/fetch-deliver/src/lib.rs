@@ -12,6 +12,7 @@ pub mod error;
 pub mod experiment;
 pub mod grasp;
 pub mod noise;
+pub mod params;
 pub mod plans;
 pub mod pose;
 pub mod process_module;
@@ -23,8 +24,6 @@ pub mod recording;
 pub mod rules;
 pub mod scenario;
 pub mod scene;
-pub mod seed;
-pub mod stats;
 pub mod teleport;
 
 pub use domain::{Agent, Domain, ProjectionSettings, Retries};

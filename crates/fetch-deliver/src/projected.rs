@@ -12,71 +12,20 @@
 
 use std::sync::Arc;
 
-use prospect_designators::{Designator, Pose};
-use prospect_introspect::{FailureStats, successful_fetch_and_deliver_params};
-use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig, TaskPath, TaskTree};
+use prospect_designators::Designator;
+use prospect_introspect::FailureStats;
+use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig};
 use prospect_projection::{ProjectionOptions, RolloutId, RolloutOutcome, RolloutStart};
-use prospect_world::{BasePose, World};
+use prospect_world::World;
 use serde::Serialize;
 
 use crate::domain::{Agent, Domain, ProjectionSettings};
+use crate::params::Parameters;
 use crate::plans::{ArmGrasp, Suggestion, fetch_and_deliver};
-use crate::pose::base_of;
 use crate::process_module::ProcessModules;
 use crate::projection::Projection;
 use crate::recording::{ProjectionContext, Recorded, RecorderFactory};
-use crate::seed::derive_seed;
-
-/// The parameters projection chooses: the paper's four.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Parameters {
-    /// Where the base stood to pick the object up.
-    pub pick_base: Pose,
-    /// The arm it picked with.
-    pub arm: String,
-    /// The grasp.
-    pub grasp: String,
-    /// Where the base stood to place it.
-    pub place_base: Pose,
-}
-
-impl Parameters {
-    /// The pick base pose as a planar pose.
-    pub fn pick_base_pose(&self) -> BasePose {
-        base_of(&self.pick_base)
-    }
-
-    /// The place base pose as a planar pose.
-    pub fn place_base_pose(&self) -> BasePose {
-        base_of(&self.place_base)
-    }
-
-    /// The arm and grasp it picked with.
-    pub fn arm_grasp(&self) -> ArmGrasp {
-        ArmGrasp {
-            arm: self.arm.clone(),
-            grasp: self.grasp.clone(),
-        }
-    }
-
-    /// The parameters of a successful rollout's task tree, by introspection
-    /// (the paper's `successful_fetch_and_deliver_params`).
-    pub fn from_tree(tree: &TaskTree) -> Option<Parameters> {
-        let found = successful_fetch_and_deliver_params(tree, &TaskPath::root());
-        let p = found.last()?;
-        let pose_of = |nav: &Designator| {
-            nav.get_designator("location")
-                .and_then(|l| l.get_pose("pose"))
-                .copied()
-        };
-        Some(Parameters {
-            pick_base: pose_of(&p.pick_navigating)?,
-            arm: p.picking_up.get_symbol("arm")?.to_owned(),
-            grasp: p.picking_up.get_symbol("grasp")?.to_owned(),
-            place_base: pose_of(&p.place_navigating)?,
-        })
-    }
-}
+use prospect_plan_core::derive_seed;
 
 /// One rollout of a projection of fetch and deliver: the generic rollout
 /// with fetch and deliver's [`Parameters`].
@@ -199,22 +148,39 @@ pub fn paper_counts(stats: &FailureStats) -> (usize, usize) {
 
 /// The options of [`prospect_projection::project`] for `settings`: batches
 /// of `rollouts`, at most `max_rollouts` (never fewer than one batch), the
-/// deadline, and for `threads: Some(n)` a pool of `n` threads (0 counts as
-/// 1) built for this projection; `None` runs on the caller's pool.
+/// deadline and the settings' pool.
 fn options(settings: &ProjectionSettings) -> ProjectionOptions {
     let batch = settings.rollouts.max(1);
-    let pool = settings.threads.and_then(|n| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
-            .build()
-            .ok()
-            .map(Arc::new)
-    });
     ProjectionOptions {
         batch,
         max_rollouts: settings.max_rollouts.max(batch),
         deadline: settings.deadline,
-        pool,
+        pool: settings.pool.clone(),
+    }
+}
+
+/// What one projection of fetch and deliver is asked: the settings, the
+/// seed its rollouts' seeds derive from, and optionally a recorder for every
+/// rollout.
+#[derive(Clone, Copy)]
+pub struct ProjectRequest<'a> {
+    /// How to project.
+    pub settings: &'a ProjectionSettings,
+    /// The projection's seed.
+    pub seed: u64,
+    /// Records each rollout with a recorder of the factory (see
+    /// [`crate::recording`]); `None` records nothing.
+    pub recording: Option<(&'a dyn RecorderFactory, &'a ProjectionContext)>,
+}
+
+impl<'a> ProjectRequest<'a> {
+    /// A projection with `settings` seeded with `seed`, not recorded.
+    pub fn new(settings: &'a ProjectionSettings, seed: u64) -> Self {
+        ProjectRequest {
+            settings,
+            seed,
+            recording: None,
+        }
     }
 }
 
@@ -232,23 +198,13 @@ pub fn project(
     belief: &World,
     object: &Designator,
     target: &Designator,
-    settings: &ProjectionSettings,
-    seed: u64,
+    request: ProjectRequest<'_>,
 ) -> ProjectionRecord {
-    project_recorded(domain, belief, object, target, settings, seed, None)
-}
-
-/// [`project`], each rollout recorded by a recorder from `recording` (see
-/// [`crate::recording`]); with `None` it is [`project`].
-pub fn project_recorded(
-    domain: &Arc<Domain>,
-    belief: &World,
-    object: &Designator,
-    target: &Designator,
-    settings: &ProjectionSettings,
-    seed: u64,
-    recording: Option<(&dyn RecorderFactory, &ProjectionContext)>,
-) -> ProjectionRecord {
+    let ProjectRequest {
+        settings,
+        seed,
+        recording,
+    } = request;
     let from = belief.state().base;
     let combos = first_choices(domain, object, seed);
     let options = options(settings);
@@ -381,15 +337,12 @@ pub fn reproject_if_moved(ctx: &Ctx<Agent>, seen: &Designator) -> Option<Suggest
     if moved <= max_move && turned <= max_turn {
         return None;
     }
-    let record = project_recorded(
-        &domain,
-        &belief,
-        seen,
-        &from.target,
-        &settings,
+    let request = ProjectRequest {
+        settings: &settings,
         seed,
-        recording.as_ref().map(|(f, p)| (f.as_ref(), p)),
-    );
+        recording: recording.as_ref().map(|(f, p)| (f.as_ref(), p)),
+    };
+    let record = project(&domain, &belief, seen, &from.target, request);
     let ranked = ranked_suggestion(&record);
     ctx.with(|a| {
         a.pending_place_base = ranked.place_base;
@@ -452,15 +405,12 @@ pub async fn with_projected_task_tree(
             recording_of(ctx, a, object),
         )
     });
-    let record = project_recorded(
-        &domain,
-        &belief,
-        object,
-        target,
-        &settings,
+    let request = ProjectRequest {
+        settings: &settings,
         seed,
-        recording.as_ref().map(|(f, p)| (f.as_ref(), p)),
-    );
+        recording: recording.as_ref().map(|(f, p)| (f.as_ref(), p)),
+    };
+    let record = project(&domain, &belief, object, target, request);
     let suggestion = ranked_suggestion(&record);
     ctx.with(|a| {
         a.projections.push(record);

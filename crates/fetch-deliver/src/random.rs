@@ -1,5 +1,5 @@
 //! The seeded random numbers of a run or a rollout: one generator each,
-//! seeded from the run seed and an index ([`crate::seed::derive_seed`]),
+//! seeded from the run seed and an index ([`prospect_plan_core::derive_seed`]),
 //! never from the operating system, so that the same seed gives the same
 //! result on any number of threads.
 

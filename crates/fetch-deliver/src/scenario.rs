@@ -15,7 +15,7 @@ use crate::process_module::ProcessModules;
 use crate::projected::{ProjectionRecord, paper_counts};
 use crate::reality::SimulatedReality;
 use crate::recording::{Recorded, ScenarioRecorders};
-use crate::seed::derive_seed;
+use prospect_plan_core::derive_seed;
 
 /// An object counts as delivered when the ground truth has it this close
 /// (horizontally, metres) to its target, standing.
@@ -98,59 +98,87 @@ fn subtree_stats(tree: &TaskTree, path: &TaskPath) -> FailureStats {
     s
 }
 
-/// Runs every transport of the domain's scene in a fresh simulated reality
-/// seeded with `seed`, projecting before each fetch when `projection` is set.
+/// How to run a scenario: everything but the domain.
+///
+/// ```
+/// use prospect_fetch_deliver::{ProjectionSettings, scenario::RunOptions};
+/// // Seed 7, projecting with the paper's settings, in simulated reality.
+/// let options = RunOptions::new(7).projecting(Some(ProjectionSettings::default()));
+/// assert!(options.projection.is_some());
+/// assert!(options.backend.is_none() && options.recorders.is_none());
+/// ```
+#[derive(Default)]
+pub struct RunOptions {
+    /// The run's seed: the simulated reality's noise, the plans' sampling
+    /// and every projection's rollouts derive from it.
+    pub seed: u64,
+    /// `Some`: project before each fetch with these settings.
+    pub projection: Option<ProjectionSettings>,
+    /// The process modules to act through (a real robot, or any backend of
+    /// the user's); `None`: a fresh simulated reality of the scene, its
+    /// noise seeded from the scene's noise seed and `seed`. A backend
+    /// without a ground truth is judged by its belief.
+    pub backend: Option<Box<dyn ProcessModules>>,
+    /// Records reality and every rollout of the run's projections (see
+    /// [`crate::recording`]); `None` records nothing.
+    pub recorders: Option<ScenarioRecorders>,
+}
+
+impl RunOptions {
+    /// A run seeded with `seed`, without projection, in simulated reality,
+    /// not recorded.
+    pub fn new(seed: u64) -> RunOptions {
+        RunOptions {
+            seed,
+            ..RunOptions::default()
+        }
+    }
+
+    /// These options, projecting with `projection` when it is `Some`.
+    pub fn projecting(self, projection: Option<ProjectionSettings>) -> RunOptions {
+        RunOptions { projection, ..self }
+    }
+
+    /// These options, acting through `backend`.
+    pub fn on(self, backend: Box<dyn ProcessModules>) -> RunOptions {
+        RunOptions {
+            backend: Some(backend),
+            ..self
+        }
+    }
+
+    /// These options, recorded by `recorders`.
+    pub fn recorded(self, recorders: ScenarioRecorders) -> RunOptions {
+        RunOptions {
+            recorders: Some(recorders),
+            ..self
+        }
+    }
+}
+
+/// Runs every transport of the domain's scene as `options` say, in order,
+/// and judges each by the ground truth.
 pub fn run_scenario(
     domain: &Arc<Domain>,
-    seed: u64,
-    projection: Option<ProjectionSettings>,
+    options: RunOptions,
 ) -> Result<ScenarioRun, FetchDeliverError> {
-    run_scenario_recorded(domain, seed, projection, None)
-}
-
-/// [`run_scenario`], its reality and every rollout of its projections
-/// recorded by `recorders` (see [`crate::recording`]); with `None` it is
-/// [`run_scenario`].
-pub fn run_scenario_recorded(
-    domain: &Arc<Domain>,
-    seed: u64,
-    projection: Option<ProjectionSettings>,
-    recorders: Option<ScenarioRecorders>,
-) -> Result<ScenarioRun, FetchDeliverError> {
-    let scene = &domain.scene;
-    let reality = SimulatedReality::new(
-        scene.initial.fork(),
-        domain.kinematics.clone(),
-        scene.noise.clone(),
-        scene.timing.clone(),
-        derive_seed(scene.noise.seed, seed),
-    );
-    run_scenario_on_recorded(domain, Box::new(reality), seed, projection, recorders)
-}
-
-/// Runs every transport of the domain's scene on the process modules `pm`
-/// (a real robot, or any backend of the user's), projecting before each
-/// fetch when `projection` is set. A backend without a ground truth is
-/// judged by its belief.
-pub fn run_scenario_on(
-    domain: &Arc<Domain>,
-    pm: Box<dyn ProcessModules>,
-    seed: u64,
-    projection: Option<ProjectionSettings>,
-) -> Result<ScenarioRun, FetchDeliverError> {
-    run_scenario_on_recorded(domain, pm, seed, projection, None)
-}
-
-/// [`run_scenario_on`], recorded by `recorders` when given.
-pub fn run_scenario_on_recorded(
-    domain: &Arc<Domain>,
-    pm: Box<dyn ProcessModules>,
-    seed: u64,
-    projection: Option<ProjectionSettings>,
-    recorders: Option<ScenarioRecorders>,
-) -> Result<ScenarioRun, FetchDeliverError> {
+    let RunOptions {
+        seed,
+        projection,
+        backend,
+        recorders,
+    } = options;
     let start = Instant::now();
     let scene = &domain.scene;
+    let pm = backend.unwrap_or_else(|| {
+        Box::new(SimulatedReality::new(
+            scene.initial.fork(),
+            domain.kinematics.clone(),
+            scene.noise.clone(),
+            scene.timing.clone(),
+            derive_seed(scene.noise.seed, seed),
+        ))
+    });
     let (pm, observer): (Box<dyn ProcessModules>, _) = match recorders {
         None => (pm, None),
         Some(r) => (
@@ -300,7 +328,7 @@ mod tests {
             domain.scene.timing.clone(),
             7,
         );
-        let run = run_scenario_on(&domain, Box::new(pm), 7, None).unwrap();
+        let run = run_scenario(&domain, RunOptions::new(7).on(Box::new(pm))).unwrap();
         assert_eq!(run.transports.len(), domain.scene.transports.len());
         assert!(
             run.transports.iter().any(|t| t.success),

@@ -4,7 +4,7 @@
 
 use divan::Bencher;
 use prospect_designators::{Designator, Kind};
-use prospect_introspect::{action_subtask, query, successful_fetch_and_deliver_params};
+use prospect_introspect::{action_subtask, query};
 use prospect_plan_core::{NodeId, TaskPath, TaskTree, TaskTreeBuilder, Timestamp};
 
 fn main() {
@@ -68,14 +68,6 @@ fn query_text_whole_tree(bencher: Bencher) {
         )
         .map(|a| a.rows.len())
     });
-}
-
-/// The paper's rule below one transporting task.
-#[divan::bench]
-fn fetch_and_deliver_params_one_transport(bencher: Bencher) {
-    let tree = tree();
-    let sub = TaskPath::new("transporting#7");
-    bencher.bench(|| successful_fetch_and_deliver_params(&tree, &sub).len());
 }
 
 /// Only the first goal of the query.

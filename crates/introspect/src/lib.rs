@@ -1,6 +1,6 @@
 //! Introspection of task trees: the paper's predicates as a typed API,
-//! `successful_fetch_and_deliver_params`, failure statistics, and a
-//! textual query language.
+//! failure statistics, estimates over runs (rates and means with 95%
+//! intervals), and a textual query language.
 //!
 //! The typed API ([`task`], [`action_subtask`],
 //! [`action_task_previous_sibling`], ...) answers the paper's questions in
@@ -21,13 +21,13 @@
 //! worlds.
 
 mod error;
-mod fetch_deliver;
+mod estimate;
 mod predicates;
 mod query;
 mod stats;
 
 pub use error::{IntrospectError, Position};
-pub use fetch_deliver::{FetchDeliverParams, successful_fetch_and_deliver_params};
+pub use estimate::{Bootstrap, Estimate, percentile};
 pub use predicates::{
     action_of, action_subtask, action_task_next_sibling, action_task_previous_sibling, last_action,
     task, task_created_at, task_ended_at, task_failure, task_outcome, task_path, task_started_at,

@@ -2,8 +2,8 @@
 //! transport task tree.
 
 use prospect_introspect::{
-    action_subtask, action_task_next_sibling, action_task_previous_sibling, last_action,
-    successful_fetch_and_deliver_params, task, task_failure, task_outcome,
+    action_subtask, action_task_next_sibling, action_task_previous_sibling, last_action, task,
+    task_failure, task_outcome,
 };
 use prospect_plan_core::{FailureClass, Status, TaskPath};
 
@@ -55,42 +55,33 @@ fn what_was_the_last_action_i_was_trying_to_perform() {
 #[test]
 fn which_parameters_did_i_use_and_did_it_succeed() {
     let tree = transport_tree();
-    let params = successful_fetch_and_deliver_params(&tree, &"transporting".into());
-    assert_eq!(params.len(), 1);
-    let p = &params[0];
-    assert_eq!(p.fetch_task.as_str(), "transporting/fetching");
+    // The succeeded picking-up below the fetching task, and the navigating
+    // action just before it: the grounded arm, grasp and base location.
+    let fetch = tree.find(&"transporting/fetching".into()).unwrap();
+    assert_eq!(task_outcome(fetch), Status::Succeeded);
+    let (pick, action) = action_subtask(&tree, &fetch.path, Some("picking-up"))
+        .find(|(n, _)| task_outcome(n) == Status::Succeeded)
+        .unwrap();
+    assert_eq!(pick.path.as_str(), "transporting/fetching/picking-up#2");
     assert_eq!(
-        p.picking_up.get_symbol("arm"),
+        action.get_symbol("arm"),
         Some("right"),
         "the grounded, successful arm"
     );
-    assert_eq!(p.picking_up.get_symbol("grasp"), Some("front"));
-    assert!(p.picking_up.is_grounded());
-    let base = p.pick_navigating.get_designator("location").unwrap();
+    assert_eq!(action.get_symbol("grasp"), Some("front"));
+    assert!(action.is_grounded());
+    let nav = action_task_previous_sibling(&tree, &fetch.path, pick, "navigating").unwrap();
     assert_eq!(
-        base.get_number("x"),
+        nav.designator()
+            .and_then(|d| d.get_designator("location"))
+            .and_then(|l| l.get_number("x")),
         Some(2.0),
         "the base location that worked"
     );
+    // Below delivering there is no picking-up at all.
     assert_eq!(
-        p.place_navigating
-            .get_designator("location")
-            .unwrap()
-            .get_number("x"),
-        Some(5.0)
-    );
-    assert_eq!(p.placing.get_symbol("arm"), Some("right"));
-
-    let fetch = tree.find(&"transporting/fetching".into()).unwrap();
-    assert_eq!(task_outcome(fetch), Status::Succeeded);
-    // The same rule from the root finds it too; from a subtree without
-    // fetching and delivering, nothing.
-    assert_eq!(
-        successful_fetch_and_deliver_params(&tree, &TaskPath::root()),
-        params
-    );
-    assert!(
-        successful_fetch_and_deliver_params(&tree, &"transporting/delivering".into()).is_empty()
+        action_subtask(&tree, &"transporting/delivering".into(), Some("picking-up")).count(),
+        0
     );
 }
 

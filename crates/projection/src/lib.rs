@@ -8,7 +8,6 @@ mod project;
 mod record;
 mod rollout;
 mod rollout_id;
-mod seed;
 mod with_projected_task_tree;
 
 pub use binding::Binding;
@@ -18,5 +17,4 @@ pub use project::project;
 pub use record::ProjectionRecord;
 pub use rollout::Rollout;
 pub use rollout_id::{RolloutId, RolloutStart};
-pub use seed::rollout_seed;
 pub use with_projected_task_tree::{WITH_PROJECTED_TASK_TREE, with_projected_task_tree};

@@ -7,12 +7,11 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::{Duration, Instant};
 
 use prospect_introspect::FailureStats;
-use prospect_plan_core::{Ctx, PlanResult, Program, SimTime, TaskTree};
+use prospect_plan_core::{Ctx, PlanResult, Program, SimTime, TaskTree, derive_seed};
 use rayon::prelude::*;
 
 use crate::{
     ProjectionOptions, ProjectionRecord, Rollout, RolloutId, RolloutOutcome, RolloutStart,
-    rollout_seed,
 };
 
 /// Projects a plan segment: runs `body` in rollouts of `program`, each on
@@ -38,7 +37,7 @@ use crate::{
 /// rayon (see [`ProjectionOptions::pool`]), until a batch has a success or
 /// [`ProjectionOptions::max_rollouts`] have run, and, with a deadline, while
 /// there is time (the first batch always runs). Every rollout is a pure
-/// function of its index: it gets [`rollout_seed`]`(seed, index)`, and the
+/// function of its index: it gets [`derive_seed`]`(seed, index)`, and the
 /// record lists the rollouts by index, so without a deadline the record
 /// (outcomes, parameters, costs, choice) is the same on any number of
 /// threads. A rollout that panics is recorded as
@@ -129,7 +128,7 @@ where
         let run = |index: usize| {
             let id = RolloutId {
                 index,
-                seed: rollout_seed(seed, index as u64),
+                seed: derive_seed(seed, index as u64),
                 deadline,
             };
             if !must_run && late() {

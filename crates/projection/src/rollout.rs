@@ -17,7 +17,7 @@ use crate::{RolloutId, RolloutOutcome};
 pub struct Rollout<P> {
     /// Its index in the projection.
     pub index: usize,
-    /// Its seed ([`rollout_seed`](crate::rollout_seed) of the projection's
+    /// Its seed ([`derive_seed`](prospect_plan_core::derive_seed) of the projection's
     /// seed and the index).
     pub seed: u64,
     /// How it ended.

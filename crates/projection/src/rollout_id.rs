@@ -10,10 +10,11 @@ use prospect_plan_core::RunConfig;
 /// first choice by index, or give up at the deadline.
 ///
 /// ```
-/// use prospect_projection::{RolloutId, rollout_seed};
+/// use prospect_plan_core::derive_seed;
+/// use prospect_projection::RolloutId;
 /// let id = RolloutId::new(42, 3);
 /// assert_eq!(id.index, 3);
-/// assert_eq!(id.seed, rollout_seed(42, 3));
+/// assert_eq!(id.seed, derive_seed(42, 3));
 /// assert_eq!(id.deadline, None);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -21,7 +22,7 @@ pub struct RolloutId {
     /// The rollout's index in the projection (0, 1, ...; batches continue
     /// the numbering).
     pub index: usize,
-    /// Its seed: [`rollout_seed`](crate::rollout_seed)`(projection seed, index)`.
+    /// Its seed: [`derive_seed`](prospect_plan_core::derive_seed)`(projection seed, index)`.
     pub seed: u64,
     /// When the projection wants its answer, if it has a deadline (wall
     /// clock, for process modules that want to give up then; decisions that
@@ -35,7 +36,7 @@ impl RolloutId {
     pub fn new(projection_seed: u64, index: usize) -> RolloutId {
         RolloutId {
             index,
-            seed: crate::rollout_seed(projection_seed, index as u64),
+            seed: prospect_plan_core::derive_seed(projection_seed, index as u64),
             deadline: None,
         }
     }

@@ -52,10 +52,7 @@ fn failures_and_authoring_errors_are_told_apart() {
     ));
     for (i, rollout) in r.iter().enumerate() {
         assert_eq!(rollout.index, i);
-        assert_eq!(
-            rollout.seed,
-            prospect_projection::rollout_seed(21, i as u64)
-        );
+        assert_eq!(rollout.seed, prospect_plan_core::derive_seed(21, i as u64));
     }
     let names: Vec<&str> = r.iter().map(|r| r.outcome.name()).collect();
     assert_eq!(

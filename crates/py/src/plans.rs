@@ -23,12 +23,12 @@ use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment_until};
 use prospect_fetch_deliver::plans::projection_inputs;
 use prospect_fetch_deliver::projected::{
-    ProjectionRecord, Rollout, RolloutJson, project as project_rust,
+    ProjectRequest, ProjectionRecord, Rollout, RolloutJson, project as project_rust,
 };
-use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario, run_scenario_on};
-use prospect_fetch_deliver::seed::derive_seed;
-use prospect_fetch_deliver::stats::Estimate;
+use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
 use prospect_fetch_deliver::{FetchDeliverError, ProjectionSettings};
+use prospect_introspect::Estimate;
+use prospect_plan_core::derive_seed;
 use prospect_world::BasePose;
 use pyo3::exceptions::{PyException, PyTypeError};
 use pyo3::prelude::*;
@@ -176,12 +176,15 @@ fn with_budget(
             )));
         }
     };
-    Ok(ProjectionSettings {
+    let s = ProjectionSettings {
         pose_margin_m: pose_margin,
         deadline,
-        threads: projection_threads,
         ..s
-    })
+    };
+    match projection_threads {
+        Some(n) => s.with_threads(n).map_err(|e| Error::Value(e.to_string())),
+        None => Ok(s),
+    }
 }
 
 /// A `reproject` argument: metres, or (metres, radians); the angle
@@ -270,7 +273,7 @@ pub fn run(
     let result = py.detach(move || -> Result<ScenarioRun, FetchDeliverError> {
         let projection = project.then_some(s);
         match backend {
-            None => run_scenario(&domain, seed, projection),
+            None => run_scenario(&domain, RunOptions::new(seed).projecting(projection)),
             Some(object) => {
                 let pm = PythonBackend::new(
                     domain.clone(),
@@ -279,7 +282,12 @@ pub fn run(
                     derive_seed(seed, 0xbac),
                     f,
                 );
-                run_scenario_on(&domain, Box::new(pm), seed, projection)
+                run_scenario(
+                    &domain,
+                    RunOptions::new(seed)
+                        .projecting(projection)
+                        .on(Box::new(pm)),
+                )
             }
         }
     });
@@ -315,7 +323,7 @@ pub fn project(
     let dom = domain.clone();
     let record = py.detach(move || {
         let belief = dom.scene.initial.fork();
-        project_rust(&dom, &belief, &obj, &target, &s, seed)
+        project_rust(&dom, &belief, &obj, &target, ProjectRequest::new(&s, seed))
     });
     raise_fatal(&fatal)?;
     record_to_py(py, &record)
@@ -487,7 +495,12 @@ pub fn scenario_runs(
         let go = || {
             seeds
                 .par_iter()
-                .map(|&seed| run_scenario(&domain, seed, project.then(|| s.clone())))
+                .map(|&seed| {
+                    run_scenario(
+                        &domain,
+                        RunOptions::new(seed).projecting(project.then(|| s.clone())),
+                    )
+                })
                 .collect::<Result<Vec<_>, _>>()
         };
         match threads {

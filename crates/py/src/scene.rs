@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use prospect_designators::Resolver;
 use prospect_fetch_deliver::projection::Projection;
-use prospect_fetch_deliver::seed::derive_seed;
 use prospect_fetch_deliver::{Agent, Domain, Scene};
+use prospect_plan_core::derive_seed;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 

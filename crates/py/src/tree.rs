@@ -202,19 +202,22 @@ impl PyTaskTree {
         py: Python<'py>,
         parent: &str,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        introspect::successful_fetch_and_deliver_params(&self.tree, &TaskPath::new(parent))
-            .into_iter()
-            .map(|p| {
-                let d = PyDict::new(py);
-                d.set_item("fetch_task", p.fetch_task.as_str())?;
-                d.set_item("deliver_task", p.deliver_task.as_str())?;
-                d.set_item("pick_navigating", PyDesignator::from(p.pick_navigating))?;
-                d.set_item("picking_up", PyDesignator::from(p.picking_up))?;
-                d.set_item("place_navigating", PyDesignator::from(p.place_navigating))?;
-                d.set_item("placing", PyDesignator::from(p.placing))?;
-                Ok(d)
-            })
-            .collect()
+        prospect_fetch_deliver::params::successful_fetch_and_deliver_params(
+            &self.tree,
+            &TaskPath::new(parent),
+        )
+        .into_iter()
+        .map(|p| {
+            let d = PyDict::new(py);
+            d.set_item("fetch_task", p.fetch_task.as_str())?;
+            d.set_item("deliver_task", p.deliver_task.as_str())?;
+            d.set_item("pick_navigating", PyDesignator::from(p.pick_navigating))?;
+            d.set_item("picking_up", PyDesignator::from(p.picking_up))?;
+            d.set_item("place_navigating", PyDesignator::from(p.place_navigating))?;
+            d.set_item("placing", PyDesignator::from(p.placing))?;
+            Ok(d)
+        })
+        .collect()
     }
 
     /// Failure statistics: `{"trees", "total", "by_class", "by_action",

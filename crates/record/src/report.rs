@@ -10,7 +10,7 @@ use prospect_designators::Kind;
 use prospect_fetch_deliver::experiment::{ExperimentReport, Summary};
 use prospect_fetch_deliver::pose::base_of;
 use prospect_fetch_deliver::scenario::ScenarioRun;
-use prospect_fetch_deliver::stats::Estimate;
+use prospect_introspect::Estimate;
 use prospect_plan_core::{Status, TaskNode, TaskTree};
 use prospect_world::World;
 

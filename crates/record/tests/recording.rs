@@ -7,8 +7,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
+use prospect_fetch_deliver::projected::{ProjectRequest, project};
 use prospect_fetch_deliver::recording::ProjectionContext;
-use prospect_fetch_deliver::scenario::run_scenario_recorded;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_record::{RecordError, Recording, read_recording};
 
@@ -45,24 +46,20 @@ fn a_projection_recording_holds_every_rollout_tree() {
         object: "milk".into(),
         sim_start_s: 0.0,
     };
-    let record = prospect_fetch_deliver::projected::project_recorded(
-        d,
-        &scene.initial,
-        &object,
-        &target,
-        &settings(),
-        7,
-        Some((factory.as_ref(), &ctx)),
-    );
+    let settings = settings();
+    let request = ProjectRequest {
+        recording: Some((factory.as_ref(), &ctx)),
+        ..ProjectRequest::new(&settings, 7)
+    };
+    let record = project(d, &scene.initial, &object, &target, request);
     recording.close().unwrap();
     // Recording changes nothing: the same projection unrecorded chooses the same.
-    let plain = prospect_fetch_deliver::projected::project(
+    let plain = project(
         d,
         &scene.initial,
         &object,
         &target,
-        &settings(),
-        7,
+        ProjectRequest::new(&settings, 7),
     );
     assert_eq!(plain.chosen, record.chosen);
     let contents = read_recording(&path).unwrap();
@@ -88,9 +85,15 @@ fn a_scenario_recording_holds_the_execution_and_the_projections() {
     let path = temp("run.mcap");
     let recording = Recording::create(&path).unwrap();
     let recorders = recording.scenario(None, &d.scene.initial).unwrap();
-    let run = run_scenario_recorded(d, 3, Some(settings()), Some(recorders)).unwrap();
+    let run = run_scenario(
+        d,
+        RunOptions::new(3)
+            .projecting(Some(settings()))
+            .recorded(recorders),
+    )
+    .unwrap();
     recording.close().unwrap();
-    let plain = prospect_fetch_deliver::scenario::run_scenario(d, 3, Some(settings())).unwrap();
+    let plain = run_scenario(d, RunOptions::new(3).projecting(Some(settings()))).unwrap();
     assert_eq!(
         plain.tree.to_text(),
         run.tree.to_text(),

@@ -2,7 +2,7 @@
 //! experiment in which projection pays.
 
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings};
 use prospect_introspect::FailureStats;
 
@@ -17,7 +17,7 @@ fn every_object_is_attempted_in_order_both_ways() {
         for projection in [None, Some(ProjectionSettings::default())] {
             let projects = projection.is_some();
             let what = format!("seed {seed}, projection {projects}");
-            let run = run_scenario(&domain, seed, projection).unwrap();
+            let run = run_scenario(&domain, RunOptions::new(seed).projecting(projection)).unwrap();
             assert_eq!(run.seed, seed);
             assert_eq!(run.projection, projects);
             let objects: Vec<&str> = run.transports.iter().map(|t| t.object.as_str()).collect();

@@ -7,8 +7,8 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use prospect_designators::Designator;
-use prospect_fetch_deliver::projected::project;
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::projected::{ProjectRequest, project};
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings};
 use serde_json::Value;
 
@@ -31,8 +31,7 @@ fn a_passed_deadline_runs_one_batch_and_chooses_nothing() {
         &domain.scene.initial,
         &object,
         &target,
-        &settings,
-        3,
+        ProjectRequest::new(&settings, 3),
     );
     assert_eq!(p.rollouts.len(), settings.rollouts, "one batch, no more");
     assert!(p.chosen.is_none());
@@ -49,7 +48,7 @@ fn a_passed_deadline_runs_one_batch_and_chooses_nothing() {
     }
     // The scenario still runs: each transport falls back to the plan's own
     // reasoning, as when every rollout fails.
-    let run = run_scenario(&domain, 3, Some(settings)).unwrap();
+    let run = run_scenario(&domain, RunOptions::new(3).projecting(Some(settings))).unwrap();
     assert_eq!(run.transports.len(), 5);
     assert!(run.projections.iter().all(|p| p.chosen.is_none()));
     assert!(run.transports.iter().any(|t| t.success));
@@ -63,7 +62,7 @@ fn a_deadline_nothing_reaches_changes_nothing() {
             deadline,
             ..ProjectionSettings::default()
         };
-        let run = run_scenario(&domain, 4, Some(settings)).unwrap();
+        let run = run_scenario(&domain, RunOptions::new(4).projecting(Some(settings))).unwrap();
         let v: Value = serde_json::to_value(&run).unwrap();
         serde_json::to_string(&without_wall_times(v)).unwrap()
     };

@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
-use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario};
+use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings};
 use serde_json::{Value, json};
 
@@ -71,7 +71,11 @@ fn a_scenario_run_is_the_same_on_one_thread_and_on_two() {
     for (seed, projection) in [(5, true), (6, false)] {
         let json = |threads| {
             let run = on_threads(threads, || {
-                run_scenario(&domain, seed, projection.then(settings)).unwrap()
+                run_scenario(
+                    &domain,
+                    RunOptions::new(seed).projecting(projection.then(settings)),
+                )
+                .unwrap()
             });
             let all = everything(&run);
             // Wall times are there (and differ), until they are removed.
@@ -124,7 +128,7 @@ fn an_experiment_report_is_the_same_on_one_thread_and_on_two() {
 #[test]
 fn a_projection_is_the_same_on_any_number_of_threads() {
     use prospect_fetch_deliver::plans::projection_inputs;
-    use prospect_fetch_deliver::projected::project;
+    use prospect_fetch_deliver::projected::{ProjectRequest, project};
     let domain = breakfast();
     let (object, target) = projection_inputs(&domain.scene, "breakfast_cereal").unwrap();
     let record = |settings: &ProjectionSettings, pool: Option<usize>| {
@@ -134,8 +138,7 @@ fn a_projection_is_the_same_on_any_number_of_threads() {
                 &domain.scene.initial,
                 &object,
                 &target,
-                settings,
-                11,
+                ProjectRequest::new(settings, 11),
             )
         };
         let r = match pool {
@@ -147,9 +150,9 @@ fn a_projection_is_the_same_on_any_number_of_threads() {
     };
     let (expected, _) = record(&settings(), Some(1));
     for threads in [None, Some(1), Some(2), Some(64)] {
-        let own = ProjectionSettings {
-            threads,
-            ..settings()
+        let own = match threads {
+            Some(n) => settings().with_threads(n).unwrap(),
+            None => settings(),
         };
         let (got, ran_on) = record(&own, None);
         assert_eq!(got, expected, "threads {threads:?}");
@@ -163,7 +166,11 @@ fn a_projection_is_the_same_on_any_number_of_threads() {
 fn different_seeds_give_different_runs() {
     // Otherwise the tests above would pass on a run that ignores its seed.
     let domain = breakfast();
-    let a = without_wall_times(everything(&run_scenario(&domain, 5, None).unwrap()));
-    let b = without_wall_times(everything(&run_scenario(&domain, 7, None).unwrap()));
+    let a = without_wall_times(everything(
+        &run_scenario(&domain, RunOptions::new(5)).unwrap(),
+    ));
+    let b = without_wall_times(everything(
+        &run_scenario(&domain, RunOptions::new(7)).unwrap(),
+    ));
     assert_ne!(a, b);
 }

@@ -7,11 +7,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use prospect_designators::{Designator, Pose, Rules, Value};
 use prospect_fetch_deliver::cost::CostFunction;
+use prospect_fetch_deliver::params::successful_fetch_and_deliver_params;
 use prospect_fetch_deliver::pose::to_desig;
-use prospect_fetch_deliver::projected::{ProjectionRecord, Rollout, project};
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::projected::{ProjectRequest, ProjectionRecord, Rollout, project};
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Agent, Domain, ProjectionSettings};
-use prospect_introspect::successful_fetch_and_deliver_params;
 use prospect_plan_core::{Ctx, PlanResult, Plans, Program, TaskPath};
 use prospect_projection::RolloutOutcome;
 use prospect_world::BasePose;
@@ -95,8 +95,7 @@ fn project_milk(
         &scene.initial.fork(),
         &object,
         target,
-        settings,
-        seed,
+        ProjectRequest::new(settings, seed),
     )
 }
 
@@ -231,7 +230,11 @@ fn a_scenario_run_goes_on_when_its_cost_function_panics() {
     let mut scene = common::breakfast();
     scene.transports.truncate(2); // milk, cup
     let domain = Domain::new(scene).unwrap();
-    let run = run_scenario(&domain, 4, Some(cost_settings())).unwrap();
+    let run = run_scenario(
+        &domain,
+        RunOptions::new(4).projecting(Some(cost_settings())),
+    )
+    .unwrap();
     assert_eq!(run.transports.len(), 2);
     assert!(!run.projections.is_empty());
     for p in &run.projections {

@@ -9,7 +9,7 @@ use prospect_fetch_deliver::noise::NoiseModel;
 use prospect_fetch_deliver::pose::to_desig;
 use prospect_fetch_deliver::process_module::ProcessModules;
 use prospect_fetch_deliver::reality::{SimulatedReality, UNKNOWN_POSE_Z};
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_introspect::action_subtask;
 use prospect_plan_core::TaskPath;
@@ -96,7 +96,11 @@ fn projection_rollouts_use_the_perceived_pose() {
     };
     let mut checked = 0;
     for seed in [1, 2] {
-        let run = run_scenario(&domain, seed, Some(settings.clone())).unwrap();
+        let run = run_scenario(
+            &domain,
+            RunOptions::new(seed).projecting(Some(settings.clone())),
+        )
+        .unwrap();
         // What the search perceived: the result of the searching task.
         let (search, _) = action_subtask(&run.tree, &TaskPath::root(), Some("searching"))
             .next()

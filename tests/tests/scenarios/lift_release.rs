@@ -15,7 +15,7 @@ use nalgebra::{Isometry3, Point3};
 use prospect_fetch_deliver::Domain;
 use prospect_fetch_deliver::process_module::{Detection, ProcessModules};
 use prospect_fetch_deliver::projection::Projection;
-use prospect_fetch_deliver::scenario::run_scenario_on;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_plan_core::{Failure, FailureClass};
 use prospect_world::{BasePose, World};
 
@@ -122,7 +122,7 @@ fn a_failed_lift_lets_go_of_the_object() {
         holds_milk_after_failed_lift: held.clone(),
         check_next_call: false,
     };
-    let run = run_scenario_on(&domain, Box::new(pm), 7, None).unwrap();
+    let run = run_scenario(&domain, RunOptions::new(7).on(Box::new(pm))).unwrap();
     let lifts = *failed_lifts.lock().unwrap();
     let held = held.lock().unwrap().clone();
     assert!(lifts >= 1, "no lift was tried");

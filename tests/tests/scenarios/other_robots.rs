@@ -10,7 +10,7 @@
 use std::path::PathBuf;
 
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
 /// A scene of `assets/scenes/`, or `None` (after saying why) when the
@@ -122,8 +122,10 @@ fn panda_projects_a_pick_and_place_without_a_mobile_base() {
             &scene.initial.fork(),
             &obj,
             d.get_designator("target").unwrap(),
-            &ProjectionSettings::default(),
-            7,
+            prospect_fetch_deliver::projected::ProjectRequest::new(
+                &ProjectionSettings::default(),
+                7,
+            ),
         );
         let ok = record.succeeded();
         eprintln!(
@@ -153,7 +155,11 @@ fn panda_executes_the_pick_and_place_in_simulated_reality() {
     let mut delivered = 0;
     let mut runs = 0;
     for seed in 1..=3 {
-        let run = run_scenario(&domain, seed, Some(ProjectionSettings::default())).unwrap();
+        let run = run_scenario(
+            &domain,
+            RunOptions::new(seed).projecting(Some(ProjectionSettings::default())),
+        )
+        .unwrap();
         assert_eq!(run.transports.len(), 2);
         for t in &run.transports {
             runs += 1;

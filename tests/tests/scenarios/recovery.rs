@@ -6,7 +6,7 @@
 //! introspection predicates and the query language.
 
 use prospect_fetch_deliver::ProjectionSettings;
-use prospect_fetch_deliver::scenario::{ScenarioRun, run_scenario};
+use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
 use prospect_introspect::{action_of, task_outcome};
 use prospect_plan_core::{FailureClass, Status};
 
@@ -32,7 +32,11 @@ fn run(case: &Hopeless, seed: u64, projection: bool) -> ScenarioRun {
             .unwrap();
     }
     let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
-    run_scenario(&domain, seed, projection.then(small_projection)).unwrap()
+    run_scenario(
+        &domain,
+        RunOptions::new(seed).projecting(projection.then(small_projection)),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -40,7 +44,7 @@ fn blocked_base_location_leads_to_relocation() {
     let domain = common::domain("blocked_base");
     let mut relocated = 0;
     for seed in SEEDS {
-        let run = run_scenario(&domain, seed, None).unwrap();
+        let run = run_scenario(&domain, RunOptions::new(seed)).unwrap();
         let tree = &run.tree;
         // Navigations of fetching whose goal collided ...
         let blocked = rows(
@@ -108,7 +112,7 @@ fn unreachable_grasp_leads_to_another_grasp_or_arm() {
     let seeds = [1, 2, 3, 4, 5, 6];
     let mut regrasped = 0;
     for seed in seeds {
-        let run = run_scenario(&domain, seed, None).unwrap();
+        let run = run_scenario(&domain, RunOptions::new(seed)).unwrap();
         let tree = &run.tree;
         // A pick-up that failed for a manipulation reason, followed at the
         // same base location (the same navigating before both) by the next

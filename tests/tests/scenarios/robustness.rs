@@ -3,7 +3,7 @@
 //! costmaps that offer only base poses where the parked robot is free.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use prospect_fetch_deliver::scenario::run_scenario;
+use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
 use prospect_fetch_deliver::teleport::Teleporter;
 use prospect_fetch_deliver::{Domain, ProjectionSettings};
 use prospect_plan_core::FailureClass;
@@ -66,7 +66,11 @@ fn projected_navigation_never_drives_into_collision() {
     };
     let mut navigations = 0;
     for seed in 1..=3 {
-        let run = run_scenario(&domain, seed, Some(settings.clone())).unwrap();
+        let run = run_scenario(
+            &domain,
+            RunOptions::new(seed).projecting(Some(settings.clone())),
+        )
+        .unwrap();
         for record in &run.projections {
             for rollout in &record.rollouts {
                 let tree = rollout.tree.as_ref().expect("a rollout tree");

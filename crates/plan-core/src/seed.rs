@@ -1,27 +1,29 @@
-//! The seed of each rollout: a pure function of the projection's seed and
-//! the rollout's index, so that no result depends on which thread ran what.
+//! Derived seeds: every run, rollout and random stream gets a seed that is a
+//! pure function of its parent's seed and its index, so that no result
+//! depends on which thread ran what.
 
 /// SplitMix64's increment (2⁶⁴ divided by the golden ratio), odd.
 const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
 /// A second odd constant, so that the seed and the index do not cancel.
 const INDEX_MULTIPLIER: u64 = 0xD1B5_4A32_D192_ED03;
 
-/// The seed of rollout `index` of a projection seeded with `seed`: the
-/// SplitMix64 finaliser of `seed · γ + (index + 1) · c`, so that
-/// neighbouring indices and neighbouring seeds give unrelated streams.
+/// The seed of stream `index` below a parent seeded with `seed` (rollout
+/// `index` of a projection, say): the SplitMix64 finaliser of
+/// `seed · γ + (index + 1) · c`, so that neighbouring indices and
+/// neighbouring seeds give unrelated streams.
 ///
 /// A pure function: rollout `i` gets the same seed on any number of threads,
 /// in any batch.
 ///
 /// ```
-/// use prospect_projection::rollout_seed;
-/// assert_eq!(rollout_seed(7, 3), rollout_seed(7, 3));
-/// assert_ne!(rollout_seed(7, 3), rollout_seed(7, 4));
-/// assert_ne!(rollout_seed(7, 3), rollout_seed(8, 3));
+/// use prospect_plan_core::derive_seed;
+/// assert_eq!(derive_seed(7, 3), derive_seed(7, 3));
+/// assert_ne!(derive_seed(7, 3), derive_seed(7, 4));
+/// assert_ne!(derive_seed(7, 3), derive_seed(8, 3));
 /// // Seed 0, index 0 is not a fixed point.
-/// assert_ne!(rollout_seed(0, 0), 0);
+/// assert_ne!(derive_seed(0, 0), 0);
 /// ```
-pub fn rollout_seed(seed: u64, index: u64) -> u64 {
+pub fn derive_seed(seed: u64, index: u64) -> u64 {
     let mixed = seed
         .wrapping_mul(GAMMA)
         .wrapping_add(index.wrapping_add(1).wrapping_mul(INDEX_MULTIPLIER));

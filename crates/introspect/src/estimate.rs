@@ -1,4 +1,4 @@
-//! Statistics for the experiment tables: means with seeded bootstrap
+//! Estimates over runs, for experiment tables: means with seeded bootstrap
 //! percentile intervals for per-run counts and durations, and Wilson score
 //! intervals for success rates.
 //!
@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use crate::seed::derive_seed;
+use prospect_plan_core::derive_seed;
 
 /// z for a two-sided 95% interval.
 const Z95: f64 = 1.959_963_984_540_054;
@@ -109,7 +109,7 @@ impl Estimate {
     /// interval at that mean.
     ///
     /// ```
-    /// use prospect_fetch_deliver::stats::Estimate;
+    /// use prospect_introspect::Estimate;
     /// // 97 runs without a failure and 3 with 50: a mean of 1.5 failures per run.
     /// let mut runs = vec![0.0; 97];
     /// runs.extend([50.0; 3]);
@@ -134,7 +134,7 @@ impl Estimate {
     /// Carlo error put it outside. The cost is `B·n` draws.
     ///
     /// ```
-    /// use prospect_fetch_deliver::stats::{Bootstrap, Estimate};
+    /// use prospect_introspect::{Bootstrap, Estimate};
     /// let runs = [0.0, 0.0, 1.0, 0.0, 4.0, 0.0, 2.0, 0.0];
     /// let a = Estimate::mean_with(&runs, &Bootstrap { resamples: 999, seed: 1 });
     /// let b = Estimate::mean_with(&runs, &Bootstrap { resamples: 999, seed: 2 });
@@ -186,7 +186,7 @@ impl Estimate {
     /// `[1, 1]`.
     ///
     /// ```
-    /// use prospect_fetch_deliver::stats::Estimate;
+    /// use prospect_introspect::Estimate;
     /// let e = Estimate::proportion(1000, 1000);
     /// assert_eq!(e.value, 1.0);
     /// assert!(e.ci_low > 0.99 && e.ci_high == 1.0);
@@ -221,7 +221,7 @@ impl Estimate {
 /// copy. Returns `None` for an empty sample or a NaN in it.
 ///
 /// ```
-/// use prospect_fetch_deliver::stats::percentile;
+/// use prospect_introspect::percentile;
 /// assert_eq!(percentile(&[3.0, 1.0, 2.0], 50.0), Some(2.0));
 /// assert_eq!(percentile(&[], 50.0), None);
 /// ```
