@@ -16,14 +16,18 @@ an example that runs as a test)::
 
     scene = prospect.Scene.breakfast()                     # or prospect.Scene.load(path)
     pick = prospect.Designator.parse("(an action (type picking-up) (arm left))")
-    run = prospect.run(scene, seed=1, project=True)        # results.ScenarioRun
+    settings = prospect.ProjectionSettings()               # rollouts=4, cost="distance", ...
+    run = prospect.run(scene, seed=1, projection=settings) # results.ScenarioRun
     ok, as_json = run.transports[0].success, run.to_dict() # the CLI's `run --json`
     answers = run.tree.query("action_subtask(P, fetching, T, A), task_outcome(T, succeeded)")
-    record = prospect.project(scene, "milk", cost=lambda rollout, base: rollout.failures)
+    fewest = prospect.ProjectionSettings(cost=lambda rollout, base: rollout.failures)
+    record = prospect.project(scene, "milk", projection=fewest)
     report = prospect.experiment(scene, runs=2)            # Ctrl-C stops it cleanly
 
-A process-module backend written in Python drives the plans' motions (see
-`run`): `prospect.run(scene, project=True, backend=MyRobot())`. Sweeps of
+`ProjectionSettings` (see `prospect.settings`) holds every projection
+option, with the names and defaults of the Rust struct. A process-module
+backend written in Python drives the plans' motions (see `run`):
+`prospect.run(scene, projection=settings, backend=MyRobot())`. Sweeps of
 many experiment configurations run on Ray or a local process pool, with
 one Parquet row per run: `prospect.sweep(prospect.grid(rollouts=[1, 4]),
 "sweep.parquet")` (see `prospect.sweeps`).
@@ -31,7 +35,7 @@ one Parquet row per run: `prospect.sweep(prospect.grid(rollouts=[1, 4]),
 
 from __future__ import annotations
 
-from typing import Any, Callable, Optional, Tuple, Union
+from typing import Any, Callable, Optional
 
 from prospect import _native
 from prospect._native import (
@@ -68,10 +72,15 @@ from prospect.results import (
     Summary,
     TransportResult,
 )
+from prospect.settings import COST_NAMES, Cost, CostFunction, CostName, ProjectionSettings
 from prospect.sweeps import grid, sweep
 
 __all__ = [
+    "COST_NAMES",
     "Chain",
+    "Cost",
+    "CostFunction",
+    "CostName",
     "DescriptionError",
     "Designator",
     "Estimate",
@@ -87,6 +96,7 @@ __all__ = [
     "PlanFailure",
     "PlanningError",
     "ProjectionRecord",
+    "ProjectionSettings",
     "ProjectionSummary",
     "ProspectError",
     "Robot",
@@ -108,56 +118,29 @@ __all__ = [
     "sweep",
 ]
 
-#: A cost function: `cost(rollout, base) -> float`, lower is better; `base`
-#: is the robot's current base pose `(x, y, yaw)`.
-CostFunction = Callable[[Rollout, Tuple[float, float, float]], float]
-Cost = Union[str, CostFunction]
-
-
-def _native_cost(cost: Cost) -> Any:
-    """The native form of a cost argument: a name, or a callable that
-    receives the rollout as the native layer hands it (dict and tree)."""
-    if isinstance(cost, str):
-        return cost
-    if not callable(cost):
-        raise TypeError('cost must be "distance", "failures" or a callable (rollout, base) -> float')
-
-    def native(d: Any, tree: Optional[TaskTree], base: Tuple[float, float, float]) -> float:
-        return float(cost(Rollout.from_native(d, tree), base))
-
-    return native
-
-
-def _cost_name(cost: Cost) -> Optional[str]:
-    return None if isinstance(cost, str) else getattr(cost, "__name__", "python")
-
-
 def _scene(scene: Optional[Scene]) -> Scene:
     return Scene.breakfast() if scene is None else scene
+
+
+def _settings(projection: Any, argument: str) -> ProjectionSettings:
+    if not isinstance(projection, ProjectionSettings):
+        raise TypeError(f"{argument} must be a prospect.ProjectionSettings, got {projection!r}")
+    return projection._native()
 
 
 def run(
     scene: Optional[Scene] = None,
     *,
     seed: int = 1,
-    project: bool = False,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Cost = "distance",
-    reproject: Union[None, float, Tuple[float, float]] = None,
+    projection: Optional[ProjectionSettings] = None,
     backend: Any = None,
-    pose_margin: float = 0.05,
-    deadline_ms: Optional[float] = None,
-    projection_threads: Optional[int] = None,
 ) -> ScenarioRun:
     """One scenario run: every transport of `scene` (default: the breakfast
     scene), in order, in the simulated reality seeded with `seed`; with
-    `project=True` each fetch and deliver is first projected
-    (`with_projected_task_tree`: `rollouts` per batch, up to `max_rollouts`,
-    ranked by `cost`). `reproject` (metres, or (metres, radians)) projects
-    again when re-perception moved the object by more than that.
-    `pose_margin`, `deadline_ms` and `projection_threads` are as for
-    `project`.
+    `projection` (a `ProjectionSettings`) each fetch and deliver is first
+    projected (`with_projected_task_tree`), and with its `reproject`
+    projected again when re-perception moved the object by more than that.
+    None runs the plans without projection.
 
     `backend` replaces the simulated reality with process modules written in
     Python: an object with any of the methods `navigate(x, y, yaw)`,
@@ -184,24 +167,12 @@ def run(
     ...         if arm == "left":
     ...             raise prospect.PlanFailure("manipulation-goal-not-reached", "left arm controller is off")
     >>> robot = MyRobot()
-    >>> r = prospect.run(seed=1, project=True, backend=robot)
+    >>> r = prospect.run(seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     >>> len(r.transports), robot.log[0][0]
     (5, 'navigate')
     """
-    native = _native.run(
-        _scene(scene),
-        seed=seed,
-        project=project,
-        rollouts=rollouts,
-        max_rollouts=max_rollouts,
-        cost=_native_cost(cost),
-        cost_name=_cost_name(cost),
-        reproject=reproject,
-        backend=backend,
-        pose_margin=pose_margin,
-        deadline_ms=deadline_ms,
-        projection_threads=projection_threads,
-    )
+    settings = None if projection is None else _settings(projection, "projection")
+    native = _native.run(_scene(scene), seed=seed, projection=settings, backend=backend)
     return ScenarioRun.from_native(native)
 
 
@@ -210,51 +181,24 @@ def project(
     object: str = "milk",
     *,
     seed: int = 1,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Cost = "distance",
-    pose_margin: float = 0.05,
-    deadline_ms: Optional[float] = None,
-    projection_threads: Optional[int] = None,
+    projection: ProjectionSettings = ProjectionSettings(),
 ) -> ProjectionRecord:
     """One projection of fetching and delivering `object` of `scene`
     (default: the breakfast scene) to its target, from the scene's initial
-    belief: `rollouts` rollouts per batch (further batches while none
-    succeeded, up to `max_rollouts`), ranked by `cost`: "distance" (the
-    paper's), "failures", or a Python callable `cost(rollout, base)` where
-    `rollout` is a `prospect.Rollout` (with its task tree) and `base` the
-    robot's `(x, y, yaw)`. An exception in the callable fails that rollout,
-    with the exception in its `outcome`; the others are still ranked.
-
-    A key pose counts as reachable only if it stays reachable with the
-    target moved `pose_margin` metres in each horizontal direction (0: the
-    paper's projection). `deadline_ms` bounds the projection's wall time:
-    rollouts still running then stop at their next motion and the best one
-    that succeeded in time is chosen (the default, None, keeps the result a
-    function of the seed alone). `projection_threads` runs the rollouts on
-    a pool of that many threads (default: rayon's, one per core; 1 runs
-    them one after the other and leaves the other cores to the rest of the
-    robot); without a deadline no result depends on it.
+    belief, as `projection` says (a `ProjectionSettings`: rollouts per
+    batch and in all, the cost function that ranks them, the pose margin, a
+    deadline and a thread count).
 
     >>> def fewest_failures_then_right_arm(rollout, base):
     ...     p = rollout.parameters
     ...     return rollout.failures + (0.0 if p.arm == "right" else 0.5)
-    >>> record = prospect.project(object="milk", cost=fewest_failures_then_right_arm)
+    >>> settings = prospect.ProjectionSettings(cost=fewest_failures_then_right_arm)
+    >>> record = prospect.project(object="milk", projection=settings)
     >>> record.cost_function, record.chosen is not None
     ('fewest_failures_then_right_arm', True)
     """
-    native = _native.project(
-        _scene(scene),
-        object,
-        seed=seed,
-        rollouts=rollouts,
-        max_rollouts=max_rollouts,
-        cost=_native_cost(cost),
-        cost_name=_cost_name(cost),
-        pose_margin=pose_margin,
-        deadline_ms=deadline_ms,
-        projection_threads=projection_threads,
-    )
+    settings = _settings(projection, "projection")
+    native = _native.project(_scene(scene), object, seed=seed, projection=settings)
     return ProjectionRecord.from_native(native)
 
 
@@ -263,36 +207,28 @@ def experiment(
     runs: int = 100,
     *,
     seed: int = 1,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Cost = "distance",
-    reproject: Union[None, float, Tuple[float, float]] = None,
-    threads: Optional[int] = None,
+    projection: ProjectionSettings = ProjectionSettings(),
+    run_threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> ExperimentReport:
     """The paper's breakfast experiment on `scene` (default: the breakfast
-    scene): `runs` scenario runs without projection and `runs` with it, on
-    the same seeds, on `threads` threads (default: every core), with the GIL
-    released; with `reproject` (metres, or (metres, radians)) a third way
-    runs projection with the re-projection policy (`with_reprojection`), as
-    `prospect experiment --with-reprojection`. `progress(done, total)` is
-    called in this thread as runs finish. Ctrl-C stops it cleanly: no new run starts, the running ones
-    finish, and `KeyboardInterrupt` is raised.
+    scene): `runs` scenario runs without projection and `runs` with it (as
+    `projection` says), on the same seeds, on `run_threads` threads
+    (default: every core), with the GIL released. With
+    `projection.reproject` set, the runs with projection keep the paper's
+    policy and a third way runs them with the re-projection policy
+    (`with_reprojection`) at that threshold, as `prospect experiment
+    --with-reprojection --reproject METRES`. `progress(done, total)` is
+    called in this thread as runs finish. Ctrl-C stops it cleanly: no new
+    run starts, the running ones finish, and `KeyboardInterrupt` is raised.
 
-    >>> report = prospect.experiment(runs=2, threads=2)
+    `run_threads` is the pool the scenario runs share; a projection inside
+    a run uses that pool too unless `projection.threads` gives it its own.
+
+    >>> report = prospect.experiment(runs=2, run_threads=2)
     >>> sorted(report.to_dict()) == ["cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"]
     True
     """
-    native = _native.experiment(
-        _scene(scene),
-        runs,
-        seed=seed,
-        rollouts=rollouts,
-        max_rollouts=max_rollouts,
-        cost=_native_cost(cost),
-        cost_name=_cost_name(cost),
-        reproject=reproject,
-        threads=threads,
-        progress=progress,
-    )
+    settings = _settings(projection, "projection")
+    native = _native.experiment(_scene(scene), runs, seed=seed, projection=settings, run_threads=run_threads, progress=progress)
     return ExperimentReport.from_native(native)

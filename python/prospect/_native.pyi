@@ -2,7 +2,7 @@
 
 import os
 from pathlib import Path
-from typing import Any, Callable, Mapping, Optional, Sequence, Union, final
+from typing import Any, Callable, Mapping, Optional, Protocol, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -34,6 +34,7 @@ __all__ = [
     "project",
     "experiment",
     "scenario_runs",
+    "projection_defaults",
     "derive_run_seed",
     "estimate_mean",
     "estimate_proportion",
@@ -335,58 +336,58 @@ class TaskTree:
     def to_dict(self) -> dict[str, _Json]: ...
     def to_text(self) -> str: ...
 
+class _ProjectionSettings(Protocol):
+    """What the native functions read of `prospect.ProjectionSettings`:
+    `cost` a name or a `_NativeCost` callable, `reproject` None or
+    (metres, radians) (the package's dataclass types them as it accepts
+    them, and hands the native functions these forms)."""
+
+    @property
+    def rollouts(self) -> int: ...
+    @property
+    def max_rollouts(self) -> int: ...
+    @property
+    def cost(self) -> Any: ...
+    @property
+    def reproject(self) -> Any: ...
+    @property
+    def pose_margin_m(self) -> float: ...
+    @property
+    def deadline(self) -> Optional[float]: ...
+    @property
+    def threads(self) -> Optional[int]: ...
+
 def run(
     scene: Scene,
     *,
     seed: int = 1,
-    project: bool = False,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Optional[_NativeCost] = None,
-    cost_name: Optional[str] = None,
-    reproject: Union[None, float, tuple[float, float]] = None,
+    projection: Optional[_ProjectionSettings] = None,
     backend: Optional[Any] = None,
-    pose_margin: float = 0.05,
-    deadline_ms: Optional[float] = None,
-    projection_threads: Optional[int] = None,
 ) -> _NativeRun: ...
 def project(
     scene: Scene,
     object: str = "milk",
     *,
     seed: int = 1,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Optional[_NativeCost] = None,
-    cost_name: Optional[str] = None,
-    pose_margin: float = 0.05,
-    deadline_ms: Optional[float] = None,
-    projection_threads: Optional[int] = None,
+    projection: Optional[_ProjectionSettings] = None,
 ) -> _NativeRecord: ...
 def experiment(
     scene: Scene,
     runs: int = 100,
     *,
     seed: int = 1,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Optional[_NativeCost] = None,
-    cost_name: Optional[str] = None,
-    reproject: Union[None, float, tuple[float, float]] = None,
-    threads: Optional[int] = None,
+    projection: Optional[_ProjectionSettings] = None,
+    run_threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[dict[str, Any], _NativeRun, _NativeRun]: ...
 def scenario_runs(
     scene: Scene,
     seeds: Sequence[int],
     *,
-    project: bool = False,
-    rollouts: int = 4,
-    max_rollouts: Optional[int] = None,
-    cost: Optional[str] = None,
-    reproject: Union[None, float, tuple[float, float]] = None,
-    threads: Optional[int] = None,
+    projection: Optional[_ProjectionSettings] = None,
+    run_threads: Optional[int] = None,
 ) -> list[dict[str, Any]]: ...
+def projection_defaults() -> dict[str, Any]: ...
 def derive_run_seed(seed: int, index: int) -> int: ...
 def estimate_mean(samples: Sequence[float]) -> dict[str, Any]: ...
 def estimate_proportion(successes: int, trials: int) -> dict[str, Any]: ...

@@ -4,9 +4,10 @@ with one Parquet row per scenario run.
 A configuration is what `prospect.experiment` runs: `runs` scenario runs
 without projection and `runs` with it, paired by seed (run i uses
 `derive_run_seed(seed, i)` both ways, exactly as the CLI's experiment), with
-the projection settings `rollouts`, `max_rollouts`, `cost` ("distance" or
-"failures"), `reproject`, on the scene file `scene` (None: the built-in
-breakfast scene)::
+the `ProjectionSettings` `projection` (its cost a name, "distance" or
+"failures"; its `reproject`, if set, applies to the runs with projection),
+on the scene file `scene` (None: the built-in breakfast scene). `grid` and
+`Configuration.of` take the fields of `ProjectionSettings` as keys too::
 
     import prospect
     configs = prospect.grid(rollouts=[1, 4], cost=["distance", "failures"], runs=100)
@@ -38,24 +39,29 @@ import itertools
 import json
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 from prospect.results import Estimate, Summary, _ci, _comparison, _ratio, _table
+from prospect.settings import COST_NAMES, ProjectionSettings
 
 __all__ = ["Configuration", "ConfigurationResult", "SweepReport", "grid", "sweep"]
 
+#: The fields of `ProjectionSettings`, keys of a configuration too.
+PROJECTION_KEYS: Tuple[str, ...] = tuple(f.name for f in fields(ProjectionSettings))
+
+
+def _projection_dict(p: ProjectionSettings) -> Dict[str, Any]:
+    """The fields of `p` as plain values (`reproject` as a list)."""
+    d = {k: getattr(p, k) for k in PROJECTION_KEYS}
+    if d["reproject"] is not None:
+        d["reproject"] = list(d["reproject"])
+    return d
+
+
 #: The keys of a configuration and their defaults (those of `prospect experiment`).
-DEFAULTS: Dict[str, Any] = {
-    "scene": None,
-    "runs": 100,
-    "seed": 1,
-    "rollouts": 4,
-    "max_rollouts": None,
-    "cost": "distance",
-    "reproject": None,
-}
+DEFAULTS: Dict[str, Any] = {"scene": None, "runs": 100, "seed": 1, **_projection_dict(ProjectionSettings())}
 
 
 @dataclass(frozen=True)
@@ -65,38 +71,42 @@ class Configuration:
     scene: Optional[str] = None
     runs: int = 100
     seed: int = 1
-    rollouts: int = 4
-    max_rollouts: Optional[int] = None
-    cost: str = "distance"
-    reproject: Optional[float] = None
+    projection: ProjectionSettings = ProjectionSettings()
+
+    def __post_init__(self) -> None:
+        if self.runs < 1:
+            raise ValueError("a configuration needs runs >= 1")
+        if not isinstance(self.projection, ProjectionSettings):
+            raise TypeError(f"a configuration's projection must be a prospect.ProjectionSettings, got {self.projection!r}")
+        if not isinstance(self.projection.cost, str):
+            names = ", ".join(f'"{n}"' for n in COST_NAMES)
+            raise ValueError(f"a sweep's cost must be a name ({names}), for its configurations go to other processes; got {self.projection.cost!r}")
 
     @staticmethod
     def of(value: Union["Configuration", Mapping[str, Any]]) -> "Configuration":
-        """A configuration from a dict (unknown keys are an error)."""
+        """A configuration from a dict of the keys of `DEFAULTS`, and
+        `projection` (a `ProjectionSettings` that the fields given beside it
+        change); an unknown key is an error."""
         if isinstance(value, Configuration):
             return value
-        unknown = set(value) - set(DEFAULTS)
+        unknown = set(value) - set(DEFAULTS) - {"projection"}
         if unknown:
-            raise ValueError(f"unknown configuration keys {sorted(unknown)} (keys: {', '.join(DEFAULTS)})")
-        d = {**DEFAULTS, **value}
-        scene = d["scene"]
-        c = Configuration(
+            raise ValueError(f"unknown configuration keys {sorted(unknown)} (keys: {', '.join(DEFAULTS)}, projection)")
+        projection = value.get("projection", ProjectionSettings())
+        if not isinstance(projection, ProjectionSettings):
+            raise TypeError(f"a configuration's projection must be a prospect.ProjectionSettings, got {projection!r}")
+        changes = {k: value[k] for k in PROJECTION_KEYS if k in value}
+        scene = value.get("scene")
+        return Configuration(
             scene=None if scene is None else str(Path(scene).resolve()),
-            runs=int(d["runs"]),
-            seed=int(d["seed"]),
-            rollouts=int(d["rollouts"]),
-            max_rollouts=None if d["max_rollouts"] is None else int(d["max_rollouts"]),
-            cost=str(d["cost"]),
-            reproject=None if d["reproject"] is None else float(d["reproject"]),
+            runs=int(value.get("runs", DEFAULTS["runs"])),
+            seed=int(value.get("seed", DEFAULTS["seed"])),
+            projection=replace(projection, **changes) if changes else projection,
         )
-        if c.runs < 1:
-            raise ValueError("a configuration needs runs >= 1")
-        if c.cost not in ("distance", "failures"):
-            raise ValueError(f'a sweep\'s cost must be "distance" or "failures", got {c.cost!r}')
-        return c
 
     def to_dict(self) -> Dict[str, Any]:
-        return {k: getattr(self, k) for k in DEFAULTS}
+        """The keys of `DEFAULTS` (the projection's fields flat), as plain values."""
+        return {"scene": self.scene, "runs": self.runs, "seed": self.seed, **_projection_dict(self.projection)}
 
     @property
     def key(self) -> str:
@@ -107,9 +117,12 @@ class Configuration:
 
 def grid(**axes: Any) -> List[Configuration]:
     """Every combination of the values of the axes given as lists (a value
-    that is not a list is fixed): `grid(rollouts=[1, 4], runs=50)`."""
+    that is not a list is fixed), with the keys of `Configuration.of`:
+    `grid(rollouts=[1, 4], runs=50)`, or `grid(projection=[a, b])` for
+    `ProjectionSettings` `a` and `b`. A `reproject` of `(metres, radians)`
+    is one value, not an axis: give a list of them to vary it."""
     names = list(axes)
-    values = [v if isinstance(v, (list, tuple)) else [v] for v in axes.values()]
+    values = [v if isinstance(v, list) or (isinstance(v, tuple) and k != "reproject") else [v] for k, v in axes.items()]
     return [Configuration.of(dict(zip(names, combo))) for combo in itertools.product(*values)]
 
 
@@ -135,12 +148,8 @@ def _rows(config: Configuration, projection: bool, start: int, stop: int, thread
     runs = _native.scenario_runs(
         _scene(config.scene),
         seeds,
-        project=projection,
-        rollouts=config.rollouts,
-        max_rollouts=config.max_rollouts,
-        cost=config.cost,
-        reproject=config.reproject,
-        threads=threads,
+        projection=config.projection if projection else None,
+        run_threads=threads,
     )
     out = []
     for i, r in zip(range(start, stop), runs):
@@ -243,16 +252,20 @@ def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -
 
 
 def _config_cell(config: Configuration, key: str) -> str:
-    """The printed value of a configuration's `key`: the scene by its file name."""
-    v = getattr(config, key)
+    """The printed value of a configuration's `key`: the scene by its file
+    name, `reproject` as metres/radians."""
+    v = config.to_dict()[key]
     if key == "scene":
         return "breakfast" if v is None else Path(v).name
+    if isinstance(v, list):
+        return "/".join(f"{x:g}" for x in v)
     return "-" if v is None else f"{v:g}" if isinstance(v, float) else str(v)
 
 
 def _config_brief(config: Configuration) -> str:
     """`key value` for every key with a value other than its default (`runs` always)."""
-    return ", ".join(f"{k} {_config_cell(config, k)}" for k in DEFAULTS if k == "runs" or getattr(config, k) != DEFAULTS[k])
+    d = config.to_dict()
+    return ", ".join(f"{k} {_config_cell(config, k)}" for k in DEFAULTS if k == "runs" or d[k] != DEFAULTS[k])
 
 
 @dataclass(frozen=True)
@@ -303,7 +316,8 @@ class SweepReport:
             f"SweepReport: {len(self.configurations)} configurations, {self.runs} runs now + {self.resumed_runs} resumed, "
             f"{self.backend}, {self.wall_s:.1f} s wall ({self.runs_per_second:.1f} runs/s), {where}"
         ]
-        keys = [k for k in DEFAULTS if k in ("runs", "rollouts", "cost") or any(getattr(c.config, k) != DEFAULTS[k] for c in self.configurations)]
+        dicts = [c.config.to_dict() for c in self.configurations]
+        keys = [k for k in DEFAULTS if k in ("runs", "rollouts", "cost") or any(d[k] != DEFAULTS[k] for d in dicts)]
         rows = []
         for c in self.configurations:
             w, p = c.without_projection, c.with_projection
@@ -389,7 +403,10 @@ def _schema() -> Any:
             ("config_rollouts", pa.int64()),
             ("config_max_rollouts", pa.int64()),
             ("config_cost", pa.string()),
-            ("config_reproject", pa.float64()),
+            ("config_reproject", pa.list_(pa.float64())),
+            ("config_pose_margin_m", pa.float64()),
+            ("config_deadline", pa.float64()),
+            ("config_threads", pa.int64()),
             ("run", pa.int64()),
             ("run_seed", pa.uint64()),
             ("projection", pa.bool_()),

@@ -52,13 +52,13 @@ def cli_json(*args: str) -> Any:
 
 def test_run_json() -> None:
     expected = cli_json("run", "--seed", "2", "--projection")
-    got = prospect.run(seed=2, project=True).to_dict()
+    got = prospect.run(seed=2, projection=prospect.ProjectionSettings()).to_dict()
     assert without_wall(got) == without_wall(expected)
 
 
 def test_project_json() -> None:
     expected = cli_json("project", "--object", "cup", "--seed", "3", "--cost", "failures")
-    got = prospect.project(object="cup", seed=3, cost="failures").to_dict()
+    got = prospect.project(object="cup", seed=3, projection=prospect.ProjectionSettings(cost="failures")).to_dict()
     assert without_wall(got) == without_wall(expected)
 
 

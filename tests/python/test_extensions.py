@@ -26,7 +26,7 @@ def test_a_python_cost_function_ranks_the_rollouts(scene: prospect.Scene) -> Non
         seen.append((rollout.index, base))
         return (0.0 if rollout.parameters.arm == "left" else 10.0) + rollout.index * 0.01
 
-    record = prospect.project(scene, "milk", seed=1, rollouts=8, max_rollouts=8, cost=prefer_left)
+    record = prospect.project(scene, "milk", seed=1, projection=prospect.ProjectionSettings(rollouts=8, max_rollouts=8, cost=prefer_left))
     assert record.cost_function == "prefer_left"
     ranked = [r for r in record.rollouts if r.cost is not None]
     assert sorted(i for i, _ in seen) == [r.index for r in ranked] and ranked
@@ -43,7 +43,7 @@ def test_an_exception_in_the_cost_function_fails_its_rollout(scene: prospect.Sce
             raise ValueError("no cost for rollout zero")
         return float(rollout.index)
 
-    record = prospect.project(scene, "milk", seed=1, rollouts=8, max_rollouts=8, cost=fragile)
+    record = prospect.project(scene, "milk", seed=1, projection=prospect.ProjectionSettings(rollouts=8, max_rollouts=8, cost=fragile))
     zero = record.rollouts[0]
     if zero.tree is not None and zero.tree.successful_fetch_and_deliver_params():
         assert not zero.success and zero.cost is None
@@ -52,8 +52,8 @@ def test_an_exception_in_the_cost_function_fails_its_rollout(scene: prospect.Sce
     assert others and record.chosen == min(r.index for r in others)
     # A cost function that is not callable, or returns no number, is refused or fails the rollout.
     with pytest.raises(TypeError):
-        prospect.project(scene, "milk", cost=3)  # type: ignore[arg-type]
-    bad = prospect.project(scene, "milk", seed=1, cost=lambda r, b: "cheap")  # type: ignore[arg-type,return-value]
+        prospect.ProjectionSettings(cost=3)  # type: ignore[arg-type]
+    bad = prospect.project(scene, "milk", seed=1, projection=prospect.ProjectionSettings(cost=lambda r, b: "cheap"))  # type: ignore[arg-type,return-value]
     assert bad.chosen is None and all(r.outcome and "ValueError" in r.outcome for r in bad.rollouts if r.tree and r.tree.successful_fetch_and_deliver_params())
 
 
@@ -64,9 +64,9 @@ def test_a_python_cost_function_in_runs_and_experiments(scene: prospect.Scene) -
         calls.append(rollout.index)
         return rollout.sim_time_s
 
-    run = prospect.run(scene, seed=2, project=True, cost=distance_like)
+    run = prospect.run(scene, seed=2, projection=prospect.ProjectionSettings(cost=distance_like))
     assert calls and all(r.cost_function == "distance_like" for r in run.projections)
-    report = prospect.experiment(scene, runs=2, threads=2, cost=distance_like)
+    report = prospect.experiment(scene, runs=2, run_threads=2, projection=prospect.ProjectionSettings(cost=distance_like))
     assert report.cost == "distance_like"
 
 
@@ -110,7 +110,7 @@ class Recorder:
 
 def test_a_python_backend_runs_the_plans_with_projection(scene: prospect.Scene) -> None:
     robot = Recorder()
-    run = prospect.run(scene, seed=1, project=True, backend=robot)
+    run = prospect.run(scene, seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     names = [c[0] for c in robot.calls]
     for method in ("navigate", "move_torso", "look_at", "move_arm", "set_gripper", "grip", "release"):
         assert method in names, method
@@ -125,7 +125,7 @@ def test_a_python_backend_runs_the_plans_with_projection(scene: prospect.Scene) 
 
 def test_a_plan_failure_from_python_keeps_its_class(scene: prospect.Scene) -> None:
     robot = Recorder(fail_arm="right")
-    run = prospect.run(scene, seed=1, project=True, backend=robot)
+    run = prospect.run(scene, seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     assert any(c[0] == "move_arm" and c[1] == "right" for c in robot.calls)
     failures = [t.failure for t in run.tree.nodes if t.failure is not None and "controller is off" in t.failure.message]
     assert failures and {f.failure_class for f in failures} == {"manipulation-goal-not-reached"}
@@ -136,7 +136,7 @@ def test_a_plan_failure_from_python_keeps_its_class(scene: prospect.Scene) -> No
 
 def test_an_exception_in_a_python_backend_is_a_low_level_failure(scene: prospect.Scene) -> None:
     robot = Recorder(fail_arm="right", error=RuntimeError("driver timeout"))
-    run = prospect.run(scene, seed=1, project=True, backend=robot)
+    run = prospect.run(scene, seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     raised = [t.failure for t in run.tree.nodes if t.failure is not None and t.failure.origin == t.path and "driver timeout" in t.failure.message]
     assert raised
     for f in raised:
@@ -154,7 +154,7 @@ def test_keyboard_interrupt_in_a_backend_stops_the_run(scene: prospect.Scene) ->
 
     robot = Interrupted()
     with pytest.raises(KeyboardInterrupt):
-        prospect.run(scene, seed=1, project=True, backend=robot)
+        prospect.run(scene, seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     assert sum(c[0] == "navigate" for c in robot.calls) == 3  # nothing moved after it
     assert robot.calls[-1][0] == "navigate"
 
@@ -192,5 +192,5 @@ def test_a_backend_with_perception_and_localisation(scene: prospect.Scene) -> No
             return [(n, p) for n, p in where.items() if n == object_type]
 
     robot = Perceiving()
-    run = prospect.run(scene, seed=1, project=True, backend=robot)
+    run = prospect.run(scene, seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     assert sum(t.success for t in run.transports) >= 3

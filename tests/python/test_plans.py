@@ -26,6 +26,9 @@ def without_wall(v: Any) -> Any:
     return v
 
 
+PAPER_DEFAULTS = prospect.ProjectionSettings()
+
+
 @pytest.fixture(scope="module")
 def scene() -> prospect.Scene:
     return prospect.Scene.breakfast()
@@ -33,7 +36,7 @@ def scene() -> prospect.Scene:
 
 def test_run_with_and_without_projection(scene: prospect.Scene) -> None:
     plain = prospect.run(scene, seed=3)
-    projected = prospect.run(scene, seed=3, project=True)
+    projected = prospect.run(scene, seed=3, projection=PAPER_DEFAULTS)
     for r in (plain, projected):
         assert isinstance(r, prospect.ScenarioRun) and r.seed == 3
         assert [t.object for t in r.transports] == [t["object"] for t in scene.transports]
@@ -46,16 +49,16 @@ def test_run_with_and_without_projection(scene: prospect.Scene) -> None:
         if t.success:
             assert t.arm in ("left", "right") and t.grasp
     # Seeded: the same seed gives the same run.
-    again = prospect.run(scene, seed=3, project=True)
+    again = prospect.run(scene, seed=3, projection=PAPER_DEFAULTS)
     strip = lambda r: [(t.object, t.success, t.failure, t.all_failures, t.arm, t.grasp) for t in r.transports]  # noqa: E731
     assert strip(again) == strip(projected) and again.sim_time_s == projected.sim_time_s
 
 
 def test_run_to_dict_is_the_cli_json(scene: prospect.Scene) -> None:
-    r = prospect.run(scene, seed=2, project=True)
+    r = prospect.run(scene, seed=2, projection=PAPER_DEFAULTS)
     d = r.to_dict()
     json.dumps(d)  # plain JSON
-    native, tree, _ = _native.run(scene, seed=2, project=True)
+    native, tree, _ = _native.run(scene, seed=2, projection=PAPER_DEFAULTS)
     native["task_tree"] = tree.to_dict()["nodes"]
     # The same keys everywhere as `prospect run --json` (serde of ScenarioRun plus task_tree).
     assert sorted(d) == ["projection", "seed", "sim_time_s", "task_tree", "transports", "wall_ms"]
@@ -82,48 +85,37 @@ def test_project(scene: prospect.Scene) -> None:
     assert sorted(native["rollouts"][0]) == sorted(d["rollouts"][0])
     with pytest.raises(prospect.SceneError, match='no object named "teapot"'):
         prospect.project(scene, "teapot")
-    with pytest.raises(ValueError, match="rollouts"):
-        prospect.project(scene, "milk", rollouts=0)
-    with pytest.raises(ValueError, match="cost"):
-        prospect.project(scene, "milk", cost="cheapest")
 
 
 def test_project_pose_margin_and_deadline(scene: prospect.Scene) -> None:
     # A passed deadline runs the first batch only, every rollout failing at its first motion; a
     # run with it falls back to the plans' own reasoning.
-    late = prospect.project(scene, "milk", seed=4, deadline_ms=0)
+    late = prospect.project(scene, "milk", seed=4, projection=prospect.ProjectionSettings(deadline=0))
     assert late.chosen is None and len(late.rollouts) == 4
     assert all(not r.success and r.outcome is not None for r in late.rollouts)
-    assert len(prospect.run(scene, seed=4, project=True, deadline_ms=0).transports) == 5
+    assert len(prospect.run(scene, seed=4, projection=prospect.ProjectionSettings(deadline=0)).transports) == 5
     # A deadline nothing reaches, and the default margin spelt out, change nothing.
-    same = prospect.project(scene, "milk", seed=4, deadline_ms=3_600_000, pose_margin=0.05)
+    same = prospect.project(scene, "milk", seed=4, projection=prospect.ProjectionSettings(deadline=3_600.0, pose_margin_m=0.05))
     plain = prospect.project(scene, "milk", seed=4)
     assert [(r.success, r.parameters) for r in same.rollouts] == [(r.success, r.parameters) for r in plain.rollouts]
-    assert prospect.project(scene, "milk", seed=4, pose_margin=0.0).chosen is not None  # the paper's projection
-    for ms in (-1.0, float("nan")):
-        with pytest.raises(ValueError, match="deadline_ms"):
-            prospect.project(scene, "milk", deadline_ms=ms)
-    with pytest.raises(ValueError, match="pose_margin"):
-        prospect.project(scene, "milk", pose_margin=float("inf"))
+    assert prospect.project(scene, "milk", seed=4, projection=prospect.ProjectionSettings(pose_margin_m=0.0)).chosen is not None  # the paper's projection
 
 
 def test_project_threads(scene: prospect.Scene) -> None:
     # One thread runs every rollout on a pool of one; the result is the same as on every core.
-    alone = prospect.project(scene, "cup", seed=7, projection_threads=1)
+    alone = prospect.project(scene, "cup", seed=7, projection=prospect.ProjectionSettings(threads=1))
     shared = prospect.project(scene, "cup", seed=7)
     assert all(r.wall_thread == 0 for r in alone.rollouts)
     assert [(r.success, r.parameters, r.failures) for r in alone.rollouts] == [
         (r.success, r.parameters, r.failures) for r in shared.rollouts
     ]
     assert alone.chosen == shared.chosen
-    assert len(prospect.run(scene, seed=7, project=True, projection_threads=1).transports) == 5
-    with pytest.raises(ValueError, match="projection_threads"):
-        prospect.project(scene, "cup", projection_threads=0)
+    assert len(prospect.run(scene, seed=7, projection=prospect.ProjectionSettings(threads=1)).transports) == 5
 
 
 def test_experiment(scene: prospect.Scene) -> None:
     seen: list[tuple[int, int]] = []
-    report = prospect.experiment(scene, runs=3, seed=5, threads=2, progress=lambda done, total: seen.append((done, total)))
+    report = prospect.experiment(scene, runs=3, seed=5, run_threads=2, progress=lambda done, total: seen.append((done, total)))
     assert report.runs == 3 and report.rollouts == 4 and report.cost == "distance"
     for s in (report.without_projection, report.with_projection):
         assert 0.0 <= s.success_rate.value <= 1.0 and s.success_rate.n == 3 * len(scene.transports)
@@ -138,7 +130,7 @@ def test_experiment(scene: prospect.Scene) -> None:
     assert "projection_wall_ms_per_object" not in d["without_projection"]
     assert "per_object" not in d["with_projection"]["per_object"]["milk"]
     # One thread gives the same figures as two.
-    one = prospect.experiment(scene, runs=3, seed=5, threads=1)
+    one = prospect.experiment(scene, runs=3, seed=5, run_threads=1)
     assert one.with_projection.failures_per_run == report.with_projection.failures_per_run
     assert one.without_projection.success_rate == report.without_projection.success_rate
     with pytest.raises(ValueError):
@@ -157,21 +149,21 @@ def test_ctrl_c_stops_an_experiment_cleanly(scene: prospect.Scene) -> None:
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            prospect.experiment(scene, runs=100_000, threads=1)
+            prospect.experiment(scene, runs=100_000, run_threads=1)
     finally:
         timer.cancel()
         signal.signal(signal.SIGINT, previous)
     # 200,000 runs would take hours: it stopped within a few runs of the signal.
     assert time.perf_counter() - start < 30
     # And prospect still works afterwards.
-    assert prospect.experiment(scene, runs=1, threads=1).runs == 1
+    assert prospect.experiment(scene, runs=1, run_threads=1).runs == 1
 
 
 def test_experiment_releases_the_gil(scene: prospect.Scene) -> None:
     done = threading.Event()
 
     def work() -> None:
-        prospect.experiment(scene, runs=4, threads=1)
+        prospect.experiment(scene, runs=4, run_threads=1)
         done.set()
 
     t = threading.Thread(target=work)
@@ -189,5 +181,5 @@ def test_an_error_in_the_progress_callback_stops_the_experiment(scene: prospect.
 
     start = time.perf_counter()
     with pytest.raises(RuntimeError, match="progress bar broke"):
-        prospect.experiment(scene, runs=100_000, threads=1, progress=progress)
+        prospect.experiment(scene, runs=100_000, run_threads=1, progress=progress)
     assert time.perf_counter() - start < 30

@@ -33,7 +33,7 @@ def row(text: List[str], label: str) -> str:
 
 @pytest.fixture(scope="module")
 def report() -> prospect.ExperimentReport:
-    return prospect.experiment(runs=3, threads=2)
+    return prospect.experiment(runs=3, run_threads=2)
 
 
 def test_an_experiment_report_is_figure_7(report: prospect.ExperimentReport) -> None:
@@ -54,7 +54,7 @@ def test_an_experiment_report_is_figure_7(report: prospect.ExperimentReport) -> 
 
 
 def test_an_experiment_with_reprojection_has_a_third_column() -> None:
-    report = prospect.experiment(runs=2, threads=2, reproject=0.02)
+    report = prospect.experiment(runs=2, run_threads=2, projection=prospect.ProjectionSettings(reproject=0.02))
     text = lines(report)
     assert len(text) <= 12 and "with re-projection (> 0.02 m)" in text[1]
     assert report.with_reprojection is not None
@@ -81,7 +81,7 @@ def test_nested_results_print_briefly_too(report: prospect.ExperimentReport) -> 
 
 
 def test_a_projection_record_has_a_line_per_rollout() -> None:
-    record = prospect.project(object="milk", rollouts=4)
+    record = prospect.project(object="milk", projection=prospect.ProjectionSettings(rollouts=4))
     text = lines(record)
     assert len(text) == 3 + len(record.rollouts), "\n".join(text)
     for r in record.rollouts:
@@ -97,7 +97,7 @@ def test_a_projection_record_has_a_line_per_rollout() -> None:
 
 
 def test_many_rollouts_are_truncated() -> None:
-    record = prospect.project(object="milk", rollouts=4)
+    record = prospect.project(object="milk", projection=prospect.ProjectionSettings(rollouts=4))
     many = [dataclasses.replace(record.rollouts[i % 4], index=i) for i in range(1000)]
     text = lines(dataclasses.replace(record, rollouts=many, chosen=999))
     assert len(text) == 2 + results.MAX_ROWS + 2
@@ -113,16 +113,16 @@ def test_a_sweep_report_has_a_row_per_configuration() -> None:
     assert len(text) == 2 + len(report.configurations) and text[0].startswith("SweepReport: 2 configurations, 8 runs now")
     assert text[1].split()[:3] == ["runs", "rollouts", "cost"]
     for line, c in zip(text[2:], report.configurations):
-        assert line.split()[:3] == ["2", str(c.config.rollouts), "distance"]
+        assert line.split()[:3] == ["2", str(c.config.projection.rollouts), "distance"]
         assert ci(c.with_projection.success_rate, 1, 100.0) in line and ci(c.with_projection.failures_per_run, 2) in line
     many = dataclasses.replace(report, configurations=report.configurations * 500)
     text = lines(many)
     assert len(text) == 2 + results.MAX_ROWS + 1 and text[-1] == f"  ... {1000 - results.MAX_ROWS} more configurations (.configurations)"
     # A key some configuration sets gets a column.
     c = report.configurations[0]
-    other = dataclasses.replace(c, config=dataclasses.replace(c.config, reproject=0.05))
+    other = dataclasses.replace(c, config=dataclasses.replace(c.config, projection=dataclasses.replace(c.config.projection, reproject=0.05)))
     text = lines(dataclasses.replace(report, configurations=[c, other]))
-    assert text[1].split()[:4] == ["runs", "rollouts", "cost", "reproject"] and text[2].split()[3] == "-" and text[3].split()[3] == "0.05"
+    assert text[1].split()[:4] == ["runs", "rollouts", "cost", "reproject"] and text[2].split()[3] == "-" and text[3].split()[3] == "0.05/0.5"
     text = lines(c)
     assert text[0] == f"ConfigurationResult: runs 2, rollouts 1 (key {c.config.key}, 95% intervals)" and len(text) <= 10
 

@@ -52,7 +52,7 @@ def stats(report: sw.SweepReport) -> List[Any]:
 
 def test_grid_and_configurations() -> None:
     g = sw.grid(rollouts=[1, 4], cost=["distance", "failures"], runs=10)
-    assert len(g) == 4 and {(c.rollouts, c.cost) for c in g} == {(1, "distance"), (1, "failures"), (4, "distance"), (4, "failures")}
+    assert len(g) == 4 and {(c.projection.rollouts, c.projection.cost) for c in g} == {(1, "distance"), (1, "failures"), (4, "distance"), (4, "failures")}
     assert len({c.key for c in g}) == 4 and sw.Configuration.of({"runs": 10, "rollouts": 1}).key == g[0].key
     with pytest.raises(ValueError, match="unknown configuration keys"):
         sw.Configuration.of({"rolouts": 4})
@@ -69,7 +69,7 @@ def test_local_sweep_equals_the_experiment(tmp_path: Path) -> None:
     assert report.runs == 2 * 2 * 6 and report.resumed_runs == 0 and report.backend == "local"
     # The statistics of prospect.experiment, for the same seeds.
     for c in report.configurations:
-        e = prospect.experiment(runs=c.config.runs, seed=c.config.seed, rollouts=c.config.rollouts, threads=2)
+        e = prospect.experiment(runs=c.config.runs, seed=c.config.seed, projection=c.config.projection, run_threads=2)
         for way in ("without_projection", "with_projection"):
             mine, theirs = getattr(c, way).to_dict(), getattr(e, way).to_dict()
             for d in (mine, theirs):

@@ -10,7 +10,7 @@ import prospect
 
 @pytest.fixture(scope="module")
 def run() -> prospect.ScenarioRun:
-    return prospect.run(prospect.Scene.breakfast(), seed=1, project=True)
+    return prospect.run(prospect.Scene.breakfast(), seed=1, projection=prospect.ProjectionSettings())
 
 
 def test_tasks_paths_and_statuses(run: prospect.ScenarioRun) -> None:

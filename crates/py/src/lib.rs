@@ -11,8 +11,9 @@
 //!   designator resolution);
 //! - [`designator`]: `Designator` (text syntax, Python values);
 //! - [`tree`]: `TaskTree`, `Task`, `Failure` (introspection, queries);
-//! - [`plans`]: `run`, `project`, `experiment`, Python cost functions, and
-//!   the experiment's statistics (`estimate_mean`, `estimate_proportion`);
+//! - [`plans`]: `run`, `project`, `experiment` with the settings of
+//!   `prospect.ProjectionSettings`, Python cost functions, and the
+//!   experiment's statistics (`estimate_mean`, `estimate_proportion`);
 //! - [`backend`]: process modules written in Python;
 //! - [`json`]: results as plain Python values.
 
@@ -55,6 +56,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plans::project, m)?)?;
     m.add_function(wrap_pyfunction!(plans::experiment, m)?)?;
     m.add_function(wrap_pyfunction!(plans::scenario_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(plans::projection_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(plans::derive_run_seed, m)?)?;
     m.add_function(wrap_pyfunction!(plans::estimate_mean, m)?)?;
     m.add_function(wrap_pyfunction!(plans::estimate_proportion, m)?)?;

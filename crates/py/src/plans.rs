@@ -7,6 +7,11 @@
 //! (plain dicts) plus the task trees; the package `prospect` wraps them in
 //! dataclasses (`prospect.results`).
 //!
+//! The projection options come as one argument, `projection`: any object
+//! with the attributes of the package's `prospect.ProjectionSettings`
+//! ([`PySettings`]), the names of [`ProjectionSettings`] with `deadline` in
+//! seconds.
+//!
 //! A cost function may be a Python callable: it is called with the GIL for
 //! each successful rollout as `cost(rollout: dict, tree: TaskTree,
 //! base: (x, y, yaw)) -> float`. A Python exception in it fails that
@@ -46,17 +51,9 @@ type PyRecord = (Py<PyAny>, PyRollouts);
 /// A scenario run as Python sees it: its dict, its tree and its projections.
 type PyRun = (Py<PyAny>, PyTaskTree, Vec<PyRecord>);
 
-/// The cost function of a `cost` argument: "distance", "failures" or a
-/// Python callable (named `cost_name`, default its `__name__`).
-fn cost_function(
-    cost: Option<&Bound<'_, PyAny>>,
-    cost_name: Option<String>,
-    fatal: &Fatal,
-) -> Result<CostFunction, Error> {
-    // No cost given: the paper's distance heuristic.
-    let Some(cost) = cost else {
-        return Ok(CostFunction::Distance);
-    };
+/// The cost function of a `cost` attribute: "distance", "failures" or a
+/// Python callable (named by its `__name__`, else "python").
+fn cost_function(cost: &Bound<'_, PyAny>, fatal: &Fatal) -> Result<CostFunction, Error> {
     if let Ok(name) = cost.extract::<String>() {
         return match name.as_str() {
             "distance" => Ok(CostFunction::Distance),
@@ -71,13 +68,10 @@ fn cost_function(
             "cost must be \"distance\", \"failures\" or a callable (rollout, tree, base) -> float",
         )));
     }
-    let name = match cost_name {
-        Some(n) => n,
-        None => cost
-            .getattr("__name__")
-            .and_then(|n| n.extract::<String>())
-            .unwrap_or_else(|_| "python".into()),
-    };
+    let name = cost
+        .getattr("__name__")
+        .and_then(|n| n.extract::<String>())
+        .unwrap_or_else(|_| "python".into());
     let f: Py<PyAny> = cost.clone().unbind();
     let fatal = fatal.clone();
     Ok(CostFunction::Custom(
@@ -113,88 +107,91 @@ fn cost_function(
     ))
 }
 
-/// Projection settings from the keyword arguments.
-fn settings(
+/// Projection settings as Python hands them: any object with the
+/// attributes of `prospect.ProjectionSettings` (read by name; the package
+/// checks them when they are made, and the native functions again).
+#[derive(FromPyObject)]
+pub struct PySettings<'py> {
     rollouts: usize,
-    max_rollouts: Option<usize>,
-    cost: Option<&Bound<'_, PyAny>>,
-    cost_name: Option<String>,
+    max_rollouts: usize,
+    /// "distance", "failures" or a callable `(rollout dict, tree, base)`,
+    /// named by its `__name__`.
+    cost: Bound<'py, PyAny>,
+    /// (metres, radians).
     reproject: Option<(f64, f64)>,
-    fatal: &Fatal,
-) -> Result<ProjectionSettings, Error> {
-    if rollouts == 0 {
+    pose_margin_m: f64,
+    /// Seconds.
+    deadline: Option<f64>,
+    threads: Option<usize>,
+}
+
+/// The longest deadline (seconds): a day, as the CLI's `--deadline-ms`.
+const MAX_DEADLINE_S: f64 = 86_400.0;
+
+/// The Rust projection settings of `p`, checked.
+fn settings(p: PySettings<'_>, fatal: &Fatal) -> Result<ProjectionSettings, Error> {
+    if p.rollouts == 0 {
         return Err(Error::Value("rollouts must be at least 1".into()));
     }
-    let max_rollouts = max_rollouts.unwrap_or(rollouts.max(16));
-    if max_rollouts < rollouts {
-        return Err(Error::Value(format!(
-            "max_rollouts ({max_rollouts}) must be at least rollouts ({rollouts})"
-        )));
+    if p.max_rollouts == 0 {
+        return Err(Error::Value("max_rollouts must be at least 1".into()));
     }
-    if let Some((m, a)) = reproject
+    if p.threads == Some(0) {
+        return Err(Error::Value(
+            "threads must be at least 1 (the calling thread), got 0".into(),
+        ));
+    }
+    if let Some((m, a)) = p.reproject
         && !(m.is_finite() && m >= 0.0 && a.is_finite() && a >= 0.0)
     {
         return Err(Error::Value(format!(
             "reproject must be finite distances >= 0 (metres, radians), got ({m}, {a})"
         )));
     }
-    Ok(ProjectionSettings {
-        rollouts,
-        max_rollouts,
-        cost: cost_function(cost, cost_name, fatal)?,
-        reproject,
-        ..ProjectionSettings::default()
-    })
-}
-
-/// `s` with the pose margin (metres), the wall-clock deadline
-/// (milliseconds) and the thread count of `run` and `project`, checked.
-fn with_budget(
-    s: ProjectionSettings,
-    pose_margin: f64,
-    deadline_ms: Option<f64>,
-    projection_threads: Option<usize>,
-) -> Result<ProjectionSettings, Error> {
-    if projection_threads == Some(0) {
-        return Err(Error::Value(
-            "projection_threads must be at least 1 (the calling thread), got 0".into(),
-        ));
-    }
-    if !(pose_margin.is_finite() && pose_margin >= 0.0) {
+    if !(p.pose_margin_m.is_finite() && p.pose_margin_m >= 0.0) {
         return Err(Error::Value(format!(
-            "pose_margin must be a finite distance >= 0 (metres), got {pose_margin}"
+            "pose_margin_m must be a finite distance >= 0 (metres), got {}",
+            p.pose_margin_m
         )));
     }
-    let deadline = match deadline_ms {
+    let deadline = match p.deadline {
         None => None,
-        Some(ms) if ms.is_finite() && (0.0..=86_400_000.0).contains(&ms) => {
-            Some(std::time::Duration::from_secs_f64(ms / 1e3))
+        Some(s) if s.is_finite() && (0.0..=MAX_DEADLINE_S).contains(&s) => {
+            Some(Duration::from_secs_f64(s))
         }
-        Some(ms) => {
+        Some(s) => {
             return Err(Error::Value(format!(
-                "deadline_ms must be a finite time budget from 0 to 86400000 ms, got {ms}"
+                "deadline must be a time budget from 0 to {MAX_DEADLINE_S} seconds, got {s}"
             )));
         }
     };
     Ok(ProjectionSettings {
-        pose_margin_m: pose_margin,
+        rollouts: p.rollouts,
+        max_rollouts: p.max_rollouts,
+        cost: cost_function(&p.cost, fatal)?,
+        reproject: p.reproject,
+        pose_margin_m: p.pose_margin_m,
         deadline,
-        threads: projection_threads,
-        ..s
+        threads: p.threads,
     })
 }
 
-/// A `reproject` argument: metres, or (metres, radians); the angle
-/// defaults to 0.5 rad as in the CLI.
-fn reproject_of(value: Option<&Bound<'_, PyAny>>) -> Result<Option<(f64, f64)>, Error> {
-    let Some(v) = value else { return Ok(None) };
-    if v.is_none() {
-        return Ok(None);
-    }
-    if let Ok(m) = v.extract::<f64>() {
-        return Ok(Some((m, 0.5)));
-    }
-    Ok(Some(v.extract::<(f64, f64)>()?))
+/// Rust's default projection settings as the dict of
+/// `prospect.ProjectionSettings`'s fields (`deadline` in seconds), so that
+/// the tests can check that the package's defaults are Rust's.
+#[pyfunction]
+pub fn projection_defaults(py: Python<'_>) -> Result<Py<PyAny>, Error> {
+    let d = ProjectionSettings::default();
+    let value = serde_json::json!({
+        "rollouts": d.rollouts,
+        "max_rollouts": d.max_rollouts,
+        "cost": d.cost.name(),
+        "reproject": d.reproject,
+        "pose_margin_m": d.pose_margin_m,
+        "deadline": d.deadline.map(|t| t.as_secs_f64()),
+        "threads": d.threads,
+    });
+    Ok(crate::json::to_py(py, &value)?)
 }
 
 fn record_to_py(py: Python<'_>, r: &ProjectionRecord) -> Result<PyRecord, Error> {
@@ -235,40 +232,22 @@ fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
 
 /// One scenario run: every transport of the scene, in simulated reality
 /// (or on the Python process-module `backend`), projecting before each
-/// fetch when `project` is true. Returns `(run dict, task tree,
-/// projections)`.
+/// fetch as `projection` says (None: without projection). Returns `(run
+/// dict, task tree, projections)`.
 #[pyfunction]
-#[pyo3(signature = (scene, *, seed=1, project=false, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, backend=None, pose_margin=0.05, deadline_ms=None, projection_threads=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scene, *, seed=1, projection=None, backend=None))]
 pub fn run(
     py: Python<'_>,
     scene: &PyScene,
     seed: u64,
-    project: bool,
-    rollouts: usize,
-    max_rollouts: Option<usize>,
-    cost: Option<&Bound<'_, PyAny>>,
-    cost_name: Option<String>,
-    reproject: Option<&Bound<'_, PyAny>>,
+    projection: Option<PySettings<'_>>,
     backend: Option<Py<PyAny>>,
-    pose_margin: f64,
-    deadline_ms: Option<f64>,
-    projection_threads: Option<usize>,
 ) -> Result<PyRun, Error> {
     let fatal = Fatal::default();
-    let s = settings(
-        rollouts,
-        max_rollouts,
-        cost,
-        cost_name,
-        reproject_of(reproject)?,
-        &fatal,
-    )?;
-    let s = with_budget(s, pose_margin, deadline_ms, projection_threads)?;
+    let projection = projection.map(|p| settings(p, &fatal)).transpose()?;
     let domain = scene.domain.clone();
     let f = fatal.clone();
     let result = py.detach(move || -> Result<ScenarioRun, FetchDeliverError> {
-        let projection = project.then_some(s);
         match backend {
             None => run_scenario(&domain, seed, projection),
             Some(object) => {
@@ -288,27 +267,23 @@ pub fn run(
 }
 
 /// One projection of fetching and delivering `object` to its target, from
-/// the belief a search would leave (the scene's initial state). Returns
-/// `(record dict, [(rollout dict, task tree or None), ...])`.
+/// the belief a search would leave (the scene's initial state), as
+/// `projection` says (None: the defaults). Returns `(record dict,
+/// [(rollout dict, task tree or None), ...])`.
 #[pyfunction]
-#[pyo3(signature = (scene, object="milk", *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, pose_margin=0.05, deadline_ms=None, projection_threads=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scene, object="milk", *, seed=1, projection=None))]
 pub fn project(
     py: Python<'_>,
     scene: &PyScene,
     object: &str,
     seed: u64,
-    rollouts: usize,
-    max_rollouts: Option<usize>,
-    cost: Option<&Bound<'_, PyAny>>,
-    cost_name: Option<String>,
-    pose_margin: f64,
-    deadline_ms: Option<f64>,
-    projection_threads: Option<usize>,
+    projection: Option<PySettings<'_>>,
 ) -> Result<PyRecord, Error> {
     let fatal = Fatal::default();
-    let s = settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?;
-    let s = with_budget(s, pose_margin, deadline_ms, projection_threads)?;
+    let s = match projection {
+        Some(p) => settings(p, &fatal)?,
+        None => ProjectionSettings::default(),
+    };
     let domain = scene.domain.clone();
     let sc = &domain.scene;
     let (obj, target) = projection_inputs(sc, object)?;
@@ -322,41 +297,47 @@ pub fn project(
 }
 
 /// The breakfast experiment: `runs` scenario runs without projection and
-/// `runs` with it, paired by seed, on `threads` threads (default: all
-/// cores); with `reproject`, a third way with the re-projection policy. `progress(done, total)` is called from this thread as runs
-/// finish. Ctrl-C stops it cleanly: no new run starts, the running ones
-/// finish, and `KeyboardInterrupt` is raised. Returns `(report dict, first
-/// run without projection, first run with projection)`.
+/// `runs` with it (as `projection` says, None: the defaults), paired by
+/// seed, on a pool of `run_threads` threads (default: rayon's global pool,
+/// every core); with `projection.reproject` set, the runs with projection
+/// keep the paper's policy and a third way runs the re-projection policy at
+/// that threshold, as the CLI's `--with-reprojection`.
+/// `progress(done, total)` is called from this thread as runs finish.
+/// Ctrl-C stops it cleanly: no new run starts, the running ones finish, and
+/// `KeyboardInterrupt` is raised. Returns `(report dict, first run without
+/// projection, first run with projection)`.
 #[pyfunction]
-#[pyo3(signature = (scene, runs=100, *, seed=1, rollouts=4, max_rollouts=None, cost=None, cost_name=None, reproject=None, threads=None, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scene, runs=100, *, seed=1, projection=None, run_threads=None, progress=None))]
 pub fn experiment(
     py: Python<'_>,
     scene: &PyScene,
     runs: usize,
     seed: u64,
-    rollouts: usize,
-    max_rollouts: Option<usize>,
-    cost: Option<&Bound<'_, PyAny>>,
-    cost_name: Option<String>,
-    reproject: Option<&Bound<'_, PyAny>>,
-    threads: Option<usize>,
+    projection: Option<PySettings<'_>>,
+    run_threads: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> Result<(Py<PyAny>, PyRun, PyRun), Error> {
     if runs == 0 {
         return Err(Error::Value("runs must be at least 1".into()));
     }
-    if threads == Some(0) {
-        return Err(Error::Value("threads must be at least 1".into()));
+    if run_threads == Some(0) {
+        return Err(Error::Value("run_threads must be at least 1".into()));
     }
     let fatal = Fatal::default();
+    let s = match projection {
+        Some(p) => settings(p, &fatal)?,
+        None => ProjectionSettings::default(),
+    };
     // As in the CLI: "with projection" is the paper's policy; re-projection
     // (if asked for) is a third way of running.
     let config = ExperimentConfig {
         runs,
         seed,
-        projection: settings(rollouts, max_rollouts, cost, cost_name, None, &fatal)?,
-        reprojection: reproject_of(reproject)?,
+        reprojection: s.reproject,
+        projection: ProjectionSettings {
+            reproject: None,
+            ..s
+        },
     };
     let domain = scene.domain.clone();
     let total = if config.reprojection.is_some() { 3 } else { 2 } * runs;
@@ -383,7 +364,7 @@ pub fn experiment(
                         &|| stop.load(Ordering::Relaxed) || fatal.is_set(),
                     )
                 };
-                match threads {
+                match run_threads {
                     None => go(),
                     Some(t) => match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
                         Ok(pool) => pool.install(go),
@@ -451,46 +432,35 @@ pub fn experiment(
     ))
 }
 
-/// Scenario runs of the scene for each of `seeds`, in parallel on rayon
-/// (`threads`, default: every core) with the GIL released: the unit of work
-/// of a sweep. Returns one run dict per seed, in order (as `run` returns
-/// them, without task trees).
+/// Scenario runs of the scene for each of `seeds`, in parallel on a pool of
+/// `run_threads` threads (default: rayon's global pool, every core) with
+/// the GIL released, projecting as `projection` says (None: without
+/// projection): the unit of work of a sweep. Returns one run dict per seed,
+/// in order (as `run` returns them, without task trees).
 #[pyfunction]
-#[pyo3(signature = (scene, seeds, *, project=false, rollouts=4, max_rollouts=None, cost=None, reproject=None, threads=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scene, seeds, *, projection=None, run_threads=None))]
 pub fn scenario_runs(
     py: Python<'_>,
     scene: &PyScene,
     seeds: Vec<u64>,
-    project: bool,
-    rollouts: usize,
-    max_rollouts: Option<usize>,
-    cost: Option<&Bound<'_, PyAny>>,
-    reproject: Option<&Bound<'_, PyAny>>,
-    threads: Option<usize>,
+    projection: Option<PySettings<'_>>,
+    run_threads: Option<usize>,
 ) -> Result<Vec<Py<PyAny>>, Error> {
     use rayon::prelude::*;
-    if threads == Some(0) {
-        return Err(Error::Value("threads must be at least 1".into()));
+    if run_threads == Some(0) {
+        return Err(Error::Value("run_threads must be at least 1".into()));
     }
     let fatal = Fatal::default();
-    let s = settings(
-        rollouts,
-        max_rollouts,
-        cost,
-        None,
-        reproject_of(reproject)?,
-        &fatal,
-    )?;
+    let projection = projection.map(|p| settings(p, &fatal)).transpose()?;
     let domain = scene.domain.clone();
     let runs = py.detach(move || -> Result<Vec<ScenarioRun>, FetchDeliverError> {
         let go = || {
             seeds
                 .par_iter()
-                .map(|&seed| run_scenario(&domain, seed, project.then(|| s.clone())))
+                .map(|&seed| run_scenario(&domain, seed, projection.clone()))
                 .collect::<Result<Vec<_>, _>>()
         };
-        match threads {
+        match run_threads {
             None => go(),
             Some(t) => match rayon::ThreadPoolBuilder::new().num_threads(t).build() {
                 Ok(pool) => pool.install(go),
