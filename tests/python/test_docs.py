@@ -24,11 +24,12 @@ def test_package_docstring_example_runs(capsys) -> None:  # type: ignore[no-unty
 
 
 def test_function_docstring_examples_run() -> None:
-    """The examples in the docstrings of run, project and experiment (a
-    Python backend, a Python cost function, an experiment) run as written."""
+    """The examples in the docstrings of run, project, experiment and
+    ProjectionSettings (a Python backend, a Python cost function, an
+    experiment, the defaults and a refused value) run as written."""
     import doctest
 
-    for f in (prospect.run, prospect.project, prospect.experiment):
+    for f in (prospect.run, prospect.project, prospect.experiment, prospect.ProjectionSettings):
         assert f.__doc__ is not None and ">>>" in f.__doc__, f.__name__
         runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
         for test in doctest.DocTestFinder().find(f, f.__name__, globs={"prospect": prospect}):
