@@ -54,6 +54,7 @@
 mod designator;
 mod error;
 mod kind;
+pub mod lex;
 mod parse;
 mod pose;
 mod print;

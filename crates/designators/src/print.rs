@@ -3,7 +3,8 @@
 
 use std::fmt::{self, Write};
 
-use crate::parse::{Atom, classify_atom, is_delimiter};
+use crate::lex::number;
+use crate::parse::is_delimiter;
 use crate::{Designator, Pose, Value};
 
 /// Writes `name` as a bare symbol if it reads back as one, else quoted as
@@ -27,7 +28,7 @@ fn is_bare_symbol(name: &str) -> bool {
     !name.is_empty()
         && !name.starts_with('#')
         && !name.chars().any(is_delimiter)
-        && matches!(classify_atom(name), Atom::Symbol)
+        && number(name).is_none()
 }
 
 /// Writes a real number so that it reads back bit-exactly (`{:?}` is the

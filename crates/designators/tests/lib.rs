@@ -2,5 +2,6 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod grounding_chain;
+mod lexer;
 mod syntax_errors;
 mod syntax_roundtrip;

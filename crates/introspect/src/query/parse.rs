@@ -13,6 +13,7 @@ use std::collections::HashMap;
 use crate::IntrospectError;
 use crate::query::{Arg, Binding, Goal, PREDICATES, Query};
 use prospect_designators::Position;
+use prospect_designators::lex::{Lexer, Quote, Syntax, TokenKind, number};
 
 /// Parses `text` into a [`Query`], checking every predicate exists with
 /// that arity.
@@ -31,10 +32,7 @@ use prospect_designators::Position;
 /// ```
 pub fn parse_query(text: &str) -> Result<Query, IntrospectError> {
     let mut p = Parser {
-        text,
-        offset: 0,
-        line: 1,
-        column: 1,
+        lexer: Lexer::new(text, SYNTAX),
         vars: HashMap::new(),
         names: Vec::new(),
     };
@@ -43,19 +41,16 @@ pub fn parse_query(text: &str) -> Result<Query, IntrospectError> {
         goals.push(p.goal()?);
         let t = p.next()?;
         match t.tok {
-            Tok::Comma => continue,
-            Tok::Dot => {
+            Tok::Punct(',') => continue,
+            Tok::Punct('.') => {
                 let end = p.next()?;
                 if !matches!(end.tok, Tok::End) {
-                    return p.error(
-                        end.pos,
-                        format!("expected the end after ., found {}", end.tok),
-                    );
+                    return expected("the end after .", &end);
                 }
                 break;
             }
             Tok::End => break,
-            other => return p.error(t.pos, format!("expected , or the end, found {other}")),
+            _ => return expected(", or the end", &t),
         }
     }
     Ok(Query {
@@ -64,31 +59,37 @@ pub fn parse_query(text: &str) -> Result<Query, IntrospectError> {
     })
 }
 
-#[derive(Debug)]
+/// The tokens of the query language: `%` comments, Variables, atoms (bare
+/// or quoted) and numbers.
+const SYNTAX: Syntax = Syntax {
+    comment: '%',
+    punctuation: &['(', ')', ',', '.'],
+    quotes: &[
+        Quote {
+            mark: '\'',
+            c_escapes: false,
+            name: "quoted atom",
+        },
+        Quote {
+            mark: '"',
+            c_escapes: false,
+            name: "quoted atom",
+        },
+    ],
+    word_start: |c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'),
+    word_continues: |first, c| match first {
+        'A'..='Z' | '_' => c.is_ascii_alphanumeric() || c == '_',
+        'a'..='z' => c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '/' | '#' | ':'),
+        _ => c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+'),
+    },
+};
+
 enum Tok {
-    Open,
-    Close,
-    Comma,
-    Dot,
+    Punct(char),
     Var(String),
     Atom(String),
     Number(f64),
     End,
-}
-
-impl std::fmt::Display for Tok {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Tok::Open => f.write_str("("),
-            Tok::Close => f.write_str(")"),
-            Tok::Comma => f.write_str(","),
-            Tok::Dot => f.write_str("."),
-            Tok::Var(v) => f.write_str(v),
-            Tok::Atom(a) => f.write_str(a),
-            Tok::Number(x) => write!(f, "{x}"),
-            Tok::End => f.write_str("the end of the query"),
-        }
-    }
 }
 
 struct Token {
@@ -96,114 +97,46 @@ struct Token {
     pos: Position,
 }
 
+/// `expected {what}, found {t}`, at `t`.
+fn expected<T>(what: &str, t: &Token) -> Result<T, IntrospectError> {
+    let found = match &t.tok {
+        Tok::Punct(c) => c.to_string(),
+        Tok::Var(s) | Tok::Atom(s) => s.clone(),
+        Tok::Number(x) => x.to_string(),
+        Tok::End => "the end of the query".into(),
+    };
+    let message = format!("expected {what}, found {found}");
+    Err(IntrospectError::Parse {
+        position: t.pos,
+        message,
+    })
+}
+
 struct Parser<'a> {
-    text: &'a str,
-    offset: usize,
-    line: u32,
-    column: u32,
+    lexer: Lexer<'a>,
     vars: HashMap<String, usize>,
     names: Vec<String>,
 }
 
-fn is_atom_char(c: char) -> bool {
-    c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '/' | '#' | ':')
-}
-
 impl Parser<'_> {
-    fn error<T>(&self, position: Position, message: String) -> Result<T, IntrospectError> {
-        Err(IntrospectError::Parse { position, message })
-    }
-
-    fn pos(&self) -> Position {
-        Position {
-            line: self.line,
-            column: self.column,
-            offset: self.offset,
-        }
-    }
-
-    fn peek(&self) -> Option<char> {
-        self.text[self.offset..].chars().next()
-    }
-
-    fn bump(&mut self) -> Option<char> {
-        let c = self.peek()?;
-        self.offset += c.len_utf8();
-        if c == '\n' {
-            self.line += 1;
-            self.column = 1;
-        } else {
-            self.column += 1;
-        }
-        Some(c)
-    }
-
-    fn take_while(&mut self, f: impl Fn(char) -> bool) -> &str {
-        let start = self.offset;
-        while self.peek().is_some_and(&f) {
-            self.bump();
-        }
-        &self.text[start..self.offset]
-    }
-
     fn next(&mut self) -> Result<Token, IntrospectError> {
-        while let Some(c) = self.peek() {
-            if c.is_whitespace() {
-                self.bump();
-            } else if c == '%' {
-                // Prolog comment to the end of the line.
-                while self.bump().is_some_and(|c| c != '\n') {}
-            } else {
-                break;
-            }
-        }
-        let pos = self.pos();
-        let Some(c) = self.peek() else {
-            return Ok(Token { tok: Tok::End, pos });
+        let error = |position, message| Err(IntrospectError::Parse { position, message });
+        let (kind, pos) = match self.lexer.next_token() {
+            Ok(t) => (t.kind, t.position),
+            Err(e) => return error(e.position, e.message),
         };
-        let tok = match c {
-            '(' | ')' | ',' | '.' => {
-                self.bump();
-                match c {
-                    '(' => Tok::Open,
-                    ')' => Tok::Close,
-                    ',' => Tok::Comma,
-                    _ => Tok::Dot,
-                }
-            }
-            '\'' | '"' => {
-                self.bump();
-                let mut s = String::new();
-                loop {
-                    match self.bump() {
-                        None => return self.error(pos, "unterminated quoted atom".into()),
-                        Some('\\') => match self.bump() {
-                            Some(e) => s.push(e),
-                            None => return self.error(pos, "unterminated quoted atom".into()),
-                        },
-                        Some(q) if q == c => break,
-                        Some(ch) => s.push(ch),
-                    }
-                }
-                Tok::Atom(s)
-            }
-            c if c.is_ascii_uppercase() || c == '_' => Tok::Var(
-                self.take_while(|c| c.is_ascii_alphanumeric() || c == '_')
-                    .to_owned(),
-            ),
-            c if c.is_ascii_lowercase() => Tok::Atom(self.take_while(is_atom_char).to_owned()),
-            c if c.is_ascii_digit() || c == '-' => {
-                let word =
-                    self.take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+'));
-                match word.parse::<f64>() {
-                    Ok(x) if word.bytes().any(|b| b.is_ascii_digit()) => Tok::Number(x),
-                    _ => {
-                        let w = word.to_owned();
-                        return self.error(pos, format!("{w} is not a number"));
-                    }
-                }
-            }
-            other => return self.error(pos, format!("unexpected character {other:?}")),
+        let tok = match kind {
+            TokenKind::Punct(c) => Tok::Punct(c),
+            TokenKind::Quoted { text, .. } => Tok::Atom(text),
+            TokenKind::Word(w) => match w.chars().next() {
+                Some('A'..='Z' | '_') => Tok::Var(w.to_owned()),
+                Some('a'..='z') => Tok::Atom(w.to_owned()),
+                _ => match number(w) {
+                    Some(x) => Tok::Number(x),
+                    None => return error(pos, format!("{w} is not a number")),
+                },
+            },
+            TokenKind::End => Tok::End,
         };
         Ok(Token { tok, pos })
     }
@@ -226,35 +159,26 @@ impl Parser<'_> {
         let t = self.next()?;
         let (name, position) = match t.tok {
             Tok::Atom(a) => (a, t.pos),
-            other => return self.error(t.pos, format!("expected a predicate call, found {other}")),
+            _ => return expected("a predicate call", &t),
         };
         let open = self.next()?;
-        if !matches!(open.tok, Tok::Open) {
-            return self.error(
-                open.pos,
-                format!("expected ( after {name}, found {}", open.tok),
-            );
+        if !matches!(open.tok, Tok::Punct('(')) {
+            return expected(&format!("( after {name}"), &open);
         }
         let mut args = Vec::new();
         loop {
             let t = self.next()?;
-            let arg = match t.tok {
+            args.push(match t.tok {
                 Tok::Var(v) => Arg::Var(self.var(v)),
                 Tok::Atom(a) => Arg::Const(Binding::Atom(a)),
                 Tok::Number(x) => Arg::Const(Binding::Number(x)),
-                other => return self.error(t.pos, format!("expected an argument, found {other}")),
-            };
-            args.push(arg);
+                _ => return expected("an argument", &t),
+            });
             let sep = self.next()?;
             match sep.tok {
-                Tok::Comma => {}
-                Tok::Close => break,
-                other => {
-                    return self.error(
-                        sep.pos,
-                        format!("expected , or ) after an argument, found {other}"),
-                    );
-                }
+                Tok::Punct(',') => {}
+                Tok::Punct(')') => break,
+                _ => return expected(", or ) after an argument", &sep),
             }
         }
         if !PREDICATES
