@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nalgebra::Isometry3;
-use prospect_world::loader::{LoadConfig, expand_path, load_environment, load_robot, read_urdf};
+use prospect_world::loader::{
+    LoadConfig, expand_path, load_environment, load_robot, one_line_toml_error, read_urdf,
+};
 use prospect_world::{
     Body, CollisionQuery, Geometry, ObjectModel, StaticWorld, SupportSurface, World,
 };
@@ -622,21 +624,6 @@ fn half_height_of(geometry: &Geometry) -> f64 {
                 });
             if lo.is_finite() { (hi - lo) / 2.0 } else { 0.0 }
         }
-    }
-}
-
-/// toml's messages span several lines (a snippet of the file); the CLI wants
-/// one line with the position.
-fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
-    let message = e.message().trim().to_string();
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-            format!("line {line}, column {column}: {message}")
-        }
-        None => message,
     }
 }
 

@@ -212,9 +212,18 @@ pub fn read_description(path: &Path) -> Result<RobotDescription, WorldError> {
     })
 }
 
-/// toml's own messages quote the file over several lines; errors are one
-/// line: `line L, column C: message`.
-fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
+/// A TOML error on one line, `line L, column C: message` (toml's own
+/// messages quote the file over several lines); the message alone if the
+/// error has no position. `text` is the text that failed to parse.
+///
+/// ```
+/// let text = "a = 1\nb = [1,\n";
+/// let e = toml::from_str::<toml::Table>(text).unwrap_err();
+/// let line = prospect_world::loader::one_line_toml_error(text, &e);
+/// assert!(line.starts_with("line 2, column 8: unclosed array"), "{line}");
+/// assert!(!line.contains('\n'), "{line}");
+/// ```
+pub fn one_line_toml_error(text: &str, e: &toml::de::Error) -> String {
     let message = e.message().trim().replace('\n', " ");
     match e.span() {
         Some(span) => {
