@@ -7,7 +7,7 @@
 //! Each rollout has its own fork, process modules, RNG (seeded from the run
 //! seed and the rollout index) and task tree; nothing mutable is shared, so
 //! the choice is the same on any number of threads. A rollout that panics
-//! (a bug, a user callback) is recorded as [`RolloutOutcome::Panicked`];
+//! (a bug, a user callback) is recorded as [`Panicked`](prospect_projection::RolloutOutcome::Panicked);
 //! the others go on.
 
 use std::sync::Arc;
@@ -15,7 +15,7 @@ use std::sync::Arc;
 use prospect_designators::Designator;
 use prospect_introspect::FailureStats;
 use prospect_plan_core::{Ctx, FailureClass, PlanResult, RunConfig};
-use prospect_projection::{ProjectionOptions, RolloutId, RolloutOutcome, RolloutStart};
+use prospect_projection::{ProjectionOptions, RolloutId, RolloutStart, RolloutSummary};
 use prospect_world::World;
 use serde::Serialize;
 
@@ -37,10 +37,7 @@ pub type Rollout = prospect_projection::Rollout<Parameters>;
 ///
 /// Its JSON (the CLI's `project --json`, the recordings, Python's
 /// `to_dict()`) is flat: `object`, `cost_function`, `chosen`, `wall_ms` and
-/// `rollouts`, each rollout with `index`, `seed`, `success`, `parameters`,
-/// `failures` (how many were raised), `outcome` (`null` when it succeeded,
-/// else the failure class or the outcome's name and why), `cost`,
-/// `sim_time_s`, `wall_ms`, `wall_start_ms` and `wall_thread`.
+/// `rollouts`, each rollout its [`RolloutSummary`].
 #[derive(Debug, Clone)]
 pub struct ProjectionRecord {
     /// The object projected for.
@@ -51,66 +48,11 @@ pub struct ProjectionRecord {
     pub record: prospect_projection::ProjectionRecord<Parameters>,
 }
 
-/// A rollout as [`ProjectionRecord`]'s JSON has it (see there).
-#[derive(Debug, Clone, Serialize)]
-pub struct RolloutJson<'a> {
-    /// Its index in the projection.
-    pub index: usize,
-    /// Its seed.
-    pub seed: u64,
-    /// Whether it succeeded.
-    pub success: bool,
-    /// The parameters read from its task tree, if it succeeded.
-    pub parameters: Option<&'a Parameters>,
-    /// How many failures were raised in it, handled ones included.
-    pub failures: usize,
-    /// `None` when it succeeded, else [`outcome_text`].
-    pub outcome: Option<String>,
-    /// Its cost, if it succeeded.
-    pub cost: Option<f64>,
-    /// Simulated time the segment took (seconds).
-    pub sim_time_s: f64,
-    /// Wall time (milliseconds).
-    pub wall_ms: f64,
-    /// When it started, in milliseconds after the projection started.
-    pub wall_start_ms: f64,
-    /// The index of the rayon thread that ran it, in its pool.
-    pub wall_thread: Option<usize>,
-}
-
-impl<'a> From<&'a Rollout> for RolloutJson<'a> {
-    fn from(r: &'a Rollout) -> Self {
-        RolloutJson {
-            index: r.index,
-            seed: r.seed,
-            success: r.outcome.is_success(),
-            parameters: r.parameters.as_ref(),
-            failures: r.failures.total,
-            outcome: outcome_text(&r.outcome),
-            cost: r.cost,
-            sim_time_s: r.sim_time.as_secs_f64(),
-            wall_ms: r.wall_ms,
-            wall_start_ms: r.wall_start_ms,
-            wall_thread: r.wall_thread,
-        }
-    }
-}
-
-/// A rollout's outcome as one string: `None` when it succeeded, the class
-/// of the failure it ended with, or the outcome's name and why.
-pub fn outcome_text(outcome: &RolloutOutcome) -> Option<String> {
-    match outcome {
-        RolloutOutcome::Succeeded => None,
-        RolloutOutcome::Failed { failure } => Some(failure.class.name().to_owned()),
-        other => Some(other.to_string()),
-    }
-}
-
 impl Serialize for ProjectionRecord {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let rollouts: Vec<RolloutJson<'_>> =
-            self.record.rollouts.iter().map(RolloutJson::from).collect();
+        let rollouts: Vec<RolloutSummary<'_, Parameters>> =
+            self.record.rollouts.iter().map(Rollout::summary).collect();
         let mut s = serializer.serialize_struct("ProjectionRecord", 5)?;
         s.serialize_field("object", &self.object)?;
         s.serialize_field("rollouts", &rollouts)?;

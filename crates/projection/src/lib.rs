@@ -15,6 +15,6 @@ pub use options::ProjectionOptions;
 pub use outcome::RolloutOutcome;
 pub use project::project;
 pub use record::ProjectionRecord;
-pub use rollout::Rollout;
+pub use rollout::{Rollout, RolloutSummary};
 pub use rollout_id::{RolloutId, RolloutStart};
 pub use with_projected_task_tree::{WITH_PROJECTED_TASK_TREE, with_projected_task_tree};

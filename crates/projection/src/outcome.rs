@@ -79,6 +79,29 @@ impl RolloutOutcome {
     }
 }
 
+impl RolloutOutcome {
+    /// The outcome as one short string: `None` when it succeeded, the class
+    /// of the failure it ended with, or the outcome's name and why.
+    ///
+    /// ```
+    /// use prospect_plan_core::{Failure, FailureClass};
+    /// use prospect_projection::RolloutOutcome;
+    /// let failed = RolloutOutcome::Failed {
+    ///     failure: Failure::new(FailureClass::ObjectUnreachable, "no base location"),
+    /// };
+    /// assert_eq!(failed.brief().as_deref(), Some("object-unreachable"));
+    /// assert_eq!(RolloutOutcome::Succeeded.brief(), None);
+    /// assert_eq!(RolloutOutcome::NotRun.brief().as_deref(), Some("not-run"));
+    /// ```
+    pub fn brief(&self) -> Option<String> {
+        match self {
+            RolloutOutcome::Succeeded => None,
+            RolloutOutcome::Failed { failure } => Some(failure.class.name().to_owned()),
+            other => Some(other.to_string()),
+        }
+    }
+}
+
 impl std::fmt::Display for RolloutOutcome {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())?;

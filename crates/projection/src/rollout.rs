@@ -65,3 +65,70 @@ impl<P> Rollout<P> {
         }
     }
 }
+
+/// A rollout in brief, flat, as JSON and tables show it: everything but the
+/// task tree, with the outcome as one string and the failures as a count.
+#[derive(Debug, Clone, Serialize)]
+pub struct RolloutSummary<'a, P> {
+    /// Its index in the projection.
+    pub index: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// Whether it succeeded.
+    pub success: bool,
+    /// The parameters read from its task tree, if it succeeded.
+    pub parameters: Option<&'a P>,
+    /// How many failures were raised in it, handled ones included.
+    pub failures: usize,
+    /// `None` when it succeeded, else [`RolloutOutcome::brief`].
+    pub outcome: Option<String>,
+    /// Its cost, if it succeeded.
+    pub cost: Option<f64>,
+    /// Simulated time the segment took (seconds).
+    pub sim_time_s: f64,
+    /// Wall time (milliseconds).
+    pub wall_ms: f64,
+    /// When it started, in milliseconds after the projection started.
+    pub wall_start_ms: f64,
+    /// The index of the rayon thread that ran it, in its pool.
+    pub wall_thread: Option<usize>,
+}
+
+impl<P> Rollout<P> {
+    /// This rollout in brief.
+    ///
+    /// ```
+    /// use prospect_projection::{ProjectionOptions, project};
+    /// # use prospect_plan_core::{Plans, Program};
+    /// # use prospect_designators::Rules;
+    /// let program: Program<()> = Program::new(Plans::default(), Rules::default());
+    /// let record = project(
+    ///     &program,
+    ///     &ProjectionOptions { batch: 1, max_rollouts: 1, ..Default::default() },
+    ///     7,
+    ///     |_| (),
+    ///     |_, _| async { Ok(None) },
+    ///     |_| Some(1.5_f64),
+    ///     |r| r.parameters.unwrap_or(0.0),
+    /// );
+    /// let brief = record.rollouts[0].summary();
+    /// assert!(brief.success && brief.outcome.is_none());
+    /// assert_eq!(brief.parameters, Some(&1.5));
+    /// assert_eq!(serde_json::to_value(&brief).unwrap()["cost"], 1.5);
+    /// ```
+    pub fn summary(&self) -> RolloutSummary<'_, P> {
+        RolloutSummary {
+            index: self.index,
+            seed: self.seed,
+            success: self.outcome.is_success(),
+            parameters: self.parameters.as_ref(),
+            failures: self.failures.total,
+            outcome: self.outcome.brief(),
+            cost: self.cost,
+            sim_time_s: self.sim_time.as_secs_f64(),
+            wall_ms: self.wall_ms,
+            wall_start_ms: self.wall_start_ms,
+            wall_thread: self.wall_thread,
+        }
+    }
+}

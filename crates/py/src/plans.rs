@@ -28,7 +28,7 @@ use prospect_fetch_deliver::cost::CostFunction;
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment_until};
 use prospect_fetch_deliver::plans::projection_inputs;
 use prospect_fetch_deliver::projected::{
-    ProjectRequest, ProjectionRecord, Rollout, RolloutJson, project as project_rust,
+    ProjectRequest, ProjectionRecord, Rollout, project as project_rust,
 };
 use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
 use prospect_fetch_deliver::{FetchDeliverError, ProjectionSettings};
@@ -78,7 +78,7 @@ fn cost_function(cost: &Bound<'_, PyAny>, fatal: &Fatal) -> Result<CostFunction,
         name,
         Arc::new(move |rollout: &Rollout, from: BasePose| -> f64 {
             let outcome = Python::attach(|py| -> PyResult<f64> {
-                let d = serialize(py, &RolloutJson::from(rollout)).map_err(PyErr::from)?;
+                let d = serialize(py, &rollout.summary()).map_err(PyErr::from)?;
                 let tree = rollout.tree.clone().map(|tree| PyTaskTree { tree });
                 f.bind(py)
                     .call1((d, tree, (from.x, from.y, from.yaw)))?
@@ -205,7 +205,7 @@ fn record_to_py(py: Python<'_>, r: &ProjectionRecord) -> Result<PyRecord, Error>
         .iter()
         .map(|x| {
             Ok((
-                serialize(py, &RolloutJson::from(x))?,
+                serialize(py, &x.summary())?,
                 x.tree.clone().map(|tree| PyTaskTree { tree }),
             ))
         })
