@@ -235,6 +235,9 @@ pub struct Agent {
     pub projected_from: Option<crate::projected::ProjectedFrom>,
     /// A place base chosen by a re-projection while fetching, for delivering.
     pub pending_place_base: Option<prospect_designators::Pose>,
+    /// The objects the robot has fetched and not yet delivered or put down,
+    /// as picked up (with the arm and grasp): what the robot knows it holds.
+    pub held: Vec<prospect_designators::Designator>,
 }
 
 impl std::fmt::Debug for Agent {
@@ -258,6 +261,7 @@ impl Agent {
             projections: Vec::new(),
             projected_from: None,
             pending_place_base: None,
+            held: Vec::new(),
         }
     }
 }

@@ -45,6 +45,9 @@ pub struct TransportResult {
     pub grasp: Option<String>,
     /// The projection before fetching, if the run projects.
     pub projection: Option<ProjectionSummary>,
+    /// The objects the robot held (in the ground truth) when this transport
+    /// began: an earlier transport's object it did not put down.
+    pub held_at_start: Vec<String>,
 }
 
 /// What a projection did, in brief.
@@ -204,10 +207,12 @@ pub fn run_scenario(
             let mut outcomes = Vec::new();
             for d in designators {
                 let started = ctx.now().sim.as_secs_f64();
+                let held = ctx.with(|a| held_objects(a.pm.as_ref()));
                 let r = ctx.perform(d).await;
                 outcomes.push((
                     r.err().map(|f| f.class),
                     ctx.now().sim.as_secs_f64() - started,
+                    held,
                 ));
             }
             Ok(outcomes)
@@ -237,10 +242,11 @@ pub fn run_scenario(
             .map(|n| subtree_stats(&tree, &n.path))
             .unwrap_or_default();
         let (collision, reach) = paper_counts(&stats);
-        let (failure, sim) = outcomes
-            .get(i)
-            .cloned()
-            .unwrap_or((Some(FailureClass::Simple), 0.0));
+        let (failure, sim, held_at_start) =
+            outcomes
+                .get(i)
+                .cloned()
+                .unwrap_or((Some(FailureClass::Simple), 0.0, Vec::new()));
         let delivered = agent
             .pm
             .belief()
@@ -287,6 +293,7 @@ pub fn run_scenario(
                 .as_ref()
                 .and_then(|d| d.get_symbol("grasp").map(str::to_owned)),
             projection,
+            held_at_start,
         });
     }
     Ok(ScenarioRun {
@@ -298,6 +305,20 @@ pub fn run_scenario(
         tree,
         projections: agent.projections,
     })
+}
+
+/// The objects attached to the robot, in the ground truth (the belief of a
+/// backend without one), in the static world's order.
+fn held_objects(pm: &dyn ProcessModules) -> Vec<String> {
+    let world = pm.truth().unwrap_or(pm.belief());
+    world
+        .statics()
+        .objects()
+        .iter()
+        .zip(&world.state().objects)
+        .filter(|(_, s)| s.attached.is_some())
+        .map(|(o, _)| o.name.clone())
+        .collect()
 }
 
 /// The judge's view: where the ground truth has `object`. Only a simulated

@@ -226,6 +226,12 @@ fn hopeless_transports_raise_their_high_level_failure() {
                 ),
                 "T",
             );
+            // Putting the object down delivers it elsewhere; its tasks are not
+            // the transport's.
+            let raised: Vec<_> = raised
+                .into_iter()
+                .filter(|t| !t.path.as_str().contains("putting-down"))
+                .collect();
             assert_eq!(raised.len(), 1, "{what}:\n{tree}");
             let failed = tasks(
                 tree,
@@ -245,12 +251,19 @@ fn hopeless_transports_raise_their_high_level_failure() {
                         "F",
                     );
                     assert_eq!(fetched.len(), 1, "{what}");
+                    // Nothing was placed at the target: the only placing
+                    // that succeeded put the milk down again.
                     let placed = tasks(
                         tree,
                         "action_subtask(_, placing, P), task_outcome(P, succeeded)",
                         "P",
                     );
-                    assert!(placed.is_empty(), "{what}");
+                    assert!(
+                        placed
+                            .iter()
+                            .all(|p| p.path.as_str().contains("putting-down")),
+                        "{what}:\n{tree}"
+                    );
                 }
                 "searching" => {
                     // Every look failed, and nothing after the search started.
@@ -307,5 +320,77 @@ fn a_base_goal_behind_a_wall_is_unreachable() {
         let r = pm.navigate(outside);
         let f = r.expect_err("drove through the wall");
         assert!(f.is_a(FailureClass::NavigationPoseUnreachable), "{f}");
+    }
+}
+
+/// The scene, if its robot's files are installed (TIAGo needs
+/// example-robot-data); without them the test says so and checks nothing,
+/// unless PROSPECT_REQUIRE_REFERENCES=1.
+fn scene_if_installed(
+    name: &str,
+    needs_example_robot_data: bool,
+) -> Option<prospect_fetch_deliver::Scene> {
+    if needs_example_robot_data && std::env::var_os("PROSPECT_EXAMPLE_ROBOT_DATA").is_none() {
+        assert!(
+            std::env::var("PROSPECT_REQUIRE_REFERENCES").as_deref() != Ok("1"),
+            "PROSPECT_EXAMPLE_ROBOT_DATA is not set and PROSPECT_REQUIRE_REFERENCES=1"
+        );
+        eprintln!(
+            "skipped: PROSPECT_EXAMPLE_ROBOT_DATA is not set ({name} needs example-robot-data)"
+        );
+        return None;
+    }
+    Some(common::scene(name))
+}
+
+/// A delivery that fails for good puts the object down and frees the hand:
+/// the next transport is not hampered by it, on the two-armed PR2 and on the
+/// one-armed TIAGo alike, with and without projection.
+#[test]
+fn a_failed_delivery_puts_the_object_down_and_frees_the_hand() {
+    for (name, tiago) in [
+        ("undeliverable_first", false),
+        ("undeliverable_first_tiago", true),
+    ] {
+        let Some(scene) = scene_if_installed(name, tiago) else {
+            continue;
+        };
+        let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
+        for (seed, projection) in [(1, false), (2, false), (3, true)] {
+            let what = format!("{name}, seed {seed}, projection {projection}");
+            let r = run_scenario(
+                &domain,
+                RunOptions::new(seed).projecting(projection.then(small_projection)),
+            )
+            .unwrap();
+            let tree = &r.tree;
+            let (milk, cup) = (&r.transports[0], &r.transports[1]);
+            assert_eq!(
+                milk.failure.as_deref(),
+                Some("object-undeliverable"),
+                "{what}"
+            );
+            assert!(
+                !milk.success,
+                "{what}: a put-down object counts as not delivered"
+            );
+            // The tree says what happened: the milk was put down ...
+            let put = tasks(
+                tree,
+                "action_subtask(_, putting-down, P), task_outcome(P, succeeded)",
+                "P",
+            );
+            assert_eq!(put.len(), 1, "{what}:\n{tree}");
+            assert!(put[0].path.as_str().starts_with("transporting/"), "{what}");
+            // ... out of the hand before the cup's transport began ...
+            assert!(milk.held_at_start.is_empty(), "{what}");
+            assert!(
+                cup.held_at_start.is_empty(),
+                "{what}: {:?}",
+                cup.held_at_start
+            );
+            // ... and the cup, fetched with the hand free, was delivered.
+            assert!(cup.success, "{what}: cup {:?}\n{tree}", cup.failure);
+        }
     }
 }

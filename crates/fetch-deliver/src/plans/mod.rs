@@ -22,6 +22,7 @@
 mod delivering;
 mod fetching;
 mod motions;
+mod putting_down;
 mod searching;
 mod transporting;
 
@@ -39,6 +40,7 @@ use motions::{
     arm_motion, detecting, detecting_motion, going, gripping, looking, looking_motion, moving_tcp,
     moving_torso, navigating, opening_gripper, parking_arms, releasing,
 };
+use putting_down::putting_down;
 use searching::searching;
 use transporting::transporting;
 
@@ -79,6 +81,7 @@ pub fn program() -> Program<Agent> {
     plans.register_action("placing", placing);
     plans.register_action("fetching", fetching);
     plans.register_action("delivering", delivering);
+    plans.register_action("putting-down", putting_down);
     plans.register_action("transporting", transporting);
     let mut rules = Rules::default();
     crate::rules::register(&mut rules);

@@ -2,7 +2,7 @@
 //! run projects; and the suggestion that projection gives the body.
 
 use prospect_designators::{Designator, Value};
-use prospect_plan_core::{Ctx, PlanResult};
+use prospect_plan_core::{Ctx, FailureClass, PlanResult};
 
 use super::{ArmGrasp, missing};
 use crate::domain::Agent;
@@ -90,6 +90,7 @@ pub async fn fetch_and_deliver(
     let held = held
         .and_then(|v| v.as_designator().cloned())
         .ok_or_else(|| missing("held object", object))?;
+    ctx.with(|a| a.held.push(held.clone()));
     let (arm, grasp) = (
         held.get_symbol("arm").unwrap_or_default().to_owned(),
         held.get_symbol("grasp").unwrap_or_default().to_owned(),
@@ -109,7 +110,12 @@ pub async fn fetch_and_deliver(
                 .with("suggested-pose", p),
         );
     }
-    ctx.perform(deliver).await
+    let delivered = ctx.perform(deliver).await;
+    if delivered.is_ok() {
+        let name = object.get_symbol("name");
+        ctx.with(|a| a.held.retain(|h| h.get_symbol("name") != name));
+    }
+    delivered
 }
 
 /// Transporting: search the object, then fetch and deliver it, projected
@@ -137,10 +143,45 @@ pub(super) async fn transporting(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     let found = found
         .and_then(|v| v.as_designator().cloned())
         .unwrap_or(object);
-    if ctx.with(|a| a.projection.is_some()) {
+    let result = if ctx.with(|a| a.projection.is_some()) {
         crate::projected::with_projected_task_tree(&ctx, &found, &target).await
     } else {
         fetch_and_deliver(&ctx, &found, &target, &Suggestion::default()).await
+    };
+    if let Err(f) = &result
+        && f.is_a(FailureClass::ObjectUndeliverable)
+    {
+        put_down(&ctx, &found).await;
+    }
+    result
+}
+
+/// After a failed delivery: if the robot still holds `object`, puts it down
+/// where it was found or on the nearest support surface, so that the next
+/// transports have the hand free. Whether that worked is in the task tree
+/// (a `putting-down` task); the transport fails either way.
+async fn put_down(ctx: &Ctx<Agent>, object: &Designator) {
+    let name = object.get_symbol("name");
+    let held = ctx.with(|a| {
+        let belief = a.pm.belief();
+        let in_hand = name
+            .and_then(|n| belief.statics().object_index(n).ok())
+            .and_then(|i| belief.state().objects.get(i))
+            .is_some_and(|o| o.attached.is_some());
+        let held = a
+            .held
+            .iter()
+            .find(|h| h.get_symbol("name") == name)
+            .cloned();
+        held.filter(|_| in_hand)
+    });
+    let Some(held) = held else { return };
+    let mut put = Designator::action("putting-down").with("object", held);
+    if let Some(p) = object.get_pose("pose") {
+        put = put.with("found-at", *p);
+    }
+    if ctx.perform(put).await.is_ok() {
+        ctx.with(|a| a.held.retain(|h| h.get_symbol("name") != name));
     }
 }
 
