@@ -11,8 +11,8 @@ use prospect_designators::{Designator, Resolver};
 
 use crate::clock::{Clock, Sleep, YieldNow};
 use crate::{
-    Failure, FailureClass, NodeId, PlanError, PlanResult, Plans, Program, RetryCounter, TaskPath,
-    TaskTree, TaskTreeBuilder, Timestamp,
+    Failure, FailureClass, FailureClasses, NodeId, PlanError, PlanResult, Plans, Program,
+    RetryCounter, TaskPath, TaskTree, TaskTreeBuilder, Timestamp,
 };
 
 /// Everything one run owns. Lives on the run's thread only.
@@ -20,6 +20,7 @@ pub(crate) struct RunShared<S> {
     pub(crate) state: RefCell<S>,
     pub(crate) resolver: RefCell<Resolver<S>>,
     pub(crate) plans: Arc<Plans<S>>,
+    pub(crate) failure_classes: Arc<FailureClasses>,
     pub(crate) tree: RefCell<TaskTreeBuilder>,
     pub(crate) clock: Rc<Clock>,
     pub(crate) error: RefCell<Option<PlanError>>,
@@ -127,6 +128,7 @@ impl<S: 'static> Ctx<S> {
         Program::from_shared(
             self.run.plans.clone(),
             self.run.resolver.borrow().rules().clone(),
+            self.run.failure_classes.clone(),
         )
     }
 

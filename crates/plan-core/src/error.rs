@@ -36,4 +36,14 @@ pub enum PlanError {
     /// run's state or observer), so the state cannot be handed back.
     #[error("a Ctx handle outlived its run; do not store Ctx in the run state")]
     CtxLeaked,
+    /// A domain's failure class cannot join the hierarchy
+    /// ([`FailureClasses::new`](crate::FailureClasses::new)): rename it or
+    /// fix its parents as the problem says.
+    #[error("failure class \"{name}\": {problem}")]
+    FailureClass {
+        /// The class's name.
+        name: String,
+        /// What is wrong with it.
+        problem: String,
+    },
 }

@@ -3,9 +3,9 @@
 use std::sync::Arc;
 
 use prospect_designators::{Pose, Value};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
-use crate::{FailureClass, TaskPath};
+use crate::{FailureClass, FailureClasses, TaskPath};
 
 /// A plan failure: a value, recorded in the task tree of the task that
 /// raised it and of every task it propagated through.
@@ -24,7 +24,7 @@ use crate::{FailureClass, TaskPath};
 /// assert!(f.is_a(FailureClass::Manipulation));
 /// assert_eq!(f.details.colliding_links, [("r_forearm_link".to_owned(), "shelf_2".to_owned())]);
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Failure {
     /// What kind of failure.
     pub class: FailureClass,
@@ -143,6 +143,74 @@ impl Failure {
             .iter()
             .find(|(k, _)| k == key)
             .map(|(_, v)| v)
+    }
+}
+
+/// A failure as serialized, its classes by name.
+#[derive(Deserialize)]
+struct Serialized {
+    class: String,
+    message: Arc<str>,
+    #[serde(default)]
+    details: Arc<FailureDetails>,
+    #[serde(default)]
+    origin: Option<TaskPath>,
+    #[serde(default)]
+    causes: Vec<Serialized>,
+}
+
+impl Serialized {
+    fn resolve(self, classes: &FailureClasses) -> Result<Failure, crate::UnknownFailureClass> {
+        Ok(Failure {
+            class: classes.parse(&self.class)?,
+            message: self.message,
+            details: self.details,
+            origin: self.origin,
+            causes: self
+                .causes
+                .into_iter()
+                .map(|c| c.resolve(classes))
+                .collect::<Result<_, _>>()?,
+        })
+    }
+}
+
+impl Failure {
+    /// Reads a failure as [`Serialize`] wrote it, its classes (and those of
+    /// its causes) resolved by [`FailureClasses::parse`]: the paper's and
+    /// `classes`' domain classes. A class name neither knows is an error
+    /// ([`UnknownFailureClass`](crate::UnknownFailureClass)'s message),
+    /// never another class.
+    ///
+    /// ```
+    /// use prospect_plan_core::{DomainClass, Failure, FailureClass as F, FailureClasses};
+    /// const PULL_BLOCKED: F =
+    ///     F::Domain(&DomainClass::new("drawer-pull-blocked", &[F::ManipulationLowLevel]));
+    /// let f = Failure::new(PULL_BLOCKED, "the arm cannot follow the drawer");
+    /// let json = serde_json::to_value(&f).unwrap();
+    /// assert_eq!(json["class"], "drawer-pull-blocked");
+    ///
+    /// let classes = FailureClasses::new([PULL_BLOCKED]).unwrap();
+    /// assert_eq!(Failure::deserialize_with(&json, &classes).unwrap(), f);
+    /// // Without the domain's classes, the name is not guessed.
+    /// let e = serde_json::from_value::<Failure>(json).unwrap_err();
+    /// assert_eq!(e.to_string(), "unknown failure class \"drawer-pull-blocked\"");
+    /// ```
+    pub fn deserialize_with<'de, D: Deserializer<'de>>(
+        deserializer: D,
+        classes: &FailureClasses,
+    ) -> Result<Failure, D::Error> {
+        Serialized::deserialize(deserializer)?
+            .resolve(classes)
+            .map_err(serde::de::Error::custom)
+    }
+}
+
+/// The paper's classes only; see [`Failure::deserialize_with`] for a
+/// domain's.
+impl<'de> Deserialize<'de> for Failure {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Failure::deserialize_with(d, &FailureClasses::default())
     }
 }
 

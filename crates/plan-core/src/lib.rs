@@ -23,7 +23,7 @@ pub use compose::{
 pub use ctx::Ctx;
 pub use error::PlanError;
 pub use failure::{Failure, FailureDetails};
-pub use failure_class::{FailureClass, UnknownFailureClass};
+pub use failure_class::{DomainClass, FailureClass, FailureClasses, UnknownFailureClass};
 pub use observer::{Observer, StatusChange, StatusCounts, StatusLog};
 pub use plans::{Plan, PlanResult, Plans};
 pub use program::{Program, Report, RunConfig};

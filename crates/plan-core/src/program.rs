@@ -11,7 +11,8 @@ use crate::clock::Clock;
 use crate::ctx::RunShared;
 use crate::executor::drive;
 use crate::{
-    Ctx, Failure, NodeId, Observer, PlanError, Plans, TaskTree, TaskTreeBuilder, Timestamp,
+    Ctx, Failure, FailureClasses, NodeId, Observer, PlanError, Plans, TaskTree, TaskTreeBuilder,
+    Timestamp,
 };
 
 /// The plans and reasoning rules of a domain, shared read-only by every
@@ -58,6 +59,7 @@ use crate::{
 pub struct Program<S> {
     plans: Arc<Plans<S>>,
     rules: Arc<Rules<S>>,
+    failure_classes: Arc<FailureClasses>,
 }
 
 impl<S> Clone for Program<S> {
@@ -65,6 +67,7 @@ impl<S> Clone for Program<S> {
         Program {
             plans: self.plans.clone(),
             rules: self.rules.clone(),
+            failure_classes: self.failure_classes.clone(),
         }
     }
 }
@@ -74,6 +77,7 @@ impl<S> std::fmt::Debug for Program<S> {
         f.debug_struct("Program")
             .field("plans", &self.plans)
             .field("rules", &self.rules)
+            .field("failure_classes", &self.failure_classes.domain())
             .finish()
     }
 }
@@ -119,16 +123,54 @@ pub struct Report<S, T = Option<prospect_designators::Value>> {
 }
 
 impl<S: 'static> Program<S> {
-    /// A program of `plans` and `rules`.
+    /// A program of `plans` and `rules`, whose failures are of the
+    /// paper's classes.
     pub fn new(plans: Plans<S>, rules: Rules<S>) -> Self {
         Program {
             plans: Arc::new(plans),
             rules: Arc::new(rules),
+            failure_classes: Arc::default(),
         }
     }
 
-    pub(crate) fn from_shared(plans: Arc<Plans<S>>, rules: Arc<Rules<S>>) -> Self {
-        Program { plans, rules }
+    /// The program with the failure classes its domain adds: what a reader
+    /// of its failures' names (a recording, a Python process module) needs
+    /// to know besides the paper's classes. Running does not need them: a
+    /// failure carries its class.
+    ///
+    /// ```
+    /// use prospect_designators::Rules;
+    /// use prospect_plan_core::{DomainClass, FailureClass as F, FailureClasses, Plans, Program};
+    /// const PULL_BLOCKED: F =
+    ///     F::Domain(&DomainClass::new("drawer-pull-blocked", &[F::ManipulationLowLevel]));
+    /// let program: Program<()> = Program::new(Plans::default(), Rules::default())
+    ///     .with_failure_classes(FailureClasses::new([PULL_BLOCKED]).unwrap());
+    /// assert_eq!(program.failure_classes().from_name("drawer-pull-blocked"), Some(PULL_BLOCKED));
+    /// ```
+    #[must_use]
+    pub fn with_failure_classes(self, classes: FailureClasses) -> Self {
+        Program {
+            failure_classes: Arc::new(classes),
+            ..self
+        }
+    }
+
+    pub(crate) fn from_shared(
+        plans: Arc<Plans<S>>,
+        rules: Arc<Rules<S>>,
+        failure_classes: Arc<FailureClasses>,
+    ) -> Self {
+        Program {
+            plans,
+            rules,
+            failure_classes,
+        }
+    }
+
+    /// The failure classes of the program's domain (the paper's, and those
+    /// given to [`with_failure_classes`](Self::with_failure_classes)).
+    pub fn failure_classes(&self) -> &FailureClasses {
+        &self.failure_classes
     }
 
     /// The plans.
@@ -181,6 +223,7 @@ impl<S: 'static> Program<S> {
             state: RefCell::new(state),
             resolver: RefCell::new(Resolver::new(self.rules.clone())),
             plans: self.plans.clone(),
+            failure_classes: self.failure_classes.clone(),
             tree: RefCell::new(TaskTreeBuilder::new(
                 &config.root_name,
                 clock.now(),

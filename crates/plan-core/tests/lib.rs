@@ -5,6 +5,7 @@ mod fixtures;
 
 mod composition_model;
 
+mod domain_failure_classes;
 mod failure_handling;
 mod failure_hierarchy;
 mod observer_log;
