@@ -17,7 +17,8 @@ pub struct FailureStats {
     pub trees: usize,
     /// Failures counted.
     pub total: usize,
-    /// By failure class.
+    /// By failure class: the paper's in the paper's order, then a
+    /// domain's classes (serialized by name, as all classes).
     pub by_class: BTreeMap<FailureClass, usize>,
     /// By the type of the action it happened in: the nearest action task
     /// at or above the task that raised it (a motion's failure counts for
@@ -99,7 +100,8 @@ impl FailureStats {
     }
 
     /// The number of failures whose class is `class` or below it (e.g. all
-    /// [`Navigation`](FailureClass::Navigation) failures).
+    /// [`Navigation`](FailureClass::Navigation) failures, a domain's
+    /// classes below it included).
     pub fn count_is_a(&self, class: FailureClass) -> usize {
         self.by_class
             .iter()

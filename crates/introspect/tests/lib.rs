@@ -3,6 +3,7 @@
 
 mod transport;
 
+mod domain_failure_classes;
 mod failure_stats;
 mod query_language;
 mod query_parse_errors;

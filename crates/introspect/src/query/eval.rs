@@ -3,7 +3,7 @@
 //! enumerates them).
 
 use prospect_designators::Value;
-use prospect_plan_core::{FailureClass, TaskNode, TaskPath, TaskTree, Timestamp};
+use prospect_plan_core::{TaskNode, TaskPath, TaskTree, Timestamp};
 use serde::Serialize;
 
 use crate::IntrospectError;
@@ -221,15 +221,14 @@ fn solve(tree: &TaskTree, goal: &Goal, a: &[Option<&Binding>]) -> Vec<Vec<Bindin
                 return Vec::new();
             };
             match atom(1) {
-                Some(c) => match FailureClass::from_name(c) {
-                    Some(class) if f.is_a(class) => {
-                        vec![vec![
-                            Binding::Failure(f.clone()),
-                            Binding::Atom(c.to_owned()),
-                        ]]
-                    }
-                    _ => Vec::new(),
-                },
+                // By name through the failure's own ancestors, so a
+                // domain's classes match with no list of them: a failure
+                // is a `C` exactly when `C` names its class or an ancestor.
+                Some(c) if f.class.is_a_named(c) => vec![vec![
+                    Binding::Failure(f.clone()),
+                    Binding::Atom(c.to_owned()),
+                ]],
+                Some(_) => Vec::new(),
                 None => vec![vec![
                     Binding::Failure(f.clone()),
                     Binding::Atom(f.class.name().to_owned()),
