@@ -44,6 +44,26 @@ pub enum RecordError {
         /// What is wrong with it.
         message: String,
     },
+    /// A task-tree message names a failure class the reader was not given:
+    /// a class the recorded domain added. Read the recording with that
+    /// domain's classes
+    /// ([`read_recording_with`](crate::read_recording_with)`(path,
+    /// program.failure_classes())`); a reader never turns it into another
+    /// class.
+    #[error(
+        "{}: task-tree message {index} on {topic}: unknown failure class \"{name}\" (a domain's class: read the recording with that domain's failure classes)",
+        path.display()
+    )]
+    UnknownFailureClass {
+        /// The file.
+        path: PathBuf,
+        /// The channel.
+        topic: String,
+        /// The message's position on the channel (0-based).
+        index: usize,
+        /// The class's name.
+        name: String,
+    },
     /// The recording holds no task tree (it was made by another program,
     /// or stopped before the first task).
     #[error("{}: the recording holds no task tree (no topic ending in /task_tree)", path.display())]

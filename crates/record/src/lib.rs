@@ -23,5 +23,5 @@ pub mod topics;
 pub mod writer;
 
 pub use error::RecordError;
-pub use loader::{RecordingContents, TopicInfo, read_recording};
+pub use loader::{RecordingContents, TopicInfo, read_recording, read_recording_with};
 pub use writer::Recording;

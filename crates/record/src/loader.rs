@@ -2,14 +2,19 @@
 //! schemas and message counts, and the task trees of its streams rebuilt
 //! from the task-tree channels. A file cut short (a killed writer) yields
 //! what it holds up to the cut, and says where it stopped.
+//!
+//! Failure classes are read by name: the paper's always, a domain's with
+//! the [`FailureClasses`] the domain hands over ([`read_recording_with`]).
+//! A class the reader was not given is
+//! [`RecordError::UnknownFailureClass`], never another class.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use prospect_plan_core::TaskTree;
+use prospect_plan_core::{FailureClasses, TaskTree};
 
 use crate::error::RecordError;
-use crate::task_status::{TaskStatusMessage, TreeBuilder};
+use crate::task_status::{TaskStatusMessage, TreeBuilder, Unreadable};
 use crate::topics::{StreamName, TASK_TREE};
 
 /// One topic of a recording.
@@ -64,8 +69,20 @@ fn rollout_order(name: &str) -> (String, usize) {
     }
 }
 
-/// Reads the recording at `path`.
+/// Reads the recording at `path`, whose failures are of the paper's
+/// classes (a domain's class is
+/// [`RecordError::UnknownFailureClass`]; see [`read_recording_with`]).
 pub fn read_recording(path: &Path) -> Result<RecordingContents, RecordError> {
+    read_recording_with(path, &FailureClasses::default())
+}
+
+/// Reads the recording at `path`, whose failures are of the paper's classes
+/// or of `classes` (those the recorded domain added, e.g.
+/// `program.failure_classes()`).
+pub fn read_recording_with(
+    path: &Path,
+    classes: &FailureClasses,
+) -> Result<RecordingContents, RecordError> {
     let bytes = std::fs::read(path).map_err(|source| RecordError::Io {
         path: path.to_owned(),
         source,
@@ -110,8 +127,15 @@ pub fn read_recording(path: &Path) -> Result<RecordingContents, RecordError> {
                 index: *index,
                 message,
             };
-            let m: TaskStatusMessage =
-                serde_json::from_slice(&message.data).map_err(|e| bad(e.to_string()))?;
+            let m = TaskStatusMessage::read(&message.data, classes).map_err(|e| match e {
+                Unreadable::Json(e) => bad(e.to_string()),
+                Unreadable::UnknownClass(name) => RecordError::UnknownFailureClass {
+                    path: path.to_owned(),
+                    topic: channel.topic.clone(),
+                    index: *index,
+                    name,
+                },
+            })?;
             builder.add(&m).map_err(bad)?;
             *index += 1;
         }

@@ -11,7 +11,7 @@ use prospect_fetch_deliver::experiment::{ExperimentReport, Summary};
 use prospect_fetch_deliver::pose::base_of;
 use prospect_fetch_deliver::scenario::ScenarioRun;
 use prospect_fetch_deliver::stats::Estimate;
-use prospect_plan_core::{Status, TaskNode, TaskTree};
+use prospect_plan_core::{FailureClass, Status, TaskNode, TaskTree};
 use prospect_world::World;
 
 /// Where a base pose came from.
@@ -58,12 +58,15 @@ fn outcome_color(outcome: &str) -> &'static str {
         .map_or("#7f7f7f", |(_, c)| c)
 }
 
-fn legend_class(class: &str) -> String {
-    if OUTCOME_COLORS.iter().any(|(o, _)| *o == class) {
-        class.to_owned()
-    } else {
-        "other failure".to_owned()
-    }
+/// The legend's class of `class`: the first of [`OUTCOME_COLORS`] it is
+/// (a domain's class takes the colour of the paper's class it is below),
+/// else `other failure`.
+fn legend_class(class: FailureClass) -> String {
+    OUTCOME_COLORS
+        .iter()
+        .find(|(o, _)| class.is_a_named(o))
+        .map_or("other failure", |(o, _)| o)
+        .to_owned()
 }
 
 /// The base poses a task tree drove to (`going` motions), each with
@@ -84,7 +87,7 @@ pub fn base_poses(tree: &TaskTree, source: PoseSource) -> Vec<MapPose> {
             Status::Failed => n
                 .failure
                 .as_ref()
-                .map_or("other failure".to_owned(), |f| legend_class(f.class.name())),
+                .map_or("other failure".to_owned(), |f| legend_class(f.class)),
             _ => after_navigation(tree, n),
         };
         out.push(MapPose {
@@ -108,7 +111,7 @@ fn after_navigation(tree: &TaskTree, going: &TaskNode) -> String {
         Some(s) if s.status == Status::Failed => s
             .failure
             .as_ref()
-            .map_or("other failure".to_owned(), |f| legend_class(f.class.name())),
+            .map_or("other failure".to_owned(), |f| legend_class(f.class)),
         _ => "reached".to_owned(),
     }
 }
@@ -955,6 +958,54 @@ mod tests {
                 assert!(!a.overlaps(b), "{a:?} {b:?}");
             }
         }
+    }
+
+    /// A domain's class below a class of the legend takes its colour on
+    /// the map, and shows by its own name in the tree.
+    #[test]
+    fn a_domain_class_is_coloured_as_the_paper_s_class_above_it() {
+        use prospect_designators::{Designator, Pose};
+        use prospect_plan_core::{
+            DomainClass, Failure, FailureClass as F, NodeId, TaskTreeBuilder, Timestamp,
+        };
+        const BASE_ON_RUG: F = F::Domain(&DomainClass::new(
+            "base-goal-on-rug",
+            &[F::NavigationGoalInCollision],
+        ));
+        const DRAWER_STUCK: F = F::Domain(&DomainClass::new(
+            "drawer-stuck",
+            &[F::ManipulationLowLevel],
+        ));
+        let t = Timestamp::default();
+        let mut b = TaskTreeBuilder::new("top-level", t, None);
+        for (x, class) in [(1.0, BASE_ON_RUG), (2.0, DRAWER_STUCK)] {
+            let pose = Pose::new([x, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]);
+            let going = b.create(
+                NodeId::ROOT,
+                "going",
+                Some(Kind::Motion),
+                "going",
+                Some(Designator::motion("going").with("pose", pose)),
+                t,
+            );
+            b.start(going, t);
+            b.fail(going, Failure::new(class, "scripted"), t);
+        }
+        let tree = b.finish();
+        let outcomes: Vec<String> = base_poses(&tree, PoseSource::Rollout)
+            .into_iter()
+            .map(|p| p.outcome)
+            .collect();
+        assert_eq!(outcomes, ["navigation-goal-in-collision", "other failure"]);
+        let html = tree_html(&tree);
+        assert!(
+            html.contains("<span class=failure>base-goal-on-rug: scripted</span>"),
+            "{html}"
+        );
+        assert!(
+            html.contains("<span class=failure>drawer-stuck: scripted</span>"),
+            "{html}"
+        );
     }
 
     #[test]

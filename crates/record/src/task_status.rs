@@ -6,12 +6,19 @@
 //! `created`) carries what never changes (parent, name, index, path, kind,
 //! plan, the designator as given); later messages carry the grounded
 //! designator once it is known, and the failure when the task fails.
+//!
+//! A failure's class is written by name, a domain's classes as the paper's.
+//! Reading it back needs the domain's classes
+//! ([`FailureClasses`], e.g. `Program::failure_classes`): a class name the
+//! reader was not given is an error
+//! ([`RecordError::UnknownFailureClass`](crate::RecordError::UnknownFailureClass)),
+//! never another class.
 
 use std::collections::BTreeMap;
 
 use prospect_designators::{Kind, parse_designator};
 use prospect_plan_core::{
-    Failure, NodeId, SimTime, Status, TaskNode, TaskPath, TaskTree, Timestamp,
+    Failure, FailureClasses, NodeId, SimTime, Status, TaskNode, TaskPath, TaskTree, Timestamp,
 };
 use serde::{Deserialize, Serialize};
 
@@ -49,7 +56,7 @@ pub const SCHEMA: &str = r##"{
       "type": ["object", "null"],
       "description": "the failure the task ended with",
       "properties": {
-        "class": {"type": "string", "description": "failure class, e.g. manipulation-goal-in-collision"},
+        "class": {"type": "string", "description": "failure class, e.g. manipulation-goal-in-collision, or one the domain added"},
         "message": {"type": "string"},
         "origin": {"type": ["string", "null"], "description": "path of the task that raised it"},
         "details": {"type": "object", "description": "colliding_links [[a, b]], ik_residual, pose, extra"}
@@ -58,7 +65,9 @@ pub const SCHEMA: &str = r##"{
   }
 }"##;
 
-/// One message of the task-tree channel.
+/// One message of the task-tree channel. Its `Deserialize` knows the
+/// paper's failure classes only; [`TaskStatusMessage::from_json`] reads a
+/// domain's too.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TaskStatusMessage {
     /// [`SCHEMA_VERSION`].
@@ -109,7 +118,80 @@ fn one() -> u32 {
     1
 }
 
+/// Why a message could not be read.
+#[derive(Debug)]
+pub(crate) enum Unreadable {
+    /// Not a message of the schema.
+    Json(serde_json::Error),
+    /// Its failure (or a cause) names a class the reader was not given.
+    UnknownClass(String),
+}
+
+/// The first class name of `failure` (a failure's JSON) or of its causes
+/// that `classes` does not know.
+fn unknown_class<'a>(failure: &'a serde_json::Value, classes: &FailureClasses) -> Option<&'a str> {
+    if let Some(name) = failure.get("class").and_then(serde_json::Value::as_str)
+        && classes.from_name(name).is_none()
+    {
+        return Some(name);
+    }
+    failure
+        .get("causes")
+        .and_then(serde_json::Value::as_array)
+        .into_iter()
+        .flatten()
+        .find_map(|c| unknown_class(c, classes))
+}
+
 impl TaskStatusMessage {
+    /// Reads a message from its JSON, resolving failure classes by
+    /// `classes` (the paper's and a domain's). `Err` names the first class
+    /// it does not know, or says how the JSON is not a message.
+    ///
+    /// ```
+    /// use prospect_plan_core::{DomainClass, FailureClass as F, FailureClasses};
+    /// use prospect_record::task_status::TaskStatusMessage;
+    /// const PULL_BLOCKED: F =
+    ///     F::Domain(&DomainClass::new("drawer-pull-blocked", &[F::ManipulationLowLevel]));
+    /// let json = br#"{"version": 1, "stream": "reality", "time_s": 1.0, "sim_ns": 1000000000,
+    ///     "wall_ns": 5, "id": 3, "name": "pulling", "path": "opening/pulling",
+    ///     "prev": "running", "status": "failed",
+    ///     "failure": {"class": "drawer-pull-blocked", "message": "the arm cannot follow"}}"#;
+    /// let classes = FailureClasses::new([PULL_BLOCKED]).unwrap();
+    /// let m = TaskStatusMessage::from_json(json, &classes).unwrap();
+    /// assert_eq!(m.failure.unwrap().class, PULL_BLOCKED);
+    /// let e = TaskStatusMessage::from_json(json, &FailureClasses::default()).unwrap_err();
+    /// assert_eq!(e, "unknown failure class \"drawer-pull-blocked\" (read with the domain's failure classes)");
+    /// ```
+    pub fn from_json(data: &[u8], classes: &FailureClasses) -> Result<Self, String> {
+        Self::read(data, classes).map_err(|e| match e {
+            Unreadable::Json(e) => e.to_string(),
+            Unreadable::UnknownClass(name) => {
+                format!("unknown failure class {name:?} (read with the domain's failure classes)")
+            }
+        })
+    }
+
+    /// [`from_json`](Self::from_json) with the reason typed.
+    pub(crate) fn read(data: &[u8], classes: &FailureClasses) -> Result<Self, Unreadable> {
+        let mut value: serde_json::Value =
+            serde_json::from_slice(data).map_err(Unreadable::Json)?;
+        let failure = value
+            .as_object_mut()
+            .and_then(|o| o.remove("failure"))
+            .filter(|f| !f.is_null());
+        let mut message: TaskStatusMessage =
+            serde_json::from_value(value).map_err(Unreadable::Json)?;
+        if let Some(f) = failure {
+            if let Some(name) = unknown_class(&f, classes) {
+                return Err(Unreadable::UnknownClass(name.to_owned()));
+            }
+            message.failure =
+                Some(Failure::deserialize_with(&f, classes).map_err(Unreadable::Json)?);
+        }
+        Ok(message)
+    }
+
     /// The message of one observed change of `node`.
     pub fn of(
         stream: &str,
@@ -344,6 +426,52 @@ mod tests {
         );
         assert_eq!(n.ended.map(|e| e.sim), Some(SimTime(2_000_000_000)));
         assert_eq!(tree.get(nav2).unwrap().path.as_str(), "navigating#2");
+    }
+
+    /// A domain's class in a cause is found too: read with the domain's
+    /// classes it resolves, without them it is named, not replaced.
+    #[test]
+    fn a_domain_class_among_the_causes_is_resolved_or_named() {
+        use prospect_plan_core::DomainClass;
+        const STUCK: FailureClass = FailureClass::Domain(&DomainClass::new(
+            "drawer-stuck",
+            &[FailureClass::ManipulationLowLevel],
+        ));
+        let failure = Failure::new(STUCK, "the drawer did not move")
+            .escalate(FailureClass::ObjectUnreachable, "no base pose worked");
+        let mut b = TaskTreeBuilder::new("top-level", Timestamp::default(), None);
+        b.fail(NodeId::ROOT, failure.clone(), Timestamp::default());
+        let tree = b.finish();
+        let root = tree.get(NodeId::ROOT).unwrap();
+        let m = TaskStatusMessage::of(
+            "reality",
+            Timestamp::default(),
+            root,
+            Some(Status::Running),
+            Status::Failed,
+        );
+        let json = serde_json::to_vec(&m).unwrap();
+        let classes = FailureClasses::new([STUCK]).unwrap();
+        let back = TaskStatusMessage::from_json(&json, &classes).unwrap();
+        assert_eq!(back, m);
+        assert_eq!(back.failure.unwrap().causes[0].class, STUCK);
+        match TaskStatusMessage::read(&json, &FailureClasses::default()) {
+            Err(Unreadable::UnknownClass(name)) => assert_eq!(name, "drawer-stuck"),
+            other => panic!("{other:?}"),
+        }
+        // A message of the paper's classes reads as it always did.
+        let plain: TaskStatusMessage = serde_json::from_slice(
+            &serde_json::to_vec(&TaskStatusMessage {
+                failure: Some(Failure::new(FailureClass::ObjectUnreachable, "x")),
+                ..m.clone()
+            })
+            .unwrap(),
+        )
+        .unwrap();
+        assert_eq!(
+            plain.failure.map(|f| f.class),
+            Some(FailureClass::ObjectUnreachable)
+        );
     }
 
     #[test]
