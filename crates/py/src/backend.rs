@@ -27,11 +27,15 @@
 //! reports. A detection puts the object where the robot saw it.
 //!
 //! A method that raises fails the motion, and the belief goes back to where
-//! it was: `prospect.PlanFailure(failure_class, message)` with the paper's
-//! class, any other `Exception` as the motion's low-level failure class
-//! (`navigation-low-level-failure`, `manipulation-low-level-failure`, ...)
-//! with the exception's type and message. The plans handle these as any
-//! other failure. A `BaseException` that is not an `Exception`
+//! it was: `prospect.PlanFailure(failure_class, message)` with that class
+//! (a name of the paper's, or of a class the domain added: the domain
+//! program's `failure_classes`), any other `Exception` as the motion's
+//! low-level failure class (`navigation-low-level-failure`,
+//! `manipulation-low-level-failure`, ...) with the exception's type and
+//! message. A `PlanFailure` whose class the domain does not know is also
+//! the motion's low-level failure, never a guess: its message says so and
+//! the name is kept as the detail `unknown-failure-class`. The plans handle
+//! these as any other failure. A `BaseException` that is not an `Exception`
 //! (`KeyboardInterrupt`, `SystemExit`) stops the run: every later motion
 //! fails at once and the run raises it.
 
@@ -43,7 +47,7 @@ use numpy::{AllowTypeChange, PyArrayLike2};
 use prospect_fetch_deliver::Domain;
 use prospect_fetch_deliver::process_module::{Detection, ProcessModules};
 use prospect_fetch_deliver::projection::Projection;
-use prospect_plan_core::{Failure, FailureClass};
+use prospect_plan_core::{Failure, FailureClass, FailureClasses};
 use prospect_world::{BasePose, World};
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
@@ -86,11 +90,13 @@ pub struct PythonBackend {
     fatal: Fatal,
 }
 
-/// The failure a Python exception raised in `method` becomes.
+/// The failure a Python exception raised in `method` becomes (`class` is
+/// the motion's low-level class; `classes` name a `PlanFailure`'s class).
 fn failure_of(
     py: Python<'_>,
     method: &str,
     class: FailureClass,
+    classes: &FailureClasses,
     e: &PyErr,
     fatal: &Fatal,
 ) -> Failure {
@@ -103,13 +109,17 @@ fn failure_of(
         };
         let class_name = get(0).unwrap_or_default();
         let message = get(1).unwrap_or_default();
-        return match FailureClass::from_name(&class_name) {
+        return match classes.from_name(&class_name) {
             Some(c) => Failure::new(c, format!("{method}: {message}")),
             None => Failure::new(
                 class,
                 format!(
                     "{method}: PlanFailure with unknown failure class \"{class_name}\": {message}"
                 ),
+            )
+            .with_detail(
+                "unknown-failure-class",
+                prospect_designators::Value::String(class_name),
             ),
         };
     }
@@ -194,6 +204,8 @@ impl PythonBackend {
         }
         let before = self.inner.belief().fork();
         let planned = belief(&mut self.inner)?;
+        let domain = self.domain.clone();
+        let classes = domain.program.failure_classes();
         let outcome = Python::attach(|py| -> Result<T, Failure> {
             let object = self.object.clone_ref(py);
             let obj = object.bind(py);
@@ -206,10 +218,10 @@ impl PythonBackend {
             let result = match call() {
                 Ok(None) => return Ok(planned),
                 Ok(Some(r)) => finish(&r, planned)?,
-                Err(e) => return Err(failure_of(py, method, class, &e, &self.fatal)),
+                Err(e) => return Err(failure_of(py, method, class, classes, &e, &self.fatal)),
             };
             self.read_back(obj)
-                .map_err(|e| failure_of(py, method, class, &e, &self.fatal))?;
+                .map_err(|e| failure_of(py, method, class, classes, &e, &self.fatal))?;
             Ok(result)
         });
         if outcome.is_err() {

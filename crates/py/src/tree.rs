@@ -7,7 +7,7 @@
 
 use prospect_introspect as introspect;
 use prospect_introspect::{Binding, FailureStats};
-use prospect_plan_core::{Failure, FailureClass, NodeId, TaskNode, TaskPath, TaskTree};
+use prospect_plan_core::{Failure, FailureClasses, NodeId, TaskNode, TaskPath, TaskTree};
 use pyo3::IntoPyObjectExt;
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
@@ -33,13 +33,25 @@ pub struct PyTask {
     id: NodeId,
 }
 
-/// A plan failure: its class (the paper's names), message, details and the
-/// path of the task that raised it.
+/// A plan failure: its class (by the paper's names, or a domain's own),
+/// message, details and the path of the task that raised it.
 #[pyclass(module = "prospect", name = "Failure", frozen)]
 #[derive(Clone)]
 pub struct PyFailure {
     /// The failure.
     pub failure: Failure,
+    /// The tree it was found in: the domain classes of its failures are the
+    /// names `is_a` knows besides the paper's.
+    tree: TaskTree,
+}
+
+impl PyFailure {
+    fn in_tree(failure: &Failure, tree: &TaskTree) -> PyFailure {
+        PyFailure {
+            failure: failure.clone(),
+            tree: tree.clone(),
+        }
+    }
 }
 
 impl PyTaskTree {
@@ -77,14 +89,14 @@ fn designator(d: Option<&prospect_designators::Designator>) -> Option<PyDesignat
     d.cloned().map(Into::into)
 }
 
-fn class_of(name: &str) -> Result<FailureClass, Error> {
-    FailureClass::from_name(name).ok_or_else(|| {
-        let known: Vec<&str> = FailureClass::ALL.iter().map(|c| c.name()).collect();
-        Error::Value(format!(
-            "unknown failure class \"{name}\" (classes: {})",
-            known.join(", ")
-        ))
-    })
+/// `ValueError` for a class name that is neither the paper's nor one of
+/// `known`'s.
+fn unknown_class(name: &str, known: &FailureClasses) -> Error {
+    let names: Vec<&str> = known.iter().map(|c| c.name()).collect();
+    Error::Value(format!(
+        "unknown failure class \"{name}\" (classes: {})",
+        names.join(", ")
+    ))
 }
 
 /// A query binding as a Python value: tasks as `Task`, designators as
@@ -99,7 +111,7 @@ fn binding_to_py(py: Python<'_>, tree: &TaskTree, b: &Binding) -> PyResult<Py<Py
         Binding::Atom(a) => a.into_py_any(py),
         Binding::Number(x) => x.into_py_any(py),
         Binding::Designator(d) => PyDesignator::from(d.clone()).into_py_any(py),
-        Binding::Failure(f) => PyFailure { failure: f.clone() }.into_py_any(py),
+        Binding::Failure(f) => PyFailure::in_tree(f, tree).into_py_any(py),
         Binding::Value(v) => value_to_py(py, v),
     }
 }
@@ -308,7 +320,7 @@ impl PyTask {
     /// `task_failure(Task, Failure)`: the failure a failed task ended with.
     #[getter]
     fn failure(&self) -> Option<PyFailure> {
-        introspect::task_failure(self.node()).map(|f| PyFailure { failure: f.clone() })
+        introspect::task_failure(self.node()).map(|f| PyFailure::in_tree(f, &self.tree))
     }
 
     /// The designator it ran with: as grounded, else as given.
@@ -440,14 +452,23 @@ impl PyFailure {
         self.failure
             .causes
             .iter()
-            .map(|f| PyFailure { failure: f.clone() })
+            .map(|f| PyFailure::in_tree(f, &self.tree))
             .collect()
     }
 
     /// Whether its class is `failure_class` or below it in the hierarchy
-    /// (e.g. `is_a("manipulation-failure")`).
+    /// (e.g. `is_a("manipulation-failure")`), by the paper's names or those
+    /// of the domain classes in its tree. `ValueError` for a name that is
+    /// neither.
     fn is_a(&self, failure_class: &str) -> Result<bool, Error> {
-        Ok(self.failure.is_a(class_of(failure_class)?))
+        if self.failure.class.is_a_named(failure_class) {
+            return Ok(true);
+        }
+        let known = FailureClasses::of_tree(&self.tree);
+        match known.from_name(failure_class) {
+            Some(_) => Ok(false),
+            None => Err(unknown_class(failure_class, &known)),
+        }
     }
 
     /// The JSON form (`class`, `message`, `details`, `origin`, `causes`).
