@@ -7,7 +7,9 @@
 //!   and the robot;
 //! - a run's state, forked per rollout, is a [`DrawerRun`];
 //! - the [`process_modules`] `going`, `moving-tool` and `parking` check IK
-//!   and collisions at each key pose and fail with the paper's classes;
+//!   and collisions at each key pose and fail with the paper's classes, or
+//!   with the domain's own below them ([`failures`]: the handle out of
+//!   reach, the pull blocked);
 //! - the [`rules()`] sample base poses in front of the drawer and order
 //!   the arms;
 //! - the [`plans()`] are `opening` (navigate, grasp, pull, with failure
@@ -32,6 +34,7 @@
 //! ```
 
 mod error;
+pub mod failures;
 mod kitchen;
 mod params;
 mod plans;
@@ -48,7 +51,8 @@ pub use state::DrawerRun;
 
 use prospect_plan_core::Program;
 
-/// The domain's program: [`plans()`] and [`rules()`].
+/// The domain's program: [`plans()`], [`rules()`] and the domain's
+/// failure classes ([`failures::failure_classes`]).
 pub fn program() -> Program<DrawerRun> {
-    Program::new(plans(), rules())
+    Program::new(plans(), rules()).with_failure_classes(failures::failure_classes())
 }

@@ -12,6 +12,7 @@ use prospect_plan_core::{Ctx, Failure, FailureClass, PlanResult};
 use prospect_world::{BasePose, Body, CollisionQuery, World, WorldError};
 
 use crate::DrawerRun;
+use crate::failures::{HANDLE_UNREACHABLE, PULL_BLOCKED};
 
 /// Base speed (m/s) and turning speed (rad/s) for the simulated clock.
 const DRIVE_SPEED: f64 = 0.5;
@@ -37,8 +38,10 @@ pub async fn going(ctx: Ctx<DrawerRun>, d: Designator) -> PlanResult {
 /// arm's current configuration), with the drawer moved to stage `K` if
 /// given, and checks the robot for collisions there; contacts of the
 /// arm's gripper with the drawer are allowed when it holds the drawer.
-/// `manipulation-pose-unreachable` (with the IK residual) or
-/// `manipulation-goal-in-collision` (with the colliding pairs).
+/// [`HANDLE_UNREACHABLE`] (a `manipulation-pose-unreachable`, with the IK
+/// residual) or `manipulation-goal-in-collision` (with the colliding
+/// pairs); with a drawer stage (a key pose of the pull), either is
+/// [`PULL_BLOCKED`].
 pub async fn moving_tool(ctx: Ctx<DrawerRun>, d: Designator) -> PlanResult {
     let arm = d
         .get_symbol("arm")
@@ -110,6 +113,18 @@ impl DrawerRun {
     ) -> Result<(), Failure> {
         // The robot where it is, the drawer at the motion's stage; the run
         // keeps it only if the key pose works.
+        // The tool only ever goes to the handle: an unreachable pose is the
+        // handle out of reach; during the pull, any failure is the pull
+        // blocked.
+        let pulling = stage.is_some();
+        let (unreachable_class, collision_class) = if pulling {
+            (PULL_BLOCKED, PULL_BLOCKED)
+        } else {
+            (
+                HANDLE_UNREACHABLE,
+                FailureClass::ManipulationGoalInCollision,
+            )
+        };
         let stage = stage.unwrap_or(self.stage);
         let mut world = if stage == self.stage {
             self.world.fork()
@@ -134,7 +149,7 @@ impl DrawerRun {
             .map_err(world_failure)?;
         let local = mount.inv_mul(target);
         let unreachable = |message: String, residual: f64| {
-            Failure::new(FailureClass::ManipulationPoseUnreachable, message)
+            Failure::new(unreachable_class, message)
                 .with_ik_residual(residual)
                 .with_detail("arm", arm)
         };
@@ -183,11 +198,7 @@ impl DrawerRun {
         };
         if collides && !self.scratch.pairs().iter().all(|p| allowed(p.a, p.b)) {
             return Err(self
-                .collision_failure(
-                    &world,
-                    FailureClass::ManipulationGoalInCollision,
-                    "the key pose",
-                )
+                .collision_failure(&world, collision_class, "the key pose")
                 .with_detail("arm", arm));
         }
         self.world = world;

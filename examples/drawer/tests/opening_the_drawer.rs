@@ -3,6 +3,7 @@
 //! one and two threads.
 
 use prospect_designators::Designator;
+use prospect_example_drawer::failures::{HANDLE_UNREACHABLE, PULL_BLOCKED};
 use prospect_example_drawer::{DrawerParams, DrawerRun, Kitchen, program};
 use prospect_introspect::FailureStats;
 use prospect_plan_core::{FailureClass, Report};
@@ -14,7 +15,7 @@ const START: BasePose = BasePose {
     yaw: 0.0,
 };
 
-fn open(seed: u64) -> Report<DrawerRun> {
+pub(crate) fn open(seed: u64) -> Report<DrawerRun> {
     let run = DrawerRun::new(Kitchen::builtin().unwrap(), START, seed).unwrap();
     program()
         .perform(run, Designator::action("opening-projected"))
@@ -74,7 +75,7 @@ fn the_same_choice_on_one_and_two_threads() {
 }
 
 #[test]
-fn rollouts_fail_with_the_paper_s_classes_and_recover() {
+fn rollouts_fail_with_the_paper_s_classes_and_the_domain_s_and_recover() {
     let report = open(4);
     let record = &report.state.projections[0];
     let mut stats = FailureStats::default();
@@ -85,6 +86,8 @@ fn rollouts_fail_with_the_paper_s_classes_and_recover() {
         FailureClass::NavigationGoalInCollision,
         FailureClass::ManipulationPoseUnreachable,
         FailureClass::ManipulationGoalInCollision,
+        HANDLE_UNREACHABLE,
+        PULL_BLOCKED,
     ] {
         assert!(stats.count_is_a(class) > 0, "no {class}: {stats:?}");
     }
@@ -93,6 +96,8 @@ fn rollouts_fail_with_the_paper_s_classes_and_recover() {
         FailureClass::ManipulationPoseUnreachable,
         FailureClass::ManipulationGoalInCollision,
         FailureClass::ObjectUnreachable,
+        HANDLE_UNREACHABLE,
+        PULL_BLOCKED,
     ];
     assert!(
         stats.by_class.keys().all(|c| known.contains(c)),
