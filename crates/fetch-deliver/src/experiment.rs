@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::domain::{Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
+use crate::fidelity::FidelitySummary;
 use crate::scenario::{RunOptions, ScenarioRun, TransportResult, run_scenario};
 use prospect_introspect::Estimate;
 use prospect_plan_core::derive_seed;
@@ -59,6 +60,10 @@ pub struct Summary {
     /// Rollouts per projected transport, with projection only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rollouts_per_object: Option<Estimate>,
+    /// The fidelity of projection: how often reality's first try with the
+    /// projected parameters succeeded, with projection only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fidelity: Option<FidelitySummary>,
     /// The same, per object.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub per_object: BTreeMap<String, Summary>,
@@ -144,6 +149,8 @@ fn summarise(runs: &[Vec<TransportResult>], object: Option<&str>) -> Summary {
                     .collect::<Vec<_>>(),
             )
         }),
+        fidelity: (!projected.is_empty())
+            .then(|| FidelitySummary::of(transports.iter().filter_map(|t| t.fidelity.as_ref()))),
         per_object,
     }
 }

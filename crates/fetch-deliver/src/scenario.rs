@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::domain::{Agent, Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
+use crate::fidelity::{TransportFidelity, transport_fidelity};
 use crate::plans::transport_designator;
 use crate::process_module::ProcessModules;
 use crate::projected::{ProjectionRecord, paper_counts};
@@ -48,6 +49,10 @@ pub struct TransportResult {
     /// The objects the robot held (in the ground truth) when this transport
     /// began: an earlier transport's object it did not put down.
     pub held_at_start: Vec<String>,
+    /// How reality's first try with the projected parameters went, if the
+    /// transport was projected and projection chose (see
+    /// [`crate::fidelity`]).
+    pub fidelity: Option<TransportFidelity>,
 }
 
 /// What a projection did, in brief.
@@ -271,11 +276,16 @@ pub fn run_scenario(
                 })
                 .and_then(|m| m.designator().cloned())
         });
-        let projection = if projects && task.is_some() {
-            first_projection(&t.object).map(ProjectionSummary::from)
+        let projected = if projects {
+            task.and_then(|_| first_projection(&t.object))
         } else {
             None
         };
+        let projection = projected.map(ProjectionSummary::from);
+        let fidelity = projected.zip(task).and_then(|(p, task)| {
+            let chosen = p.rollouts.get(p.chosen?)?.tree.as_ref()?;
+            Some(transport_fidelity(&tree, task, chosen))
+        });
         transports.push(TransportResult {
             object: t.object.clone(),
             success: failure.is_none() && delivered,
@@ -294,6 +304,7 @@ pub fn run_scenario(
                 .and_then(|d| d.get_symbol("grasp").map(str::to_owned)),
             projection,
             held_at_start,
+            fidelity,
         });
     }
     Ok(ScenarioRun {

@@ -771,6 +771,7 @@ mod tests {
             sim_runtime_per_run_s: Estimate::mean(&[400.0, 410.0, 395.0, 900.0]),
             projection_wall_ms_per_object: None,
             rollouts_per_object: None,
+            fidelity: None,
             per_object: BTreeMap::new(),
         }
     }
