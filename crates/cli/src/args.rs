@@ -47,6 +47,31 @@ pub enum Command {
     /// Figure-7 bar charts with confidence intervals, a map of the base
     /// poses tried, and the task tree of one run.
     Report(ReportArgs),
+    /// The experiment on every scene file under the paths (a directory of
+    /// generated kitchens, or hand-written scenes): a row per scene with
+    /// the success rates and failures without and with projection,
+    /// projection's found rate, its fidelity and wall time, then pooled
+    /// rows with 95% intervals.
+    Suite(SuiteArgs),
+}
+
+/// `prospect suite PATH...`.
+#[derive(Debug, Args)]
+pub struct SuiteArgs {
+    /// Scene files, or directories searched (recursively) for them.
+    #[arg(required = true, value_name = "PATH")]
+    pub paths: Vec<PathBuf>,
+    /// Scenario runs each way (without and with projection), per scene.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub runs: u32,
+    /// The experiment's seed (the same for every scene).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print the report as JSON (`scenes`, `pooled`) instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub projection: ProjectionArgs,
 }
 
 /// `prospect robot ...`.

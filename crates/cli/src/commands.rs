@@ -23,6 +23,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Tree(a) => crate::record::tree(a),
         Command::Query(a) => crate::record::query(a),
         Command::Report(a) => crate::report::report(a),
+        Command::Suite(a) => crate::suite::suite(a),
     }
 }
 

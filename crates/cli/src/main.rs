@@ -12,6 +12,7 @@ mod output;
 mod record;
 mod report;
 mod robot_check;
+mod suite;
 
 use std::process::ExitCode;
 

@@ -97,13 +97,26 @@ pub struct ExperimentReport {
     pub first_without: ScenarioRun,
     /// The first run with projection.
     pub first_with: ScenarioRun,
+    /// Every run without projection: its transports (for pooling over
+    /// scenes, [`crate::suite`]).
+    #[serde(skip)]
+    pub runs_without: Vec<Vec<TransportResult>>,
+    /// Every run with projection: its transports.
+    #[serde(skip)]
+    pub runs_with: Vec<Vec<TransportResult>>,
 }
 
 /// One run as the experiment keeps it: its way, its transport results and,
 /// for the first run only, the whole run.
 type FinishedRun = (Way, Vec<TransportResult>, Option<ScenarioRun>);
 
-fn summarise(runs: &[Vec<TransportResult>], object: Option<&str>) -> Summary {
+/// The summary of `runs` (of `object`'s transports only, if given); with
+/// `per_object`, also one summary per object of the first run.
+pub(crate) fn summarise(
+    runs: &[Vec<TransportResult>],
+    object: Option<&str>,
+    per_object: bool,
+) -> Summary {
     let pick = |r: &Vec<TransportResult>| -> Vec<TransportResult> {
         r.iter()
             .filter(|t| object.is_none_or(|o| o == t.object))
@@ -124,12 +137,13 @@ fn summarise(runs: &[Vec<TransportResult>], object: Option<&str>) -> Summary {
         .iter()
         .filter_map(|t| t.projection.as_ref())
         .collect();
-    let mut per_object = BTreeMap::new();
-    if object.is_none()
+    let mut objects = BTreeMap::new();
+    if per_object
+        && object.is_none()
         && let Some(first) = runs.first()
     {
         for t in first {
-            per_object.insert(t.object.clone(), summarise(runs, Some(&t.object)));
+            objects.insert(t.object.clone(), summarise(runs, Some(&t.object), false));
         }
     }
     Summary {
@@ -151,7 +165,7 @@ fn summarise(runs: &[Vec<TransportResult>], object: Option<&str>) -> Summary {
         }),
         fidelity: (!projected.is_empty())
             .then(|| FidelitySummary::of(transports.iter().filter_map(|t| t.fidelity.as_ref()))),
-        per_object,
+        per_object: objects,
     }
 }
 
@@ -237,13 +251,15 @@ pub fn run_experiment_until(
         seed: config.seed,
         rollouts: config.projection.rollouts,
         cost: config.projection.cost.name().to_owned(),
-        without_projection: summarise(&without, None),
-        with_projection: summarise(&with, None),
-        with_reprojection: (!reprojecting.is_empty()).then(|| summarise(&reprojecting, None)),
+        without_projection: summarise(&without, None, true),
+        with_projection: summarise(&with, None, true),
+        with_reprojection: (!reprojecting.is_empty()).then(|| summarise(&reprojecting, None, true)),
         reprojection_thresholds: config.reprojection,
         wall_s: start.elapsed().as_secs_f64(),
         first_without,
         first_with,
+        runs_without: without,
+        runs_with: with,
     })
 }
 

@@ -806,6 +806,8 @@ mod tests {
             wall_s: 1.0,
             first_without: empty_run(false),
             first_with: empty_run(true),
+            runs_without: Vec::new(),
+            runs_with: Vec::new(),
         }
     }
 

@@ -1,0 +1,148 @@
+//! `prospect suite PATH...`: the experiment on every scene file under the
+//! paths, a row per scene and pooled rows.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use prospect_fetch_deliver::experiment::ExperimentConfig;
+use prospect_fetch_deliver::suite::{SceneRow, SuiteScene, run_suite};
+use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
+use prospect_introspect::Estimate;
+
+use crate::args::SuiteArgs;
+use crate::commands::settings_of;
+use crate::output::{Table, f, print_json};
+
+/// Every scene file (`*.toml`) under `paths`, in path order; a path that is
+/// a file is taken as it is. A TOML file that is not a scene fails to load
+/// later, with its name.
+pub(crate) fn scene_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut files = Vec::new();
+    for path in paths {
+        if path.is_file() {
+            files.push(path.clone());
+            continue;
+        }
+        if !path.is_dir() {
+            bail!("{}: no such file or directory", path.display());
+        }
+        let before = files.len();
+        collect(path, &mut files)?;
+        if files.len() == before {
+            bail!("no scene files under {}", path.display());
+        }
+    }
+    Ok(files)
+}
+
+fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot read the directory", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            collect(&p, out)?;
+        } else if p.extension().is_some_and(|e| e == "toml") {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn suite(a: SuiteArgs) -> Result<()> {
+    use std::io::IsTerminal;
+    let files = scene_files(&a.paths)?;
+    let mut scenes = Vec::new();
+    for file in &files {
+        let domain = Domain::new(Scene::load(file)?)?;
+        scenes.push(SuiteScene {
+            domain,
+            feasibility: None,
+        });
+    }
+    let config = ExperimentConfig {
+        runs: a.runs as usize,
+        seed: a.seed,
+        projection: ProjectionSettings {
+            reproject: None,
+            ..settings_of(&a.projection)?
+        },
+        reprojection: None,
+    };
+    let total = 2 * config.runs as u64 * scenes.len() as u64;
+    let bar = if std::io::stderr().is_terminal() && !a.json {
+        let bar = indicatif::ProgressBar::new(total);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} suite [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let report = run_suite(&scenes, &config, &|| bar.inc(1), &|| false)?;
+    bar.finish_and_clear();
+    if a.json {
+        return print_json(&serde_json::to_value(&report)?);
+    }
+    println!(
+        "{} scenes, {} runs each way per scene, seed {}\n",
+        report.scenes.len(),
+        report.runs,
+        report.seed
+    );
+    let mut t = Table::new([
+        "scene",
+        "transports",
+        "feasible",
+        "delivered without",
+        "delivered with",
+        "failures/run without",
+        "failures/run with",
+        "found",
+        "fidelity",
+        "proj. ms p50",
+        "p99",
+    ]);
+    for row in report.scenes.iter().chain(std::iter::once(&report.pooled)) {
+        t.row(cells(row));
+    }
+    print!("{}", t.render());
+    println!(
+        "\nfound: of the feasible transports, those whose projection found a successful rollout; \
+         fidelity: reality's first try with the projected parameters succeeded. Pooled rows: \
+         every transport of every scene, 95% intervals."
+    );
+    Ok(())
+}
+
+fn pct(e: &Estimate) -> String {
+    format!(
+        "{}% [{}, {}]",
+        f(100.0 * e.value, 1),
+        f(100.0 * e.ci_low, 1),
+        f(100.0 * e.ci_high, 1)
+    )
+}
+
+fn cells(row: &SceneRow) -> Vec<String> {
+    let ms = |x: Option<f64>| x.map_or("-".to_owned(), |v| f(v, 1));
+    vec![
+        row.name.clone(),
+        row.transports.to_string(),
+        row.feasible_transports
+            .map_or("-".to_owned(), |n| n.to_string()),
+        pct(&row.without_projection.success_rate),
+        pct(&row.with_projection.success_rate),
+        f(row.without_projection.failures_per_run.value, 2),
+        f(row.with_projection.failures_per_run.value, 2),
+        pct(&row.projection_found_rate),
+        pct(&row.fidelity.first_try_success_rate),
+        ms(row.projection_wall_ms_p50),
+        ms(row.projection_wall_ms_p99),
+    ]
+}
