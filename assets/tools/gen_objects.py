@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generate the breakfast objects assets/objects/{milk,cup,breakfast_cereal,bowl,spoon}.urdf.
+"""Generate the objects assets/objects/{milk,cup,breakfast_cereal,bowl,spoon,plate,bottle}.urdf.
 
     python assets/tools/gen_objects.py
 
@@ -27,6 +27,8 @@ OBJECTS = {
     "breakfast_cereal": ("box", (0.05, 0.20, 0.30), 0.5, "cereal box, 5 x 20 x 30 cm, thin side along x (facing the robot)"),
     "bowl": ("cylinder", (0.08, 0.055), 0.3, "bowl, 16 cm across, 5.5 cm high"),
     "spoon": ("box", (0.15, 0.03, 0.02), 0.03, "spoon as a box 15 x 3 x 2 cm (length along x)"),
+    "plate": ("cylinder", (0.12, 0.02), 0.5, "dinner plate, 24 cm across, 2 cm high"),
+    "bottle": ("cylinder", (0.035, 0.25), 0.8, "0.75 l bottle, 7 cm across, 25 cm high, full"),
 }
 
 
