@@ -37,6 +37,9 @@ pub enum Command {
     /// Robot description files (docs/adding-a-robot.md).
     #[command(subcommand)]
     Robot(RobotCommand),
+    /// Scene suites: generated kitchens (docs/generated-kitchens.md).
+    #[command(subcommand)]
+    Scenes(ScenesCommand),
     /// Print the task trees of a recording (`--record FILE.mcap`): indented,
     /// with statuses and failures.
     Tree(TreeArgs),
@@ -56,6 +59,47 @@ pub enum RobotCommand {
     /// frames, joint limits, collision shapes and the self-collision pairs in
     /// the park pose; a description with problems exits 2.
     Check(RobotCheckArgs),
+}
+
+/// `prospect scenes ...`.
+#[derive(Debug, Subcommand)]
+pub enum ScenesCommand {
+    /// Write N procedurally generated kitchens as scene files: counters
+    /// along the walls (some with a sink), tall cabinets, islands, tables;
+    /// 3 to 6 objects on the counters (near the edge, deep, near a wall,
+    /// beside the sink) to go to tables, islands or other counters. Each
+    /// scene is a DIR/kitchen_NNN.toml (run it with `prospect run --scene`)
+    /// and its environment DIR/kitchen_NNN.urdf; the object models are
+    /// copied to DIR/objects/. Every scene passes the scene loader's checks
+    /// (candidates that do not are drawn again), and the same --seed gives
+    /// byte-identical files. Example:
+    /// `prospect scenes generate --count 50 --seed 1 --out suite`.
+    Generate(ScenesGenerateArgs),
+}
+
+/// `prospect scenes generate`.
+#[derive(Debug, Args)]
+pub struct ScenesGenerateArgs {
+    /// How many scenes to write (at least 1).
+    #[arg(long, value_name = "N")]
+    pub count: u64,
+    /// Seed of the suite: the same seed writes the same files.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Folder to write into (created if missing; files of the same names are replaced).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Robot description (TOML, docs/robot-description.md): its footprint
+    /// sets the passages' width, its gripper the grasps. Default: the
+    /// built-in PR2, copied to DIR/robots/pr2/.
+    #[arg(long, value_name = "DESCRIPTION.toml")]
+    pub robot: Option<PathBuf>,
+    /// Candidates drawn per scene before giving up.
+    #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub max_attempts: u32,
+    /// Print JSON for scripts instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `prospect robot check`.

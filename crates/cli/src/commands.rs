@@ -20,6 +20,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Experiment(a) => crate::commands::experiment(a),
         Command::Bench(a) => crate::commands::bench(a),
         Command::Robot(crate::args::RobotCommand::Check(a)) => crate::robot_check::robot_check(a),
+        Command::Scenes(crate::args::ScenesCommand::Generate(a)) => crate::scenes::generate(a),
         Command::Tree(a) => crate::record::tree(a),
         Command::Query(a) => crate::record::query(a),
         Command::Report(a) => crate::report::report(a),

@@ -12,6 +12,7 @@ mod output;
 mod record;
 mod report;
 mod robot_check;
+mod scenes;
 
 use std::process::ExitCode;
 

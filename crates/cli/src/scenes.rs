@@ -1,0 +1,109 @@
+//! `prospect scenes generate`: writes a suite of generated kitchens
+//! (`prospect-kitchens`, docs/generated-kitchens.md) and reports what it
+//! wrote and how many candidates were rejected, by the scene loader and by
+//! the acceptance check.
+
+use std::io::IsTerminal as _;
+use std::path::Path;
+
+use anyhow::{Result, bail};
+use prospect_kitchens::{GenerateOptions, GenerateReport, generate as generate_kitchens};
+
+use crate::args::ScenesGenerateArgs;
+use crate::output::{Table, print_json};
+
+/// Runs `prospect scenes generate`.
+pub fn generate(a: ScenesGenerateArgs) -> Result<()> {
+    if a.count == 0 {
+        bail!("--count 0: generate at least one scene");
+    }
+    let options = GenerateOptions {
+        count: usize::try_from(a.count)?,
+        seed: a.seed,
+        out: a.out.clone(),
+        robot: a.robot.clone(),
+        max_attempts: a.max_attempts as usize,
+    };
+    let bar = if std::io::stderr().is_terminal() && !a.json {
+        let bar = indicatif::ProgressBar::new(a.count);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {msg} [{bar:40}] {pos}/{len} scenes ({per_sec}, eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar.set_message("generating");
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let report = generate_kitchens(&options, accept, |_| bar.inc(1))?;
+    bar.finish_and_clear();
+    if a.json {
+        return print_json(&json_of(&report, &options));
+    }
+    print_report(&report, &options);
+    Ok(())
+}
+
+/// The acceptance check every written scene that loads must pass: the one
+/// call site of the feasibility oracle.
+///
+/// FEASIBILITY ORACLE: plug `prospect_fetch_deliver::feasibility` in here
+/// (every transport of `scene` feasible → `Ok(true)`). Until then every
+/// scene that passes the loader's checks (`Scene::load` and `Domain::new`,
+/// done by the generator) is accepted.
+fn accept(_scene: &Path) -> Result<bool, std::convert::Infallible> {
+    Ok(true)
+}
+
+fn json_of(r: &GenerateReport, o: &GenerateOptions) -> serde_json::Value {
+    serde_json::json!({
+        "out": o.out.display().to_string(),
+        "seed": o.seed,
+        "robot": r.robot.display().to_string(),
+        "base_width_m": r.base_width,
+        "passage_m": r.passage,
+        "scenes": r.scenes.iter().map(|s| serde_json::json!({
+            "name": s.name,
+            "file": s.file.display().to_string(),
+            "environment": s.environment.display().to_string(),
+            "objects": s.objects,
+            "attempts": s.attempts,
+        })).collect::<Vec<_>>(),
+        "rejected": {
+            "layout": r.rejected.layout,
+            "loader": r.rejected.loader,
+            "feasibility": r.rejected.accept,
+        },
+        "loader_messages": r.loader_messages,
+    })
+}
+
+fn print_report(r: &GenerateReport, o: &GenerateOptions) {
+    println!(
+        "{} scenes in {} (seed {}), for {}: passages at least {:.2} m (base {:.2} m + 0.10)\n",
+        r.scenes.len(),
+        o.out.display(),
+        o.seed,
+        r.robot.display(),
+        r.passage,
+        r.base_width
+    );
+    let mut t = Table::new(["scene", "objects", "candidate"]);
+    for s in &r.scenes {
+        t.row([
+            s.name.clone(),
+            s.objects.to_string(),
+            s.attempts.to_string(),
+        ]);
+    }
+    print!("{}", t.render());
+    println!(
+        "\nrejected candidates: {} drawn without a valid layout, {} by the scene loader, {} by feasibility",
+        r.rejected.layout, r.rejected.loader, r.rejected.accept
+    );
+    if let Some(first) = r.loader_messages.first() {
+        println!("first loader rejection: {first}");
+    }
+}
