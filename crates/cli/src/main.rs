@@ -30,6 +30,18 @@ use clap::Parser;
 fn main() -> ExitCode {
     quiet_on_closed_pipe();
     let cli = args::Cli::parse();
+    // The main thread is one of the global pool's threads (as many as
+    // RAYON_NUM_THREADS or the cores): a projection or an experiment started
+    // here runs on it and the others, instead of handing its work to a pool
+    // thread and waiting (which, for one projection, costs the pool's start
+    // and a wake-up of the order of the projection itself).
+    if let Err(e) = rayon::ThreadPoolBuilder::new()
+        .use_current_thread()
+        .build_global()
+    {
+        eprintln!("error: cannot start the thread pool: {e}");
+        return ExitCode::from(2);
+    }
     match commands::dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
