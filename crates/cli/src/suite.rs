@@ -13,9 +13,9 @@ use crate::args::SuiteArgs;
 use crate::commands::settings_of;
 use crate::output::{Table, f, print_json};
 
-/// Every scene file (`*.toml`) under `paths`, in path order; a path that is
-/// a file is taken as it is. A TOML file that is not a scene fails to load
-/// later, with its name.
+/// Every scene file under `paths` (recursively, in path order; other TOML
+/// files, e.g. a robot description beside generated scenes, are skipped); a
+/// path that is a file is taken as it is.
 pub(crate) fn scene_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
     for path in paths {
@@ -44,7 +44,7 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
     for p in entries {
         if p.is_dir() {
             collect(&p, out)?;
-        } else if p.extension().is_some_and(|e| e == "toml") {
+        } else if p.extension().is_some_and(|e| e == "toml") && Scene::is_scene_file(&p) {
             out.push(p);
         }
     }

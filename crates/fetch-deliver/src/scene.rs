@@ -164,6 +164,23 @@ fn all_finite(values: &[f64]) -> bool {
 }
 
 impl Scene {
+    /// Whether the file at `path` is a scene file: TOML with an
+    /// `environment` and at least one `[[transport]]` (not a robot
+    /// description, say). It does not check the scene: [`Scene::load`] does.
+    ///
+    /// ```
+    /// use prospect_fetch_deliver::Scene;
+    /// let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+    /// assert!(Scene::is_scene_file(&assets.join("scenes/breakfast.toml")));
+    /// assert!(!Scene::is_scene_file(&assets.join("robots/pr2/pr2.toml")));
+    /// ```
+    pub fn is_scene_file(path: &Path) -> bool {
+        std::fs::read_to_string(path)
+            .ok()
+            .and_then(|t| t.parse::<toml::Table>().ok())
+            .is_some_and(|t| t.contains_key("environment") && t.contains_key("transport"))
+    }
+
     /// Loads a scene file and everything it refers to (paths are relative to
     /// the scene file). Every problem is a [`FetchDeliverError`] that names
     /// the file and the element.
