@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::experiment::ExperimentConfig;
-use prospect_fetch_deliver::suite::{SceneRow, SuiteScene, run_suite};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_introspect::Estimate;
+use prospect_suite::{SceneRow, SuiteScene, run_suite};
 
 use crate::args::SuiteArgs;
 use crate::commands::settings_of;

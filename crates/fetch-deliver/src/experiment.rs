@@ -111,12 +111,9 @@ pub struct ExperimentReport {
 type FinishedRun = (Way, Vec<TransportResult>, Option<ScenarioRun>);
 
 /// The summary of `runs` (of `object`'s transports only, if given); with
-/// `per_object`, also one summary per object of the first run.
-pub(crate) fn summarise(
-    runs: &[Vec<TransportResult>],
-    object: Option<&str>,
-    per_object: bool,
-) -> Summary {
+/// `per_object`, also one summary per object of the first run. Runs of
+/// different scenes may be summarised together (a suite's pooled rows).
+pub fn summarise(runs: &[Vec<TransportResult>], object: Option<&str>, per_object: bool) -> Summary {
     let pick = |r: &Vec<TransportResult>| -> Vec<TransportResult> {
         r.iter()
             .filter(|t| object.is_none_or(|o| o == t.object))

@@ -25,7 +25,6 @@ pub mod recording;
 pub mod rules;
 pub mod scenario;
 pub mod scene;
-pub mod suite;
 pub mod teleport;
 
 pub use domain::{Agent, Domain, ProjectionSettings, Retries};

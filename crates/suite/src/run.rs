@@ -14,11 +14,12 @@ use std::sync::Arc;
 use prospect_introspect::{Estimate, percentile};
 use serde::Serialize;
 
-use crate::domain::Domain;
-use crate::error::FetchDeliverError;
-use crate::experiment::{ExperimentConfig, Summary, run_experiment_until, summarise};
-use crate::fidelity::FidelitySummary;
-use crate::scenario::TransportResult;
+use prospect_fetch_deliver::experiment::{
+    ExperimentConfig, Summary, run_experiment_until, summarise,
+};
+use prospect_fetch_deliver::fidelity::FidelitySummary;
+use prospect_fetch_deliver::scenario::TransportResult;
+use prospect_fetch_deliver::{Domain, FetchDeliverError};
 
 /// A scene's transports as the feasibility oracle judged them.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -48,7 +49,7 @@ pub struct SceneRow {
     /// projection found at least one successful rollout (all projected
     /// transports when the oracle was not asked).
     pub projection_found_rate: Estimate,
-    /// The fidelity of projection (see [`crate::fidelity`]).
+    /// The fidelity of projection (see [`prospect_fetch_deliver::fidelity`]).
     pub fidelity: FidelitySummary,
     /// Projection wall time per projected transport: median (ms).
     pub projection_wall_ms_p50: Option<f64>,
