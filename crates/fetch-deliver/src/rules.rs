@@ -14,7 +14,7 @@ use prospect_world::BasePose;
 
 use crate::costmap::Ring;
 use crate::domain::Agent;
-use crate::grasp::{Grasp, pick_key_poses, place_key_poses};
+use crate::grasp::{Grasp, PickKeyPoses, PlaceKeyPoses, pick_key_poses, place_key_poses};
 use crate::pose::{base_to_desig, from_desig, to_desig};
 
 /// Room between the fingers and the object when the gripper opens (metres).
@@ -311,6 +311,33 @@ fn poses(list: &[nalgebra::Isometry3<f64>]) -> Value {
     Value::List(list.iter().map(|p| Value::Pose(to_desig(p))).collect())
 }
 
+/// The key poses with which `picking-up` grounds a pick of `object` at
+/// `pose` (world frame) with `grasp`: grasps are taken relative to the
+/// object's grasp frame.
+pub fn pick_poses(
+    object: &crate::scene::SceneObject,
+    pose: &nalgebra::Isometry3<f64>,
+    grasp: Grasp,
+) -> PickKeyPoses {
+    pick_key_poses(&(pose * object.grasp_frame), grasp, object.half_height)
+}
+
+/// How far above its target pose `placing` lets an object go (metres).
+pub const RELEASE_HEIGHT: f64 = 0.005;
+
+/// The key poses with which `placing` grounds placing `object`, held with
+/// `grasp`, at `target` (world frame): it lets go [`RELEASE_HEIGHT`] above
+/// the target, holding the object as it was grasped (relative to its grasp
+/// frame).
+pub fn place_poses(
+    object: &crate::scene::SceneObject,
+    target: &nalgebra::Isometry3<f64>,
+    grasp: Grasp,
+) -> PlaceKeyPoses {
+    let t = nalgebra::Translation3::new(0.0, 0.0, RELEASE_HEIGHT) * target * object.grasp_frame;
+    place_key_poses(&t, grasp, object.half_height)
+}
+
 /// `picking-up`: every arm with every grasp the object's shape allows, in
 /// random order (suggestions first), each with its gripper opening,
 /// grasping force and key poses (reaching: pre-grasp and grasp; lifting).
@@ -377,15 +404,14 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         given_arm.as_ref().is_none_or(|x| x == a)
             && given_grasp.as_ref().is_none_or(|x| x == g.as_str())
     });
-    // Grasps are taken relative to the object's grasp frame.
-    let object_pose = from_desig(&pose) * object.grasp_frame;
+    let object_pose = from_desig(&pose);
     let size = object.grasp_size();
     let base = d.clone().without("suggested-grasps");
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
     let offset = torso_offset(agent);
     Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {
-        let k = pick_key_poses(&object_pose, grasp, object.half_height);
+        let k = pick_poses(&object, &object_pose, grasp);
         base.clone()
             .with("arm", arm.as_str())
             .with("grasp", grasp.as_str())
@@ -422,10 +448,7 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let Some(target) = pose_of(d, "target") else {
         return Solutions::empty();
     };
-    // Let go a few millimetres above the surface.
-    // The object is held as it was grasped: relative to its grasp frame.
-    let t = nalgebra::Translation3::new(0.0, 0.0, 0.005) * from_desig(&target) * object.grasp_frame;
-    let k = place_key_poses(&t, grasp, object.half_height);
+    let k = place_poses(&object, &from_desig(&target), grasp);
     let torso = agent.domain.torso_range;
     let offset = torso_offset(agent);
     Solutions::once(
