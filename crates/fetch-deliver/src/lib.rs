@@ -10,6 +10,7 @@ pub mod costmap;
 pub mod domain;
 pub mod error;
 pub mod experiment;
+pub mod feasibility;
 pub mod grasp;
 pub mod noise;
 pub mod params;
