@@ -34,6 +34,10 @@ pub enum Command {
     Experiment(ExperimentArgs),
     /// Measure the headline figures (kinematics, collision, forks, rollouts).
     Bench(BenchArgs),
+    /// Whether each transport of a scene can be done at all: an exhaustive
+    /// search over base poses, arms, grasps and torso heights in the belief
+    /// without noise, independent of the plans' sampling (docs/feasibility.md).
+    Feasibility(FeasibilityArgs),
     /// Robot description files (docs/adding-a-robot.md).
     #[command(subcommand)]
     Robot(RobotCommand),
@@ -67,6 +71,51 @@ pub struct RobotCheckArgs {
     /// Print JSON for scripts instead of tables.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `prospect feasibility`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "A transport is feasible when, for one arm and grasp, a base pose \
+on the reachable floor exists from which the pick (pre-grasp, grasp, lift) is reachable by \
+IK and free of collisions, and a base pose from which the place (pre-place, place, retreat) \
+is, with the object in the hand. Example: prospect feasibility --scene \
+assets/scenes/breakfast_tiago.toml --json"
+)]
+pub struct FeasibilityArgs {
+    /// Scene file (TOML, see docs/scene.md); the built-in breakfast scene if omitted.
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+    /// Print JSON for scripts instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Spacing of the grid of base positions around the object and the
+    /// target (at least 0.01; finer is slower).
+    #[arg(long, value_name = "METRES", default_value_t = 0.05, value_parser = metres)]
+    pub grid_step: f64,
+    /// Step of the base headings at each position (at least 1).
+    #[arg(long, value_name = "DEGREES", default_value_t = 15.0, value_parser = degrees)]
+    pub yaw_step_deg: f64,
+    /// Step of the torso heights through the torso joint's range (at least 0.005).
+    #[arg(long, value_name = "METRES", default_value_t = 0.05, value_parser = metres)]
+    pub torso_step: f64,
+    /// Accept a key pose only if it stays reachable with the target moved
+    /// this far in each horizontal direction, as projection's --pose-margin
+    /// does (0: any reachable pose).
+    #[arg(long, value_name = "METRES", default_value_t = 0.0, value_parser = metres)]
+    pub pose_margin: f64,
+}
+
+/// Parses an angle step: a finite number of degrees, 1 to 360.
+fn degrees(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|e| format!("{e}"))?;
+    if v.is_finite() && (1.0..=360.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{v} is not an angle step (a number of degrees, 1 to 360)"
+        ))
+    }
 }
 
 /// `prospect tree`.

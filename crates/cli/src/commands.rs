@@ -19,6 +19,7 @@ pub fn dispatch(cli: Cli) -> Result<()> {
         Command::Project(a) => project(a),
         Command::Experiment(a) => crate::commands::experiment(a),
         Command::Bench(a) => crate::commands::bench(a),
+        Command::Feasibility(a) => crate::feasibility::feasibility(a),
         Command::Robot(crate::args::RobotCommand::Check(a)) => crate::robot_check::robot_check(a),
         Command::Tree(a) => crate::record::tree(a),
         Command::Query(a) => crate::record::query(a),

@@ -8,6 +8,7 @@
 mod args;
 mod bench;
 mod commands;
+mod feasibility;
 mod output;
 mod record;
 mod report;
