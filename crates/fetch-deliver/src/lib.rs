@@ -11,6 +11,7 @@ pub mod domain;
 pub mod error;
 pub mod experiment;
 pub mod feasibility;
+pub mod fidelity;
 pub mod grasp;
 pub mod noise;
 pub mod params;
@@ -25,6 +26,7 @@ pub mod recording;
 pub mod rules;
 pub mod scenario;
 pub mod scene;
+pub mod suite;
 pub mod teleport;
 
 pub use domain::{Agent, Domain, ProjectionSettings, Retries};

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::domain::{Agent, Domain, ProjectionSettings};
 use crate::error::FetchDeliverError;
+use crate::fidelity::{TransportFidelity, transport_fidelity};
 use crate::plans::transport_designator;
 use crate::process_module::ProcessModules;
 use crate::projected::{ProjectionRecord, paper_counts};
@@ -45,6 +46,13 @@ pub struct TransportResult {
     pub grasp: Option<String>,
     /// The projection before fetching, if the run projects.
     pub projection: Option<ProjectionSummary>,
+    /// The objects the robot held (in the ground truth) when this transport
+    /// began: an earlier transport's object it did not put down.
+    pub held_at_start: Vec<String>,
+    /// How reality's first try with the projected parameters went, if the
+    /// transport was projected and projection chose (see
+    /// [`crate::fidelity`]).
+    pub fidelity: Option<TransportFidelity>,
 }
 
 /// What a projection did, in brief.
@@ -204,10 +212,12 @@ pub fn run_scenario(
             let mut outcomes = Vec::new();
             for d in designators {
                 let started = ctx.now().sim.as_secs_f64();
+                let held = ctx.with(|a| held_objects(a.pm.as_ref()));
                 let r = ctx.perform(d).await;
                 outcomes.push((
                     r.err().map(|f| f.class),
                     ctx.now().sim.as_secs_f64() - started,
+                    held,
                 ));
             }
             Ok(outcomes)
@@ -237,10 +247,11 @@ pub fn run_scenario(
             .map(|n| subtree_stats(&tree, &n.path))
             .unwrap_or_default();
         let (collision, reach) = paper_counts(&stats);
-        let (failure, sim) = outcomes
-            .get(i)
-            .cloned()
-            .unwrap_or((Some(FailureClass::Simple), 0.0));
+        let (failure, sim, held_at_start) =
+            outcomes
+                .get(i)
+                .cloned()
+                .unwrap_or((Some(FailureClass::Simple), 0.0, Vec::new()));
         let delivered = agent
             .pm
             .belief()
@@ -265,11 +276,16 @@ pub fn run_scenario(
                 })
                 .and_then(|m| m.designator().cloned())
         });
-        let projection = if projects && task.is_some() {
-            first_projection(&t.object).map(ProjectionSummary::from)
+        let projected = if projects {
+            task.and_then(|_| first_projection(&t.object))
         } else {
             None
         };
+        let projection = projected.map(ProjectionSummary::from);
+        let fidelity = projected.zip(task).and_then(|(p, task)| {
+            let chosen = p.rollouts.get(p.chosen?)?.tree.as_ref()?;
+            Some(transport_fidelity(&tree, task, chosen))
+        });
         transports.push(TransportResult {
             object: t.object.clone(),
             success: failure.is_none() && delivered,
@@ -287,6 +303,8 @@ pub fn run_scenario(
                 .as_ref()
                 .and_then(|d| d.get_symbol("grasp").map(str::to_owned)),
             projection,
+            held_at_start,
+            fidelity,
         });
     }
     Ok(ScenarioRun {
@@ -298,6 +316,20 @@ pub fn run_scenario(
         tree,
         projections: agent.projections,
     })
+}
+
+/// The objects attached to the robot, in the ground truth (the belief of a
+/// backend without one), in the static world's order.
+fn held_objects(pm: &dyn ProcessModules) -> Vec<String> {
+    let world = pm.truth().unwrap_or(pm.belief());
+    world
+        .statics()
+        .objects()
+        .iter()
+        .zip(&world.state().objects)
+        .filter(|(_, s)| s.attached.is_some())
+        .map(|(o, _)| o.name.clone())
+        .collect()
 }
 
 /// The judge's view: where the ground truth has `object`. Only a simulated
