@@ -1,14 +1,12 @@
 //! `prospect feasibility [--scene F] [--json]`: the feasibility oracle of
-//! `prospect_fetch_deliver::feasibility` on every transport of a scene: a
+//! `prospect_suite::feasibility` on every transport of a scene: a
 //! table (or JSON) of which transports can be done at all, the first
 //! feasible parameters, how much was checked and how long it took.
 
 use std::io::IsTerminal;
 
 use anyhow::Result;
-use prospect_fetch_deliver::feasibility::{
-    Base, FeasibilityOptions, FeasibilityReport, check_each,
-};
+use prospect_suite::feasibility::{Base, FeasibilityOptions, FeasibilityReport, check_each};
 
 use crate::args::FeasibilityArgs;
 use crate::output::{Table, f, print_json};
@@ -98,7 +96,7 @@ fn print_report(r: &FeasibilityReport) {
         "ms",
     ]);
     for x in &r.transports {
-        let counts = |c: &prospect_fetch_deliver::feasibility::StageCounts| {
+        let counts = |c: &prospect_suite::feasibility::StageCounts| {
             format!("{} / {}", c.base_poses, c.solved)
         };
         let (arm, grasp, pb, pt, qb, qt) = match &x.first {

@@ -46,14 +46,19 @@ pub fn generate(a: ScenesGenerateArgs) -> Result<()> {
     Ok(())
 }
 
-/// The acceptance check every written scene that loads must pass: the one
-/// call site of the feasibility oracle.
-///
-/// FEASIBILITY ORACLE: plug `prospect_fetch_deliver::feasibility` in here
-/// (every transport of `scene` feasible → `Ok(true)`). Until then every
-/// scene that passes the loader's checks (`Scene::load` and `Domain::new`,
-/// done by the generator) is accepted.
-fn accept(_scene: &Path) -> Result<bool, std::convert::Infallible> {
+/// The acceptance check every written scene that loads must pass: every
+/// transport feasible by the feasibility oracle (`prospect_suite::feasibility`,
+/// with its default grid), checked one transport at a time so that a scene
+/// is rejected at its first infeasible transport.
+fn accept(scene: &Path) -> Result<bool, prospect_fetch_deliver::FetchDeliverError> {
+    use prospect_suite::feasibility::{FeasibilityOptions, check_transport};
+    let domain = prospect_fetch_deliver::Domain::new(prospect_fetch_deliver::Scene::load(scene)?)?;
+    let options = FeasibilityOptions::default();
+    for t in &domain.scene.transports {
+        if !check_transport(&domain, &t.object, &options)?.feasible {
+            return Ok(false);
+        }
+    }
     Ok(true)
 }
 

@@ -7,7 +7,8 @@ use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::experiment::ExperimentConfig;
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_introspect::Estimate;
-use prospect_suite::{SceneRow, SuiteScene, run_suite};
+use prospect_suite::feasibility::{FeasibilityOptions, check};
+use prospect_suite::{Feasibility, SceneRow, SuiteScene, run_suite};
 
 use crate::args::SuiteArgs;
 use crate::commands::settings_of;
@@ -57,9 +58,20 @@ pub(crate) fn suite(a: SuiteArgs) -> Result<()> {
     let mut scenes = Vec::new();
     for file in &files {
         let domain = Domain::new(Scene::load(file)?)?;
+        let report = check(&domain, &FeasibilityOptions::default())?;
+        let (feasible, infeasible) = report
+            .transports
+            .iter()
+            .partition::<Vec<_>, _>(|t| t.feasible);
+        let names = |ts: Vec<&prospect_suite::feasibility::TransportFeasibility>| {
+            ts.into_iter().map(|t| t.object.clone()).collect()
+        };
         scenes.push(SuiteScene {
             domain,
-            feasibility: None,
+            feasibility: Some(Feasibility {
+                feasible: names(feasible),
+                infeasible: names(infeasible),
+            }),
         });
     }
     let config = ExperimentConfig {

@@ -10,7 +10,6 @@ pub mod costmap;
 pub mod domain;
 pub mod error;
 pub mod experiment;
-pub mod feasibility;
 pub mod fidelity;
 pub mod grasp;
 pub mod noise;

@@ -2,7 +2,8 @@
 //! kitchens, or hand-written scenes), one row per scene and pooled rows
 //! over all of them.
 //!
-//! Per scene it runs [`run_experiment`] and keeps, beside the summaries,
+//! Per scene it runs the experiment
+//! ([`run_experiment_until`]) and keeps, beside the summaries,
 //! the projection's found rate: of the transports the feasibility oracle
 //! calls feasible, the share whose projection found at least one successful
 //! rollout. The pooled rows summarise every transport of every scene

@@ -27,7 +27,7 @@
 //! A transport is **feasible** when there are an arm and a grasp with
 //!
 //! 1. a *pick configuration*: a base pose on the floor reachable from the
-//!    robot's start ([`FloorPlan::is_reachable`](crate::costmap::FloorPlan::is_reachable))
+//!    robot's start ([`FloorPlan::is_reachable`](prospect_fetch_deliver::costmap::FloorPlan::is_reachable))
 //!    where the robot with parked arms touches neither the environment nor
 //!    an object ([`Teleporter::place_base`], as navigation checks it), and a
 //!    torso height from which the pick runs as the projection backend runs
@@ -42,7 +42,7 @@
 //!    from which the placing key poses (pre-place, place) are reachable and
 //!    free, and, the object released, the retreat.
 //!
-//! IK uses the plans' settings ([`planning_ik_config`](crate::teleport::planning_ik_config)),
+//! IK uses the plans' settings ([`planning_ik_config`](prospect_fetch_deliver::teleport::planning_ik_config)),
 //! seeded from the configuration each key pose starts from, with one fixed
 //! seed: the search is a function of the scene and the options only. Before
 //! IK, every key pose of a configuration is tested against the arm's reach
@@ -54,7 +54,7 @@
 //! it, its visibility from the pick base), the other targets near the
 //! requested one that delivering may try, and the order of transports (each
 //! is checked in the initial world, not after the ones before it). The
-//! projection's pose margin ([`ProjectionSettings::pose_margin_m`](crate::ProjectionSettings::pose_margin_m))
+//! projection's pose margin ([`ProjectionSettings::pose_margin_m`](prospect_fetch_deliver::ProjectionSettings::pose_margin_m))
 //! is off by default ([`pose_margin_m`](FeasibilityOptions::pose_margin_m)):
 //! it is a preference of projection for parameters that survive noise, and
 //! the oracle asks whether a transport is possible at all.
@@ -70,7 +70,7 @@
 //!
 //! ```
 //! use prospect_fetch_deliver::{Domain, builtin};
-//! use prospect_fetch_deliver::feasibility::{FeasibilityOptions, check};
+//! use prospect_suite::feasibility::{FeasibilityOptions, check};
 //!
 //! let domain = Domain::new(builtin::breakfast()?)?;
 //! let report = check(&domain, &FeasibilityOptions::default())?;
@@ -93,12 +93,14 @@ use prospect_world::{BasePose, World, WorldState};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::domain::Domain;
-use crate::error::FetchDeliverError;
-use crate::grasp::Grasp;
-use crate::rules::{GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING, pick_poses, place_poses, torso_height};
-use crate::scene::SceneObject;
-use crate::teleport::{Teleporter, wrap_angle};
+use prospect_fetch_deliver::domain::Domain;
+use prospect_fetch_deliver::error::FetchDeliverError;
+use prospect_fetch_deliver::grasp::Grasp;
+use prospect_fetch_deliver::rules::{
+    GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING, pick_poses, place_poses, torso_height,
+};
+use prospect_fetch_deliver::scene::SceneObject;
+use prospect_fetch_deliver::teleport::{Teleporter, wrap_angle};
 
 /// Base poses checked together on rayon before the search looks for the
 /// first hit among them: fixed, so that the report does not depend on the
@@ -341,7 +343,7 @@ pub fn check_each(
 ///
 /// ```
 /// use prospect_fetch_deliver::{Domain, builtin};
-/// use prospect_fetch_deliver::feasibility::{FeasibilityOptions, check_transport};
+/// use prospect_suite::feasibility::{FeasibilityOptions, check_transport};
 ///
 /// let domain = Domain::new(builtin::breakfast()?)?;
 /// let options = FeasibilityOptions::default();
@@ -938,9 +940,9 @@ fn world_failure(e: prospect_world::WorldError) -> Failure {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::builtin;
+    use prospect_fetch_deliver::builtin;
 
-    fn breakfast() -> crate::Scene {
+    fn breakfast() -> prospect_fetch_deliver::Scene {
         builtin::breakfast().unwrap()
     }
 
