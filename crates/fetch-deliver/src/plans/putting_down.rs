@@ -22,7 +22,8 @@ const SURFACES_TRIED: usize = 3;
 /// Putting down `(object O) (found-at P)`: O is the held object's
 /// designator (with its arm and grasp), P where it was found. Tries P, then
 /// the spot nearest the robot on each support surface of the scene's
-/// transports (the nearest surfaces first), each as a delivering target;
+/// transports (the nearest surfaces first), each with the object unturned
+/// and turned by quarter turns, each as a delivering target;
 /// fails with `object-undeliverable` ("could not put the object down") when
 /// none worked.
 pub(super) async fn putting_down(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
@@ -33,7 +34,7 @@ pub(super) async fn putting_down(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     let found = d.get_pose("found-at").copied();
     let spots = ctx.with(|a| put_down_spots(a, &object, found));
     let mut last = None;
-    for (surface, pose) in spots {
+    for (surface, pose) in spots.into_iter().flat_map(turned) {
         let target = Designator::location()
             .with("on", surface.as_str())
             .with("target-pose", pose);
@@ -56,6 +57,21 @@ pub(super) async fn putting_down(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
             "could not put the object down",
         ),
         None => failure,
+    })
+}
+
+/// `spot` with the object turned about the vertical by a quarter turn at a
+/// time (unturned first): the hand holds the object from one side, and a
+/// turned object lets the robot place it from another side of the spot.
+fn turned((surface, pose): (String, Pose)) -> impl Iterator<Item = (String, Pose)> {
+    let iso = from_desig(&pose);
+    (0..4).map(move |k| {
+        let turn = nalgebra::UnitQuaternion::from_axis_angle(
+            &nalgebra::Vector3::z_axis(),
+            f64::from(k) * std::f64::consts::FRAC_PI_2,
+        );
+        let turned = nalgebra::Isometry3::from_parts(iso.translation, turn * iso.rotation);
+        (surface.clone(), to_desig(&turned))
     })
 }
 
