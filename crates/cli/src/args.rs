@@ -129,6 +129,12 @@ pub struct ScenesGenerateArgs {
     /// Print JSON for scripts instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Keep the scenes whose transports the feasibility oracle finds
+    /// infeasible, instead of drawing again: to measure how many transports
+    /// of a robot's kitchens are feasible at all (`prospect suite` reports
+    /// them). Such a suite is not a valid one.
+    #[arg(long)]
+    pub keep_infeasible: bool,
 }
 
 /// `prospect robot check`.

@@ -37,7 +37,12 @@ pub fn generate(a: ScenesGenerateArgs) -> Result<()> {
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let report = generate_kitchens(&options, accept, |_| bar.inc(1))?;
+    let keep = a.keep_infeasible;
+    let report = generate_kitchens(
+        &options,
+        |scene: &Path| if keep { Ok(true) } else { accept(scene) },
+        |_| bar.inc(1),
+    )?;
     bar.finish_and_clear();
     if a.json {
         return print_json(&json_of(&report, &options));
