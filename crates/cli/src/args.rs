@@ -48,7 +48,9 @@ pub enum Command {
     Query(QueryArgs),
     /// Run an experiment and write a self-contained HTML report: tables,
     /// Figure-7 bar charts with confidence intervals, a map of the base
-    /// poses tried, and the task tree of one run.
+    /// poses tried, and the task tree of one run; with --suite, the runs of
+    /// `prospect suite` as a page (a row per scene, pooled rows, a
+    /// success-rate chart per scene).
     Report(ReportArgs),
     /// The experiment on every scene file under the paths (a directory of
     /// generated kitchens, or hand-written scenes): a row per scene with
@@ -175,7 +177,12 @@ pub struct ReportArgs {
     /// Scene file (TOML); the built-in breakfast scene if omitted.
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
-    /// Scenario runs each way.
+    /// A suite instead of one scene: scene files, or directories searched
+    /// (recursively) for them, as `prospect suite` takes them; the page has
+    /// a row per scene, the pooled rows and a success-rate chart per scene.
+    #[arg(long, value_name = "PATH", num_args = 1.., conflicts_with = "scene")]
+    pub suite: Vec<PathBuf>,
+    /// Scenario runs each way (per scene with --suite).
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub runs: u32,
     /// Seed of the experiment.

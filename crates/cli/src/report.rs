@@ -1,13 +1,20 @@
-//! `prospect report`: runs an experiment and writes its HTML report.
+//! `prospect report`: runs an experiment, or with `--suite` the experiment
+//! on every scene of a suite, and writes its HTML report.
 
 use anyhow::{Context, Result};
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
+use prospect_fetch_deliver::{Domain, Scene};
+use prospect_suite::{SuiteScene, run_suite};
 
 use crate::args::{ReportArgs, SceneArgs};
 use crate::commands::{load_domain, settings_of};
+use crate::suite::scene_files;
 
 /// `prospect report`.
 pub(crate) fn report(a: ReportArgs) -> Result<()> {
+    if !a.suite.is_empty() {
+        return suite_report(a);
+    }
     let domain = load_domain(&SceneArgs {
         scene: a.scene.clone(),
         seed: a.seed,
@@ -32,4 +39,64 @@ pub(crate) fn report(a: ReportArgs) -> Result<()> {
         100.0 * report.with_projection.success_rate.value
     );
     Ok(())
+}
+
+/// `prospect report --suite PATH...`: the runs of `prospect suite`, as a page.
+fn suite_report(a: ReportArgs) -> Result<()> {
+    let files = scene_files(&a.suite)?;
+    let scenes = files
+        .iter()
+        .map(|file| {
+            Ok(SuiteScene {
+                domain: Domain::new(Scene::load(file)?)?,
+                feasibility: None,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    // As `prospect suite`: "with projection" is the paper's policy.
+    let mut projection = settings_of(&a.projection)?;
+    projection.reproject = None;
+    let config = ExperimentConfig {
+        runs: a.runs as usize,
+        seed: a.seed,
+        projection,
+        reprojection: None,
+    };
+    let bar = progress_bar(2 * config.runs as u64 * scenes.len() as u64, "suite");
+    let report = run_suite(&scenes, &config, &|| bar.inc(1), &|| false)?;
+    bar.finish_and_clear();
+    let title = format!("prospect: a suite of {} scenes", report.scenes.len());
+    let html = prospect_record::suite_report::render_suite(&title, &report);
+    std::fs::write(&a.output, html)
+        .with_context(|| format!("{}: cannot write the report", a.output.display()))?;
+    let (w, p) = (
+        &report.pooled.without_projection,
+        &report.pooled.with_projection,
+    );
+    println!(
+        "wrote {} ({} scenes, {} runs each way per scene, pooled success {:.1}% without and {:.1}% with projection)",
+        a.output.display(),
+        report.scenes.len(),
+        report.runs,
+        100.0 * w.success_rate.value,
+        100.0 * p.success_rate.value
+    );
+    Ok(())
+}
+
+/// A bar of `total` runs on stderr when it is a terminal, else a hidden one.
+pub(crate) fn progress_bar(total: u64, message: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} {msg} [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(message.to_owned());
+    bar
 }

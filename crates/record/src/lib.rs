@@ -4,8 +4,8 @@
 //! collision shapes, every projection rollout beside the real execution,
 //! failures as log lines and markers, and the task trees as JSON (schema
 //! in [`task_status`], topics in [`topics`], both in docs/recording.md);
-//! reading them back ([`loader`]); and the self-contained HTML report of
-//! an experiment ([`report`]).
+//! reading them back ([`loader`]); and the self-contained HTML reports of
+//! an experiment ([`report`]) and of a suite of scenes ([`suite_report`]).
 //!
 //! The crate plugs into a run through the hook of
 //! `prospect_fetch_deliver::recording`; a run without recorders does not
@@ -18,6 +18,7 @@ pub mod loader;
 pub mod report;
 pub mod shapes;
 pub mod stream;
+pub mod suite_report;
 pub mod task_status;
 pub mod topics;
 pub mod writer;

@@ -152,7 +152,8 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn ci(e: &Estimate, scale: f64, digits: usize) -> String {
+/// `value [low, high]` of `e` times `scale`, the interval in a `ci` span.
+pub(crate) fn ci(e: &Estimate, scale: f64, digits: usize) -> String {
     format!(
         "{:.d$} <span class=ci>[{:.d$}, {:.d$}]</span>",
         e.value * scale,
@@ -163,16 +164,20 @@ fn ci(e: &Estimate, scale: f64, digits: usize) -> String {
 }
 
 /// One bar of a chart: label, estimate, colour.
-struct Bar<'a> {
-    group: &'a str,
-    label: &'a str,
-    estimate: Estimate,
-    color: &'a str,
+pub(crate) struct Bar<'a> {
+    /// The group it is drawn in (named once below consecutive bars of it).
+    pub(crate) group: &'a str,
+    /// Its own name, below it.
+    pub(crate) label: &'a str,
+    /// Its height and whisker.
+    pub(crate) estimate: Estimate,
+    /// Its fill.
+    pub(crate) color: &'a str,
 }
 
 /// The value axis of a bar chart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Axis {
+pub(crate) enum Axis {
     /// A rate in percent: 0 to 100, whatever the bars.
     Percent,
     /// Counts or durations: 0 to a round number at or above the highest
@@ -205,9 +210,17 @@ fn tick_label(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
-/// A grouped bar chart with confidence-interval whiskers, as inline SVG.
-fn bar_chart(title: &str, unit: &str, scale: f64, axis: Axis, bars: &[Bar<'_>]) -> String {
-    let (w, h, left, bottom, top) = (520.0, 300.0, 60.0, 50.0, 30.0);
+/// A grouped bar chart with confidence-interval whiskers, as inline SVG:
+/// 520 px wide, wider when it has more than a dozen bars.
+pub(crate) fn bar_chart(
+    title: &str,
+    unit: &str,
+    scale: f64,
+    axis: Axis,
+    bars: &[Bar<'_>],
+) -> String {
+    let (left, bottom, top) = (60.0, 50.0, 30.0);
+    let (w, h) = ((left + 10.0 + 36.0 * bars.len() as f64).max(520.0), 300.0);
     let (max, step) = match axis {
         Axis::Percent => (100.0, 25.0),
         Axis::Fit => fit_axis(
@@ -258,7 +271,7 @@ fn bar_chart(title: &str, unit: &str, scale: f64, axis: Axis, bars: &[Bar<'_>]) 
         );
         let _ = write!(
             s,
-            r##"<rect class=bar x="{x:.1}" y="{y:.1}" width="{bw:.1}" height="{bh:.1}" fill="{c}"><title>{g} {l}: {v:.2}</title></rect><line class=whisker x1="{cx:.1}" x2="{cx:.1}" y1="{lo:.1}" y2="{hi:.1}" stroke="#222" stroke-width="1.5"/><line x1="{a:.1}" x2="{b2:.1}" y1="{lo:.1}" y2="{lo:.1}" stroke="#222"/><line x1="{a:.1}" x2="{b2:.1}" y1="{hi:.1}" y2="{hi:.1}" stroke="#222"/><text x="{cx:.1}" y="{vy:.1}" text-anchor="middle" class=value>{v:.1}</text><text x="{cx:.1}" y="{ly:.1}" text-anchor="middle" class=tick>{l}</text><text x="{cx:.1}" y="{gy:.1}" text-anchor="middle" class=tick>{g}</text>"##,
+            r##"<rect class=bar x="{x:.1}" y="{y:.1}" width="{bw:.1}" height="{bh:.1}" fill="{c}"><title>{g} {l}: {v:.2}</title></rect><line class=whisker x1="{cx:.1}" x2="{cx:.1}" y1="{lo:.1}" y2="{hi:.1}" stroke="#222" stroke-width="1.5"/><line x1="{a:.1}" x2="{b2:.1}" y1="{lo:.1}" y2="{lo:.1}" stroke="#222"/><line x1="{a:.1}" x2="{b2:.1}" y1="{hi:.1}" y2="{hi:.1}" stroke="#222"/><text x="{cx:.1}" y="{vy:.1}" text-anchor="middle" class=value>{v:.1}</text><text x="{cx:.1}" y="{ly:.1}" text-anchor="middle" class=tick>{l}</text>"##,
             bh = (top + plot_h - y).max(0.0),
             c = b.color,
             g = escape(b.group),
@@ -267,8 +280,36 @@ fn bar_chart(title: &str, unit: &str, scale: f64, axis: Axis, bars: &[Bar<'_>]) 
             b2 = cx + 6.0,
             vy = hi - 4.0,
             ly = h - bottom + 16.0,
-            gy = h - bottom + 32.0,
         );
+    }
+    // Each group's name once, centred below its consecutive bars, cut to
+    // their width (the whole name in its tooltip).
+    let mut i = 0;
+    while i < bars.len() {
+        let group = bars[i].group;
+        let run = bars[i..].iter().take_while(|b| b.group == group).count();
+        let cx = left + slot * (i as f64 + run as f64 / 2.0);
+        // About 6.5 px per character of an 11 px label.
+        let fits = ((slot * run as f64 - 4.0) / 6.5).max(3.0) as usize;
+        let shown: String = if group.chars().count() > fits {
+            let mut t: String = group.chars().take(fits.saturating_sub(1)).collect();
+            t.push('…');
+            t
+        } else {
+            group.to_owned()
+        };
+        if group.is_empty() {
+            i += run;
+            continue;
+        }
+        let _ = write!(
+            s,
+            r#"<text x="{cx:.1}" y="{gy:.1}" text-anchor="middle" class=tick><title>{g}</title>{t}</text>"#,
+            gy = h - bottom + 32.0,
+            g = escape(group),
+            t = escape(&shown)
+        );
+        i += run;
     }
     s.push_str("</svg></figure>");
     s
@@ -598,6 +639,16 @@ fn summary_table(title: &str, w: &Summary) -> String {
     s
 }
 
+/// The start of a page headed by `title`, its style sheet inline, up to
+/// and with its `<h1>`.
+pub(crate) fn page_start(title: &str) -> String {
+    format!(
+        "<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>{t}</title><style>{STYLE}</style></head><body><h1>{t}</h1>",
+        t = escape(title)
+    )
+}
+
+/// The page's style sheet.
 const STYLE: &str = "body{font-family:system-ui,sans-serif;margin:2em;color:#222;max-width:1200px}\
 h1{font-size:1.6em}h2{margin-top:1.6em;border-bottom:1px solid #ccc}\
 table{border-collapse:collapse;margin:1em 0}caption{text-align:left;font-weight:bold;padding:.3em 0}\
@@ -612,12 +663,7 @@ svg text{font-family:system-ui,sans-serif}.title{font-weight:bold;font-size:14px
 /// ground truth). `title` heads the page.
 pub fn render(title: &str, report: &ExperimentReport, world: &World) -> String {
     let (w, p) = (&report.without_projection, &report.with_projection);
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "<!DOCTYPE html><html lang=en><head><meta charset=utf-8><title>{t}</title><style>{STYLE}</style></head><body><h1>{t}</h1>",
-        t = escape(title)
-    );
+    let mut s = page_start(title);
     let _ = write!(
         s,
         "<p>{} scenario runs without projection and {} with ({} rollouts per batch, cost function <code>{}</code>), seed {}; {:.1} s wall. Intervals are 95% confidence intervals: Wilson score intervals for rates, and for means per run or per transport seeded bootstrap percentile intervals (1999 resamples), which stay within the range of the data.</p>",
