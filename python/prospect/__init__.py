@@ -23,6 +23,7 @@ an example that runs as a test)::
     fewest = prospect.ProjectionSettings(cost=lambda rollout, base: rollout.failures)
     record = prospect.project(scene, "milk", projection=fewest)
     report = prospect.experiment(scene, runs=2)            # Ctrl-C stops it cleanly
+    suite = prospect.suite(["assets/scenes/breakfast.toml"], runs=1)  # files or directories
 
 `ProjectionSettings` (see `prospect.settings`) holds every projection
 option, with the names and defaults of the Rust struct. A process-module
@@ -35,7 +36,8 @@ one Parquet row per run: `prospect.sweep(prospect.grid(rollouts=[1, 4]),
 
 from __future__ import annotations
 
-from typing import Any, Callable, Optional
+import os
+from typing import Any, Callable, Iterable, Optional, Union
 
 from prospect import _native
 from prospect._native import (
@@ -64,16 +66,19 @@ from prospect._native import (
 from prospect.results import (
     Estimate,
     ExperimentReport,
+    FidelitySummary,
     Parameters,
     ProjectionRecord,
     ProjectionSummary,
     Rollout,
     ScenarioRun,
+    SceneRow,
+    SuiteReport,
     Summary,
     TransportResult,
 )
 from prospect.settings import COST_NAMES, Cost, CostFunction, CostName, ProjectionSettings
-from prospect.sweeps import grid, sweep
+from prospect.sweeps import grid, scene_files, sweep
 
 __all__ = [
     "COST_NAMES",
@@ -86,6 +91,7 @@ __all__ = [
     "Estimate",
     "ExperimentReport",
     "Failure",
+    "FidelitySummary",
     "IkError",
     "IkNotConverged",
     "IkSolution",
@@ -104,6 +110,8 @@ __all__ = [
     "Scene",
     "ScenarioRun",
     "SceneError",
+    "SceneRow",
+    "SuiteReport",
     "Summary",
     "Task",
     "TaskTree",
@@ -115,6 +123,8 @@ __all__ = [
     "grid",
     "project",
     "run",
+    "scene_files",
+    "suite",
     "sweep",
 ]
 
@@ -232,3 +242,34 @@ def experiment(
     settings = _settings(projection, "projection")
     native = _native.experiment(_scene(scene), runs, seed=seed, projection=settings, run_threads=run_threads, progress=progress)
     return ExperimentReport.from_native(native)
+
+
+def suite(
+    paths: Iterable[Union[str, "os.PathLike[str]"]],
+    *,
+    runs: int = 30,
+    seed: int = 1,
+    projection: ProjectionSettings = ProjectionSettings(),
+    run_threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> SuiteReport:
+    """The experiment on every scene file under `paths` (scene files, or
+    directories searched for them recursively, as `prospect suite PATH...`;
+    see `prospect.scene_files`): per scene `runs` runs without projection
+    and `runs` with it (as `projection` says; its `reproject` is not used,
+    "with projection" is the paper's policy), all seeded with `seed`, on
+    `run_threads` threads (default: every core) with the GIL released.
+    Returns a row per scene and the pooled row; `to_dict()` is `prospect
+    suite --json`. `progress(done, total)` is called in this thread as runs
+    finish; Ctrl-C stops it cleanly. For a suite too large for one machine,
+    sweep it (`prospect.grid(scene=[directory])`, then
+    `SweepReport.suite()`).
+
+    >>> report = prospect.suite(["assets/scenes/breakfast.toml"], runs=1, projection=prospect.ProjectionSettings(rollouts=1, max_rollouts=1))
+    >>> [r.name for r in report.scenes], report.pooled.transports
+    (['breakfast'], 5)
+    """
+    settings = _settings(projection, "projection")
+    files = scene_files(paths)
+    native = _native.suite(files, runs, seed=seed, projection=settings, run_threads=run_threads, progress=progress)
+    return SuiteReport.from_dict(native)

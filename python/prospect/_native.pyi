@@ -38,6 +38,9 @@ __all__ = [
     "derive_run_seed",
     "estimate_mean",
     "estimate_proportion",
+    "suite",
+    "is_scene_file",
+    "percentile",
 ]
 
 __version__: str
@@ -391,3 +394,14 @@ def projection_defaults() -> dict[str, Any]: ...
 def derive_run_seed(seed: int, index: int) -> int: ...
 def estimate_mean(samples: Sequence[float]) -> dict[str, Any]: ...
 def estimate_proportion(successes: int, trials: int) -> dict[str, Any]: ...
+def suite(
+    files: Sequence[Union[str, os.PathLike[str]]],
+    runs: int = 30,
+    *,
+    seed: int = 1,
+    projection: Optional[_ProjectionSettings] = None,
+    run_threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> dict[str, Any]: ...
+def is_scene_file(path: Union[str, os.PathLike[str]]) -> bool: ...
+def percentile(samples: Sequence[float], pct: float) -> Optional[float]: ...

@@ -1,11 +1,11 @@
-"""The results of `prospect.run`, `prospect.project` and `prospect.experiment`
-as plain Python objects.
+"""The results of `prospect.run`, `prospect.project`, `prospect.experiment`
+and `prospect.suite` as plain Python objects.
 
 Every result is a dataclass with plain attributes (numbers, strings, lists,
 dicts, other results); task trees are `prospect.TaskTree`s. `to_dict()`
 gives the JSON form, with the same keys as the CLI's `--json` output
 (`prospect run --json`, `prospect project --json`, `prospect experiment
---json`), so `json.dumps(result.to_dict())` is what the CLI would print.
+--json`, `prospect suite --json`), so `json.dumps(result.to_dict())` is what the CLI would print.
 
 The results that hold others (an experiment report, a projection record, a
 scenario run, a summary) print as short tables, in `repr()` (a REPL's or a
@@ -23,11 +23,14 @@ from prospect._native import TaskTree
 __all__ = [
     "Estimate",
     "ExperimentReport",
+    "FidelitySummary",
     "Parameters",
     "ProjectionRecord",
     "ProjectionSummary",
     "Rollout",
     "ScenarioRun",
+    "SceneRow",
+    "SuiteReport",
     "Summary",
     "TransportResult",
 ]
@@ -307,6 +310,11 @@ class TransportResult(_Result):
     arm: Optional[str]
     grasp: Optional[str]
     projection: Optional[ProjectionSummary]
+    #: The objects the robot held when this transport began (an earlier transport's, not put down).
+    held_at_start: List[str] = field(default_factory=list)
+    #: How reality's first try with the projected parameters went (`first_try_succeeded`,
+    #: `reality_failure`, `foreseen`), if the transport was projected and projection chose.
+    fidelity: Optional[Dict[str, Any]] = None
 
     @staticmethod
     def from_dict(d: Mapping[str, Any]) -> "TransportResult":
@@ -322,6 +330,8 @@ class TransportResult(_Result):
             arm=d.get("arm"),
             grasp=d.get("grasp"),
             projection=ProjectionSummary.from_dict(p) if p is not None else None,
+            held_at_start=list(d.get("held_at_start", [])),
+            fidelity=dict(d["fidelity"]) if d.get("fidelity") is not None else None,
         )
 
 
@@ -389,6 +399,28 @@ class ScenarioRun(_Result):
 
 
 @dataclass(frozen=True)
+class FidelitySummary(_Result):
+    """The fidelity of projection over many projected transports: how often
+    reality's first try with the projected parameters succeeded, and for the
+    others the failure classes reality raised that the chosen rollout had
+    not (`unforeseen`, by class name) or had (`foreseen`)."""
+
+    transports: int
+    first_try_success_rate: Estimate
+    unforeseen: Dict[str, int]
+    foreseen: int
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "FidelitySummary":
+        return FidelitySummary(
+            transports=int(d["transports"]),
+            first_try_success_rate=Estimate.from_dict(d["first_try_success_rate"]),
+            unforeseen={str(k): int(v) for k, v in d["unforeseen"].items()},
+            foreseen=int(d["foreseen"]),
+        )
+
+
+@dataclass(frozen=True)
 class Summary(_Result):
     """Per-run averages of one way of running, with 95% confidence intervals."""
 
@@ -400,6 +432,8 @@ class Summary(_Result):
     sim_runtime_per_run_s: Estimate
     projection_wall_ms_per_object: Optional[Estimate] = field(default=None, metadata={"omit": "none"})
     rollouts_per_object: Optional[Estimate] = field(default=None, metadata={"omit": "none"})
+    #: With projection: the fidelity of its projected transports.
+    fidelity: Optional[FidelitySummary] = field(default=None, metadata={"omit": "none"})
     per_object: Dict[str, "Summary"] = field(default_factory=dict, metadata={"omit": "empty"})
 
     @staticmethod
@@ -417,6 +451,7 @@ class Summary(_Result):
             sim_runtime_per_run_s=Estimate.from_dict(d["sim_runtime_per_run_s"]),
             projection_wall_ms_per_object=est("projection_wall_ms_per_object"),
             rollouts_per_object=est("rollouts_per_object"),
+            fidelity=FidelitySummary.from_dict(d["fidelity"]) if d.get("fidelity") is not None else None,
             per_object={k: Summary.from_dict(v) for k, v in d.get("per_object", {}).items()},
         )
 
@@ -495,4 +530,104 @@ class ExperimentReport(_Result):
         ]
         lines += _comparison(ways)
         lines.append("  per object: .without_projection, .with_projection; the first runs: .first_without, .first_with")
+        return "\n".join(lines)
+
+
+def _opt_ms(x: Optional[float]) -> str:
+    return "-" if x is None else f"{x:.1f}"
+
+
+@dataclass(frozen=True)
+class SceneRow(_Result):
+    """One scene of a suite (or, as `SuiteReport.pooled`, every scene
+    together): the runs without and with projection, the transports the
+    feasibility oracle calls feasible (None when it was not asked),
+    projection's found rate, its fidelity, its wall time per projected
+    transport (median and 99th percentile, ms), and the transports that
+    began while an earlier object was still held and failed."""
+
+    name: str
+    file: str
+    transports: int
+    without_projection: Summary
+    with_projection: Summary
+    feasible_transports: Optional[int]
+    projection_found_rate: Estimate
+    fidelity: FidelitySummary
+    projection_wall_ms_p50: Optional[float]
+    projection_wall_ms_p99: Optional[float]
+    failed_while_holding: int
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "SceneRow":
+        return SceneRow(
+            name=d["name"],
+            file=str(d["file"]),
+            transports=int(d["transports"]),
+            without_projection=Summary.from_dict(d["without_projection"]),
+            with_projection=Summary.from_dict(d["with_projection"]),
+            feasible_transports=d.get("feasible_transports"),
+            projection_found_rate=Estimate.from_dict(d["projection_found_rate"]),
+            fidelity=FidelitySummary.from_dict(d["fidelity"]),
+            projection_wall_ms_p50=d.get("projection_wall_ms_p50"),
+            projection_wall_ms_p99=d.get("projection_wall_ms_p99"),
+            failed_while_holding=int(d["failed_while_holding"]),
+        )
+
+
+@dataclass(frozen=True)
+class SuiteReport(_Result):
+    """The experiment on every scene of a suite: a row per scene, in the
+    order given, and the pooled row over all of them (95% intervals).
+
+    `to_dict()` is `prospect suite --json`."""
+
+    runs: int
+    seed: int
+    scenes: List[SceneRow]
+    pooled: SceneRow
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> "SuiteReport":
+        return SuiteReport(
+            runs=int(d["runs"]),
+            seed=int(d["seed"]),
+            scenes=[SceneRow.from_dict(r) for r in d["scenes"]],
+            pooled=SceneRow.from_dict(d["pooled"]),
+        )
+
+    def __repr__(self) -> str:
+        """The pooled row, then a row per scene, as `prospect suite` prints them."""
+        lines = [f"SuiteReport: {len(self.scenes)} scenes, {self.runs} runs each way per scene, seed {self.seed} (95% intervals)"]
+        rows = []
+        for r in [self.pooled, *self.scenes]:
+            rows.append(
+                [
+                    r.name,
+                    str(r.transports),
+                    "-" if r.feasible_transports is None else str(r.feasible_transports),
+                    _ci(r.without_projection.success_rate, 1, 100.0),
+                    _ci(r.with_projection.success_rate, 1, 100.0),
+                    _ci(r.without_projection.failures_per_run, 2),
+                    _ci(r.with_projection.failures_per_run, 2),
+                    _ci(r.projection_found_rate, 1, 100.0),
+                    _ci(r.fidelity.first_try_success_rate, 1, 100.0),
+                    _opt_ms(r.projection_wall_ms_p50),
+                    _opt_ms(r.projection_wall_ms_p99),
+                ]
+            )
+        header = [
+            "scene",
+            "transports",
+            "feasible",
+            "delivered without [%]",
+            "delivered with [%]",
+            "failures/run without",
+            "failures/run with",
+            "found [%]",
+            "fidelity [%]",
+            "proj. ms p50",
+            "p99",
+        ]
+        lines += _table(header, rows, what="scenes (.scenes)")
         return "\n".join(lines)

@@ -23,6 +23,17 @@ local cluster) a task whose worker dies is retried by Ray; without Ray the
 same tasks run on a `concurrent.futures` process pool, with identical
 results for the same seeds.
 
+A suite too large for one machine is a grid whose `scene` axis is scene
+files or suite directories (each directory stands for its scene files, as
+`prospect suite` finds them)::
+
+    configs = prospect.grid(scene=["suite/", "assets/scenes/breakfast.toml"], runs=30)
+    report = prospect.sweep(configs, "suite.parquet")     # rows per (scene, configuration, seed)
+    print(report.suite())                                 # the pooled figures of `prospect suite`
+
+`SweepReport.suite()` pools the rows exactly as `prospect suite` does (the
+same Rust statistics, on the same samples in the same order).
+
 Every finished task is written at once to `<out>.parts/`, and when the sweep
 ends the parts are merged into the single Parquet file `out` (read it with
 pandas, polars or DuckDB). A sweep that is started again with the same
@@ -43,10 +54,10 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
-from prospect.results import Estimate, Summary, _ci, _comparison, _ratio, _table
+from prospect.results import Estimate, FidelitySummary, SceneRow, Summary, SuiteReport, _ci, _comparison, _ratio, _table
 from prospect.settings import COST_NAMES, ProjectionSettings
 
-__all__ = ["Configuration", "ConfigurationResult", "SweepReport", "grid", "sweep"]
+__all__ = ["Configuration", "ConfigurationResult", "SweepReport", "grid", "pool_suite", "scene_files", "sweep"]
 
 #: The fields of `ProjectionSettings`, keys of a configuration too.
 PROJECTION_KEYS: Tuple[str, ...] = tuple(f.name for f in fields(ProjectionSettings))
@@ -97,6 +108,8 @@ class Configuration:
             raise TypeError(f"a configuration's projection must be a prospect.ProjectionSettings, got {projection!r}")
         changes = {k: value[k] for k in PROJECTION_KEYS if k in value}
         scene = value.get("scene")
+        if scene is not None and Path(scene).is_dir():
+            raise ValueError(f"{scene}: a directory of scenes is many configurations: give it to grid(scene=...)")
         return Configuration(
             scene=None if scene is None else str(Path(scene).resolve()),
             runs=int(value.get("runs", DEFAULTS["runs"])),
@@ -115,14 +128,51 @@ class Configuration:
         return hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
+def scene_files(paths: Iterable[Union[str, "os.PathLike[str]"]]) -> List[str]:
+    """The scene files under `paths`, as `prospect suite PATH...` finds
+    them: a file is taken as it is; a directory stands for the scene files
+    below it (recursively, in path order; other TOML files, such as a robot
+    description beside generated scenes, are skipped)."""
+    from prospect import _native
+
+    def collect(d: Path, out: List[str]) -> None:
+        for p in sorted(d.iterdir(), key=lambda x: os.fsencode(x.name)):
+            if p.is_dir():
+                collect(p, out)
+            elif p.suffix == ".toml" and _native.is_scene_file(str(p)):
+                out.append(str(p))
+
+    files: List[str] = []
+    for path in paths:
+        p = Path(path)
+        if p.is_file():
+            files.append(str(p))
+            continue
+        if not p.is_dir():
+            raise FileNotFoundError(f"{p}: no such file or directory")
+        before = len(files)
+        collect(p, files)
+        if len(files) == before:
+            raise ValueError(f"no scene files under {p}")
+    return files
+
+
 def grid(**axes: Any) -> List[Configuration]:
     """Every combination of the values of the axes given as lists (a value
     that is not a list is fixed), with the keys of `Configuration.of`:
     `grid(rollouts=[1, 4], runs=50)`, or `grid(projection=[a, b])` for
     `ProjectionSettings` `a` and `b`. A `reproject` of `(metres, radians)`
-    is one value, not an axis: give a list of them to vary it."""
+    is one value, not an axis: give a list of them to vary it. A `scene`
+    that is a directory (a suite) is the axis of its scene files (see
+    `scene_files`)."""
     names = list(axes)
     values = [v if isinstance(v, list) or (isinstance(v, tuple) and k != "reproject") else [v] for k, v in axes.items()]
+    if "scene" in axes:
+        i = names.index("scene")
+        scenes: List[Any] = []
+        for v in values[i]:
+            scenes += [v] if v is None or not Path(v).is_dir() else scene_files([v])
+        values[i] = scenes
     return [Configuration.of(dict(zip(names, combo))) for combo in itertools.product(*values)]
 
 
@@ -155,7 +205,7 @@ def _rows(config: Configuration, projection: bool, start: int, stop: int, thread
     for i, r in zip(range(start, stop), runs):
         transports = []
         for t in r["transports"]:
-            p = t.get("projection")
+            p, f = t.get("projection"), t.get("fidelity")
             transports.append(
                 {
                     "object": t["object"],
@@ -170,6 +220,10 @@ def _rows(config: Configuration, projection: bool, start: int, stop: int, thread
                     "projection_rollouts": p["rollouts"] if p else None,
                     "projection_successful_rollouts": p["successful_rollouts"] if p else None,
                     "projection_wall_ms": p["wall_ms"] if p else None,
+                    "held_at_start": list(t["held_at_start"]),
+                    "fidelity_first_try_succeeded": f["first_try_succeeded"] if f else None,
+                    "fidelity_reality_failure": f["reality_failure"] if f else None,
+                    "fidelity_foreseen": f["foreseen"] if f else None,
                 }
             )
         out.append(
@@ -215,10 +269,36 @@ def _proportion(successes: int, trials: int) -> Estimate:
     return Estimate.from_dict(_native.estimate_proportion(successes, trials))
 
 
-def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -> Summary:
+def _fidelity(transports: Sequence[Mapping[str, Any]]) -> FidelitySummary:
+    """`FidelitySummary::of` the transports' fidelity (those with one)."""
+    succeeded, foreseen = 0, 0
+    unforeseen: Dict[str, int] = {}
+    judged = [t for t in transports if t.get("fidelity_first_try_succeeded") is not None]
+    for t in judged:
+        if t["fidelity_first_try_succeeded"]:
+            succeeded += 1
+        elif t["fidelity_foreseen"]:
+            foreseen += 1
+        else:
+            name = t["fidelity_reality_failure"] or "none"
+            unforeseen[name] = unforeseen.get(name, 0) + 1
+    return FidelitySummary(
+        transports=len(judged),
+        first_try_success_rate=_proportion(succeeded, len(judged)),
+        unforeseen=dict(sorted(unforeseen.items())),
+        foreseen=foreseen,
+    )
+
+
+def summarise(
+    rows: Sequence[Mapping[str, Any]], object: Optional[str] = None, *, ordered: bool = False, per_object: bool = True
+) -> Summary:
     """The statistics of `prospect experiment` over run rows of one way of
-    running, ordered by run (per object when `object` is given)."""
-    rows = sorted(rows, key=lambda r: r["run"])
+    running, ordered by run (per object when `object` is given, and for
+    every object with `per_object`). With `ordered` the rows are taken in
+    the order given (a suite's: scene by scene, each by run)."""
+    if not ordered:
+        rows = sorted(rows, key=lambda r: r["run"])
 
     def pick(r: Mapping[str, Any]) -> List[Mapping[str, Any]]:
         return [t for t in r["transports"] if object is None or t["object"] == object]
@@ -234,10 +314,10 @@ def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -
 
     transports = [t for r in rows for t in pick(r)]
     projected = [t for t in transports if t["projection_rollouts"] is not None]
-    per_object: Dict[str, Summary] = {}
-    if object is None and rows:
+    objects: Dict[str, Summary] = {}
+    if per_object and object is None and rows:
         for t in rows[0]["transports"]:
-            per_object[t["object"]] = summarise(rows, t["object"])
+            objects[t["object"]] = summarise(rows, t["object"], ordered=True)
     return Summary(
         success_rate=_proportion(sum(1 for t in transports if t["success"]), len(transports)),
         failures_per_run=per_run(lambda t: float(t["collision_failures"] + t["reachability_failures"])),
@@ -247,7 +327,36 @@ def summarise(rows: Sequence[Mapping[str, Any]], object: Optional[str] = None) -
         sim_runtime_per_run_s=per_run(lambda t: float(t["sim_time_s"])),
         projection_wall_ms_per_object=_mean([t["projection_wall_ms"] for t in projected]) if projected else None,
         rollouts_per_object=_mean([float(t["projection_rollouts"]) for t in projected]) if projected else None,
-        per_object=per_object,
+        fidelity=_fidelity(transports) if projected else None,
+        per_object=objects,
+    )
+
+
+def pool_suite(scenes: Sequence[Tuple[Sequence[Mapping[str, Any]], Sequence[Mapping[str, Any]]]], name: str = "pooled", file: str = "") -> SceneRow:
+    """The row of `prospect suite` for scenes taken together, each given as
+    `(rows without projection, rows with projection)` (one row per run, as a
+    sweep writes them), in the suite's order: as `run_suite` computes it,
+    every transport of every scene together (runs scene by scene, each in
+    run order), with the same Rust statistics."""
+    without = [r for w, _ in scenes for r in sorted(w, key=lambda r: r["run"])]
+    with_ = [r for _, p in scenes for r in sorted(p, key=lambda r: r["run"])]
+    projected = [t for r in with_ for t in r["transports"] if t["projection_rollouts"] is not None]
+    found = sum(1 for t in projected if t["projection_successful_rollouts"] > 0)
+    walls = [float(t["projection_wall_ms"]) for t in projected]
+    from prospect import _native
+
+    return SceneRow(
+        name=name,
+        file=file,
+        transports=sum(len(min(w, key=lambda r: r["run"])["transports"]) for w, _ in scenes if w),
+        without_projection=summarise(without, ordered=True, per_object=False),
+        with_projection=summarise(with_, ordered=True, per_object=False),
+        feasible_transports=None,
+        projection_found_rate=_proportion(found, len(projected)),
+        fidelity=_fidelity([t for r in with_ for t in r["transports"]]),
+        projection_wall_ms_p50=_native.percentile(walls, 50.0),
+        projection_wall_ms_p99=_native.percentile(walls, 99.0),
+        failed_while_holding=sum(1 for r in without + with_ for t in r["transports"] if not t["success"] and t.get("held_at_start")),
     )
 
 
@@ -336,6 +445,26 @@ class SweepReport:
         lines += _table(header, rows, align, "configurations (.configurations)")
         return "\n".join(lines)
 
+    def suite(self) -> SuiteReport:
+        """The configurations as one suite, pooled exactly as `prospect
+        suite` pools its scenes (see `pool_suite`): a row per configuration
+        (its scene's name and file) in the sweep's order, and the pooled
+        row. The configurations must differ in their scene only."""
+        if not self.configurations:
+            raise ValueError("a suite needs at least one configuration")
+        first = self.configurations[0].config
+        for c in self.configurations:
+            if replace(c.config, scene=first.scene) != first:
+                raise ValueError(f"a suite's configurations differ in their scene only; {_config_brief(c.config)} differs from {_config_brief(first)}")
+        per_scene = []
+        for c in self.configurations:
+            mine = [r for r in self.rows if r["config"] == c.config.key]
+            per_scene.append(([r for r in mine if not r["projection"]], [r for r in mine if r["projection"]]))
+        scenes = [
+            pool_suite([runs], name=_scene(c.config.scene).name, file=c.config.scene or "") for c, runs in zip(self.configurations, per_scene)
+        ]
+        return SuiteReport(runs=first.runs, seed=first.seed, scenes=scenes, pooled=pool_suite(per_scene))
+
     def to_dict(self) -> Dict[str, Any]:
         return {
             "configurations": [c.to_dict() for c in self.configurations],
@@ -392,6 +521,10 @@ def _schema() -> Any:
             ("projection_rollouts", pa.int64()),
             ("projection_successful_rollouts", pa.int64()),
             ("projection_wall_ms", pa.float64()),
+            ("held_at_start", pa.list_(pa.string())),
+            ("fidelity_first_try_succeeded", pa.bool_()),
+            ("fidelity_reality_failure", pa.string()),
+            ("fidelity_foreseen", pa.bool_()),
         ]
     )
     return pa.schema(

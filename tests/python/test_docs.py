@@ -24,14 +24,20 @@ def test_package_docstring_example_runs(capsys) -> None:  # type: ignore[no-unty
 
 
 def test_function_docstring_examples_run() -> None:
-    """The examples in the docstrings of run, project, experiment and
+    """The examples in the docstrings of run, project, experiment, suite and
     ProjectionSettings (a Python backend, a Python cost function, an
-    experiment, the defaults and a refused value) run as written."""
+    experiment, a suite of scene files, the defaults and a refused value)
+    run as written, in the repository (the suite's scene is a file of it)."""
     import doctest
 
-    for f in (prospect.run, prospect.project, prospect.experiment, prospect.ProjectionSettings):
-        assert f.__doc__ is not None and ">>>" in f.__doc__, f.__name__
-        runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
-        for test in doctest.DocTestFinder().find(f, f.__name__, globs={"prospect": prospect}):
-            runner.run(test)
-        assert runner.failures == 0 and runner.tries > 0, f.__name__
+    cwd = os.getcwd()
+    os.chdir(REPO)
+    try:
+        for f in (prospect.run, prospect.project, prospect.experiment, prospect.suite, prospect.ProjectionSettings):
+            assert f.__doc__ is not None and ">>>" in f.__doc__, f.__name__
+            runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
+            for test in doctest.DocTestFinder().find(f, f.__name__, globs={"prospect": prospect}):
+                runner.run(test)
+            assert runner.failures == 0 and runner.tries > 0, f.__name__
+    finally:
+        os.chdir(cwd)

@@ -14,6 +14,8 @@
 //! - [`plans`]: `run`, `project`, `experiment` with the settings of
 //!   `prospect.ProjectionSettings`, Python cost functions, and the
 //!   experiment's statistics (`estimate_mean`, `estimate_proportion`);
+//! - [`suite`]: `suite`, the experiment on many scene files, and the
+//!   helpers that pool a sweep's rows as it does;
 //! - [`backend`]: process modules written in Python;
 //! - [`json`]: results as plain Python values.
 
@@ -25,6 +27,7 @@ pub mod json;
 pub mod kinematics;
 pub mod plans;
 pub mod scene;
+pub mod suite;
 pub mod tree;
 pub mod world;
 
@@ -60,5 +63,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plans::derive_run_seed, m)?)?;
     m.add_function(wrap_pyfunction!(plans::estimate_mean, m)?)?;
     m.add_function(wrap_pyfunction!(plans::estimate_proportion, m)?)?;
+    m.add_function(wrap_pyfunction!(suite::suite, m)?)?;
+    m.add_function(wrap_pyfunction!(suite::is_scene_file, m)?)?;
+    m.add_function(wrap_pyfunction!(suite::percentile, m)?)?;
     Ok(())
 }

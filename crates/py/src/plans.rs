@@ -129,7 +129,7 @@ pub struct PySettings<'py> {
 const MAX_DEADLINE_S: f64 = 86_400.0;
 
 /// The Rust projection settings of `p`, checked.
-fn settings(p: PySettings<'_>, fatal: &Fatal) -> Result<ProjectionSettings, Error> {
+pub(crate) fn settings(p: PySettings<'_>, fatal: &Fatal) -> Result<ProjectionSettings, Error> {
     if p.rollouts == 0 {
         return Err(Error::Value("rollouts must be at least 1".into()));
     }
@@ -227,7 +227,7 @@ fn run_to_py(py: Python<'_>, r: &ScenarioRun) -> Result<PyRun, Error> {
 }
 
 /// Raises the error a Python callback kept, if any.
-fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
+pub(crate) fn raise_fatal(fatal: &Fatal) -> Result<(), Error> {
     match fatal.take() {
         Some(e) => Err(Error::Py(e)),
         None => Ok(()),
@@ -326,17 +326,8 @@ pub fn experiment(
     run_threads: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> Result<(Py<PyAny>, PyRun, PyRun), Error> {
-    if runs == 0 {
-        return Err(Error::Value("runs must be at least 1".into()));
-    }
-    if run_threads == Some(0) {
-        return Err(Error::Value("run_threads must be at least 1".into()));
-    }
     let fatal = Fatal::default();
-    let s = match projection {
-        Some(p) => settings(p, &fatal)?,
-        None => ProjectionSettings::default(),
-    };
+    let s = experiment_settings(runs, run_threads, projection, &fatal)?;
     // As in the CLI: "with projection" is the paper's policy; re-projection
     // (if asked for) is a third way of running.
     let config = ExperimentConfig {
@@ -350,20 +341,71 @@ pub fn experiment(
     };
     let domain = scene.domain.clone();
     let total = if config.reprojection.is_some() { 3 } else { 2 } * runs;
+    let report = interruptibly(py, total, progress, run_threads, &fatal, |done, stop| {
+        run_experiment_until(&domain, &config, done, stop)
+    });
+    raise_fatal(&fatal)?;
+    let report = report??;
+    let mut d = serde_json::to_value(&report)
+        .map_err(|e| Error::Value(format!("cannot convert the report: {e}")))?;
+    if let Some(o) = d.as_object_mut() {
+        o.remove("first_without");
+        o.remove("first_with");
+    }
+    Ok((
+        crate::json::to_py(py, &d)?,
+        run_to_py(py, &report.first_without)?,
+        run_to_py(py, &report.first_with)?,
+    ))
+}
+
+/// The projection settings of an experiment of `runs` runs on
+/// `run_threads` threads, checked (None: the defaults).
+pub(crate) fn experiment_settings(
+    runs: usize,
+    run_threads: Option<usize>,
+    projection: Option<PySettings<'_>>,
+    fatal: &Fatal,
+) -> Result<ProjectionSettings, Error> {
+    if runs == 0 {
+        return Err(Error::Value("runs must be at least 1".into()));
+    }
+    if run_threads == Some(0) {
+        return Err(Error::Value("run_threads must be at least 1".into()));
+    }
+    match projection {
+        Some(p) => settings(p, fatal),
+        None => Ok(ProjectionSettings::default()),
+    }
+}
+
+/// Runs `work` on a thread of its own, on a pool of `run_threads` threads
+/// (default: rayon's global pool), while this thread waits without the GIL
+/// and, between runs, takes it to check for Ctrl-C and to call
+/// `progress(done, total)`. `work` gets the callback to call once per
+/// finished run and the question to ask before each run starts (`true`
+/// after Ctrl-C, an exception in `progress`, or one kept in `fatal`).
+/// Ctrl-C stops it cleanly: no new run starts, the running ones finish,
+/// and `KeyboardInterrupt` is raised.
+pub(crate) fn interruptibly<R: Send>(
+    py: Python<'_>,
+    total: usize,
+    progress: Option<Py<PyAny>>,
+    run_threads: Option<usize>,
+    fatal: &Fatal,
+    work: impl FnOnce(&(dyn Fn() + Sync), &(dyn Fn() -> bool + Sync)) -> Result<R, FetchDeliverError>
+    + Send,
+) -> Result<Result<R, FetchDeliverError>, Error> {
     let done = Arc::new(AtomicUsize::new(0));
     let stop = Arc::new(AtomicBool::new(false));
     let (tx, rx) = mpsc::channel::<()>();
-    let report = std::thread::scope(|s| -> Result<_, Error> {
+    std::thread::scope(|s| -> Result<_, Error> {
         let worker = {
             let (done, stop, fatal) = (done.clone(), stop.clone(), fatal.clone());
-            let domain = domain.clone();
-            let config = config.clone();
             s.spawn(move || {
                 let tx = std::sync::Mutex::new(tx);
                 let go = || {
-                    run_experiment_until(
-                        &domain,
-                        &config,
+                    work(
                         &|| {
                             done.fetch_add(1, Ordering::Relaxed);
                             if let Ok(tx) = tx.lock() {
@@ -425,20 +467,7 @@ pub fn experiment(
             Ok(r) => Ok(r),
             Err(_) => Err(Error::Value("the experiment thread panicked".into())),
         }
-    })?;
-    raise_fatal(&fatal)?;
-    let report = report?;
-    let mut d = serde_json::to_value(&report)
-        .map_err(|e| Error::Value(format!("cannot convert the report: {e}")))?;
-    if let Some(o) = d.as_object_mut() {
-        o.remove("first_without");
-        o.remove("first_with");
-    }
-    Ok((
-        crate::json::to_py(py, &d)?,
-        run_to_py(py, &report.first_without)?,
-        run_to_py(py, &report.first_with)?,
-    ))
+    })
 }
 
 /// Scenario runs of the scene for each of `seeds`, in parallel on a pool of
