@@ -3,12 +3,11 @@
 
 use anyhow::{Context, Result};
 use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
-use prospect_fetch_deliver::{Domain, Scene};
-use prospect_suite::{SuiteScene, run_suite};
+use prospect_suite::run_suite;
 
 use crate::args::{ReportArgs, SceneArgs};
 use crate::commands::{load_domain, settings_of};
-use crate::suite::scene_files;
+use crate::suite::{load_suite, suite_config};
 
 /// `prospect report`.
 pub(crate) fn report(a: ReportArgs) -> Result<()> {
@@ -43,25 +42,8 @@ pub(crate) fn report(a: ReportArgs) -> Result<()> {
 
 /// `prospect report --suite PATH...`: the runs of `prospect suite`, as a page.
 fn suite_report(a: ReportArgs) -> Result<()> {
-    let files = scene_files(&a.suite)?;
-    let scenes = files
-        .iter()
-        .map(|file| {
-            Ok(SuiteScene {
-                domain: Domain::new(Scene::load(file)?)?,
-                feasibility: None,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    // As `prospect suite`: "with projection" is the paper's policy.
-    let mut projection = settings_of(&a.projection)?;
-    projection.reproject = None;
-    let config = ExperimentConfig {
-        runs: a.runs as usize,
-        seed: a.seed,
-        projection,
-        reprojection: None,
-    };
+    let scenes = load_suite(&a.suite)?;
+    let config = suite_config(a.runs, a.seed, &a.projection)?;
     let bar = progress_bar(2 * config.runs as u64 * scenes.len() as u64, "suite");
     let report = run_suite(&scenes, &config, &|| bar.inc(1), &|| false)?;
     bar.finish_and_clear();

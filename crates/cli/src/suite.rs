@@ -7,12 +7,13 @@ use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::experiment::ExperimentConfig;
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 use prospect_introspect::Estimate;
-use prospect_suite::feasibility::{FeasibilityOptions, check};
+use prospect_suite::feasibility::{FeasibilityOptions, TransportFeasibility, check};
 use prospect_suite::{Feasibility, SceneRow, SuiteScene, run_suite};
 
-use crate::args::SuiteArgs;
+use crate::args::{ProjectionArgs, SuiteArgs};
 use crate::commands::settings_of;
 use crate::output::{Table, f, print_json};
+use crate::report::progress_bar;
 
 /// Every scene file under `paths` (recursively, in path order; other TOML
 /// files, e.g. a robot description beside generated scenes, are skipped); a
@@ -52,20 +53,16 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
     Ok(())
 }
 
-pub(crate) fn suite(a: SuiteArgs) -> Result<()> {
-    use std::io::IsTerminal;
-    let files = scene_files(&a.paths)?;
+/// The scenes of the suite under `paths`, each with the feasibility
+/// oracle's verdict on its transports.
+pub(crate) fn load_suite(paths: &[PathBuf]) -> Result<Vec<SuiteScene>> {
     let mut scenes = Vec::new();
-    for file in &files {
+    for file in &scene_files(paths)? {
         let domain = Domain::new(Scene::load(file)?)?;
         let report = check(&domain, &FeasibilityOptions::default())?;
-        let (feasible, infeasible) = report
-            .transports
-            .iter()
-            .partition::<Vec<_>, _>(|t| t.feasible);
-        let names = |ts: Vec<&prospect_suite::feasibility::TransportFeasibility>| {
-            ts.into_iter().map(|t| t.object.clone()).collect()
-        };
+        let (feasible, infeasible): (Vec<_>, Vec<_>) =
+            report.transports.into_iter().partition(|t| t.feasible);
+        let names = |ts: Vec<TransportFeasibility>| ts.into_iter().map(|t| t.object).collect();
         scenes.push(SuiteScene {
             domain,
             feasibility: Some(Feasibility {
@@ -74,27 +71,35 @@ pub(crate) fn suite(a: SuiteArgs) -> Result<()> {
             }),
         });
     }
-    let config = ExperimentConfig {
-        runs: a.runs as usize,
-        seed: a.seed,
+    Ok(scenes)
+}
+
+/// The experiment every scene of a suite runs: `runs` each way, `seed`, and
+/// for "with projection" the paper's policy (no re-projection).
+pub(crate) fn suite_config(
+    runs: u32,
+    seed: u64,
+    projection: &ProjectionArgs,
+) -> Result<ExperimentConfig> {
+    Ok(ExperimentConfig {
+        runs: runs as usize,
+        seed,
         projection: ProjectionSettings {
             reproject: None,
-            ..settings_of(&a.projection)?
+            ..settings_of(projection)?
         },
         reprojection: None,
-    };
+    })
+}
+
+pub(crate) fn suite(a: SuiteArgs) -> Result<()> {
+    let scenes = load_suite(&a.paths)?;
+    let config = suite_config(a.runs, a.seed, &a.projection)?;
     let total = 2 * config.runs as u64 * scenes.len() as u64;
-    let bar = if std::io::stderr().is_terminal() && !a.json {
-        let bar = indicatif::ProgressBar::new(total);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} suite [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
+    let bar = if a.json {
         indicatif::ProgressBar::hidden()
+    } else {
+        progress_bar(total, "suite")
     };
     let report = run_suite(&scenes, &config, &|| bar.inc(1), &|| false)?;
     bar.finish_and_clear();
