@@ -10,7 +10,7 @@ use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
 use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
 
 use crate::args::{Cli, Command, CostArg, ProjectArgs, ProjectionArgs, RunArgs, SceneArgs};
-use crate::output::{Table, f, print_json};
+use crate::output::{Table, f, print_json, progress_bar};
 
 /// Runs the command of `cli`.
 pub fn dispatch(cli: Cli) -> Result<()> {
@@ -318,7 +318,6 @@ fn project(a: ProjectArgs) -> Result<()> {
 
 pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
     use prospect_fetch_deliver::experiment::{ExperimentConfig, run_experiment};
-    use std::io::IsTerminal;
     let domain = load_domain(&a.scene)?;
     let config = ExperimentConfig {
         runs: a.runs as usize,
@@ -333,19 +332,12 @@ pub(crate) fn experiment(a: crate::args::ExperimentArgs) -> Result<()> {
             .then(|| (a.projection.reproject.unwrap_or(0.02), 0.5)),
     };
     let ways = if config.reprojection.is_some() { 3 } else { 2 };
-    let bar = if std::io::stderr().is_terminal() && !a.scene.json {
-        let bar = indicatif::ProgressBar::new(ways * config.runs as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar.set_message("experiment");
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = progress_bar(
+        ways * config.runs as u64,
+        "runs",
+        "experiment",
+        a.scene.json,
+    );
     // The recorded runs first: an interrupted experiment leaves them.
     if let Some(path) = &a.record {
         record_runs(&domain, &config, a.record_runs as usize, path)?;

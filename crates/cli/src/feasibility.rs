@@ -3,13 +3,11 @@
 //! table (or JSON) of which transports can be done at all, the first
 //! feasible parameters, how much was checked and how long it took.
 
-use std::io::IsTerminal;
-
 use anyhow::Result;
 use prospect_suite::feasibility::{Base, FeasibilityOptions, FeasibilityReport, check_each};
 
 use crate::args::FeasibilityArgs;
-use crate::output::{Table, f, print_json};
+use crate::output::{Table, f, print_json, progress_bar};
 
 /// Runs `prospect feasibility`.
 pub fn feasibility(a: FeasibilityArgs) -> Result<()> {
@@ -26,19 +24,7 @@ pub fn feasibility(a: FeasibilityArgs) -> Result<()> {
     };
     options.validate()?;
     let transports = domain.scene.transports.len() as u64;
-    let bar = if std::io::stderr().is_terminal() && !a.json {
-        let bar = indicatif::ProgressBar::new(transports);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {pos}/{len} transports ({elapsed})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar.set_message("feasibility");
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = progress_bar(transports, "transports", "feasibility", a.json);
     let report = check_each(&domain, &options, |_, t| {
         bar.set_message(t.object.clone());
         bar.inc(1);

@@ -68,3 +68,23 @@ pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
 pub fn f(x: f64, digits: usize) -> String {
     format!("{x:.digits$}")
 }
+
+/// A progress bar of `total` `unit`s (runs, scenes, transports) labelled
+/// `message`, on stderr when it is a terminal and `quiet` is off (`--json`
+/// output stays clean); else a hidden one.
+pub fn progress_bar(total: u64, unit: &str, message: &str, quiet: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    let template = format!(
+        "{{spinner}} {{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit} ({{per_sec}}, eta {{eta}})"
+    );
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&template)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_message(message.to_owned());
+    bar
+}

@@ -7,6 +7,7 @@ use prospect_suite::run_suite;
 
 use crate::args::{ReportArgs, SceneArgs};
 use crate::commands::{load_domain, settings_of};
+use crate::output::progress_bar;
 use crate::suite::{load_suite, suite_config};
 
 /// `prospect report`.
@@ -44,7 +45,12 @@ pub(crate) fn report(a: ReportArgs) -> Result<()> {
 fn suite_report(a: ReportArgs) -> Result<()> {
     let scenes = load_suite(&a.suite)?;
     let config = suite_config(a.runs, a.seed, &a.projection)?;
-    let bar = progress_bar(2 * config.runs as u64 * scenes.len() as u64, "suite");
+    let bar = progress_bar(
+        2 * config.runs as u64 * scenes.len() as u64,
+        "runs",
+        "suite",
+        false,
+    );
     let report = run_suite(&scenes, &config, &|| bar.inc(1), &|| false)?;
     bar.finish_and_clear();
     let title = format!("prospect: a suite of {} scenes", report.scenes.len());
@@ -64,21 +70,4 @@ fn suite_report(a: ReportArgs) -> Result<()> {
         100.0 * p.success_rate.value
     );
     Ok(())
-}
-
-/// A bar of `total` runs on stderr when it is a terminal, else a hidden one.
-pub(crate) fn progress_bar(total: u64, message: &str) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(total);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} {msg} [{bar:40}] {pos}/{len} runs ({per_sec}, eta {eta})",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.set_message(message.to_owned());
-    bar
 }

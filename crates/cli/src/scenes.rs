@@ -3,14 +3,13 @@
 //! wrote and how many candidates were rejected, by the scene loader and by
 //! the acceptance check.
 
-use std::io::IsTerminal as _;
 use std::path::Path;
 
 use anyhow::{Result, bail};
 use prospect_kitchens::{GenerateOptions, GenerateReport, generate as generate_kitchens};
 
 use crate::args::ScenesGenerateArgs;
-use crate::output::{Table, print_json};
+use crate::output::{Table, print_json, progress_bar};
 
 /// Runs `prospect scenes generate`.
 pub fn generate(a: ScenesGenerateArgs) -> Result<()> {
@@ -24,19 +23,7 @@ pub fn generate(a: ScenesGenerateArgs) -> Result<()> {
         robot: a.robot.clone(),
         max_attempts: a.max_attempts as usize,
     };
-    let bar = if std::io::stderr().is_terminal() && !a.json {
-        let bar = indicatif::ProgressBar::new(a.count);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{spinner} {msg} [{bar:40}] {pos}/{len} scenes ({per_sec}, eta {eta})",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar.set_message("generating");
-        bar
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let bar = progress_bar(a.count, "scenes", "generating", a.json);
     let keep = a.keep_infeasible;
     let report = generate_kitchens(
         &options,

@@ -12,8 +12,7 @@ use prospect_suite::{Feasibility, SceneRow, SuiteScene, run_suite};
 
 use crate::args::{ProjectionArgs, SuiteArgs};
 use crate::commands::settings_of;
-use crate::output::{Table, f, print_json};
-use crate::report::progress_bar;
+use crate::output::{Table, f, print_json, progress_bar};
 
 /// Every scene file under `paths` (recursively, in path order; other TOML
 /// files, e.g. a robot description beside generated scenes, are skipped); a
@@ -96,11 +95,7 @@ pub(crate) fn suite(a: SuiteArgs) -> Result<()> {
     let scenes = load_suite(&a.paths)?;
     let config = suite_config(a.runs, a.seed, &a.projection)?;
     let total = 2 * config.runs as u64 * scenes.len() as u64;
-    let bar = if a.json {
-        indicatif::ProgressBar::hidden()
-    } else {
-        progress_bar(total, "suite")
-    };
+    let bar = progress_bar(total, "runs", "suite", a.json);
     let report = run_suite(&scenes, &config, &|| bar.inc(1), &|| false)?;
     bar.finish_and_clear();
     if a.json {
