@@ -98,7 +98,7 @@ pub struct ExperimentReport {
     /// The first run with projection.
     pub first_with: ScenarioRun,
     /// Every run without projection: its transports (for pooling over
-    /// scenes, [`crate::suite`]).
+    /// scenes, as `prospect_suite::run_suite` does).
     #[serde(skip)]
     pub runs_without: Vec<Vec<TransportResult>>,
     /// Every run with projection: its transports.

@@ -13,7 +13,7 @@
 //!   down to divide the full turn) starting from facing the reference point.
 //!   The reach radius comes from the robot description: for every arm and
 //!   torso height, the horizontal distance from the base to the arm's reach
-//!   centre plus the arm's maximum reach ([`prospect_ik::Chain::max_reach`]),
+//!   centre plus the arm's maximum reach (`prospect_ik::Chain::max_reach`),
 //!   plus how far a grasp's tool pose lies from the reference point. No base
 //!   pose farther away can reach the grasp (or place) pose. A robot without
 //!   a `[base]` has one base pose: where it stands.
@@ -46,7 +46,7 @@
 //! seeded from the configuration each key pose starts from, with one fixed
 //! seed: the search is a function of the scene and the options only. Before
 //! IK, every key pose of a configuration is tested against the arm's reach
-//! ([`prospect_ik::Chain::reach_excess`], a necessary condition), and only
+//! (`prospect_ik::Chain::reach_excess`, a necessary condition), and only
 //! configurations that pass are solved; a base pose is checked for
 //! collisions only when some configuration at it passes.
 //!
