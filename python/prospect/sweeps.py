@@ -332,17 +332,30 @@ def summarise(
     )
 
 
-def pool_suite(scenes: Sequence[Tuple[Sequence[Mapping[str, Any]], Sequence[Mapping[str, Any]]]], name: str = "pooled", file: str = "") -> SceneRow:
+def pool_suite(
+    scenes: Sequence[Tuple[Sequence[Mapping[str, Any]], Sequence[Mapping[str, Any]]]],
+    feasible: Sequence[Sequence[str]],
+    name: str = "pooled",
+    file: str = "",
+) -> SceneRow:
     """The row of `prospect suite` for scenes taken together, each given as
     `(rows without projection, rows with projection)` (one row per run, as a
-    sweep writes them), in the suite's order: as `run_suite` computes it,
-    every transport of every scene together (runs scene by scene, each in
-    run order), with the same Rust statistics."""
+    sweep writes them), in the suite's order, with the objects whose
+    transports the feasibility oracle finds feasible in each
+    (`_native.feasible_objects`): as `run_suite` computes it, every
+    transport of every scene together (runs scene by scene, each in run
+    order), with the same Rust statistics."""
     without = [r for w, _ in scenes for r in sorted(w, key=lambda r: r["run"])]
     with_ = [r for _, p in scenes for r in sorted(p, key=lambda r: r["run"])]
-    projected = [t for r in with_ for t in r["transports"] if t["projection_rollouts"] is not None]
+    projected = [
+        t
+        for (_, p), ok in zip(scenes, feasible)
+        for r in sorted(p, key=lambda r: r["run"])
+        for t in r["transports"]
+        if t["projection_rollouts"] is not None and t["object"] in ok
+    ]
     found = sum(1 for t in projected if t["projection_successful_rollouts"] > 0)
-    walls = [float(t["projection_wall_ms"]) for t in projected]
+    walls = [float(t["projection_wall_ms"]) for r in with_ for t in r["transports"] if t["projection_rollouts"] is not None]
     from prospect import _native
 
     return SceneRow(
@@ -351,7 +364,7 @@ def pool_suite(scenes: Sequence[Tuple[Sequence[Mapping[str, Any]], Sequence[Mapp
         transports=sum(len(min(w, key=lambda r: r["run"])["transports"]) for w, _ in scenes if w),
         without_projection=summarise(without, ordered=True, per_object=False),
         with_projection=summarise(with_, ordered=True, per_object=False),
-        feasible_transports=None,
+        feasible_transports=sum(len(ok) for ok in feasible),
         projection_found_rate=_proportion(found, len(projected)),
         fidelity=_fidelity([t for r in with_ for t in r["transports"]]),
         projection_wall_ms_p50=_native.percentile(walls, 50.0),
@@ -460,10 +473,14 @@ class SweepReport:
         for c in self.configurations:
             mine = [r for r in self.rows if r["config"] == c.config.key]
             per_scene.append(([r for r in mine if not r["projection"]], [r for r in mine if r["projection"]]))
+        from prospect import _native
+
+        feasible = [_native.feasible_objects(c.config.scene) for c in self.configurations]
         scenes = [
-            pool_suite([runs], name=_scene(c.config.scene).name, file=c.config.scene or "") for c, runs in zip(self.configurations, per_scene)
+            pool_suite([runs], [ok], name=_scene(c.config.scene).name, file=c.config.scene or "")
+            for c, runs, ok in zip(self.configurations, per_scene, feasible)
         ]
-        return SuiteReport(runs=first.runs, seed=first.seed, scenes=scenes, pooled=pool_suite(per_scene))
+        return SuiteReport(runs=first.runs, seed=first.seed, scenes=scenes, pooled=pool_suite(per_scene, feasible))
 
     def to_dict(self) -> Dict[str, Any]:
         return {

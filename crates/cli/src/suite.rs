@@ -5,10 +5,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use prospect_fetch_deliver::experiment::ExperimentConfig;
-use prospect_fetch_deliver::{Domain, ProjectionSettings, Scene};
+use prospect_fetch_deliver::{ProjectionSettings, Scene};
 use prospect_introspect::Estimate;
-use prospect_suite::feasibility::{FeasibilityOptions, TransportFeasibility, check};
-use prospect_suite::{Feasibility, SceneRow, SuiteScene, run_suite};
+use prospect_suite::{SceneRow, SuiteScene, run_suite};
 
 use crate::args::{ProjectionArgs, SuiteArgs};
 use crate::commands::settings_of;
@@ -55,22 +54,10 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
 /// The scenes of the suite under `paths`, each with the feasibility
 /// oracle's verdict on its transports.
 pub(crate) fn load_suite(paths: &[PathBuf]) -> Result<Vec<SuiteScene>> {
-    let mut scenes = Vec::new();
-    for file in &scene_files(paths)? {
-        let domain = Domain::new(Scene::load(file)?)?;
-        let report = check(&domain, &FeasibilityOptions::default())?;
-        let (feasible, infeasible): (Vec<_>, Vec<_>) =
-            report.transports.into_iter().partition(|t| t.feasible);
-        let names = |ts: Vec<TransportFeasibility>| ts.into_iter().map(|t| t.object).collect();
-        scenes.push(SuiteScene {
-            domain,
-            feasibility: Some(Feasibility {
-                feasible: names(feasible),
-                infeasible: names(infeasible),
-            }),
-        });
-    }
-    Ok(scenes)
+    Ok(scene_files(paths)?
+        .iter()
+        .map(|f| SuiteScene::load(f))
+        .collect::<Result<_, _>>()?)
 }
 
 /// The experiment every scene of a suite runs: `runs` each way, `seed`, and

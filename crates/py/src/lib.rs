@@ -66,5 +66,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(suite::suite, m)?)?;
     m.add_function(wrap_pyfunction!(suite::is_scene_file, m)?)?;
     m.add_function(wrap_pyfunction!(suite::percentile, m)?)?;
+    m.add_function(wrap_pyfunction!(suite::feasible_objects, m)?)?;
     Ok(())
 }

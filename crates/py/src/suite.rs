@@ -50,12 +50,7 @@ pub fn suite(
     let scenes = py.detach(|| {
         files
             .iter()
-            .map(|f| {
-                Ok(SuiteScene {
-                    domain: Domain::new(Scene::load(f)?)?,
-                    feasibility: None,
-                })
-            })
+            .map(|f| SuiteScene::load(f))
             .collect::<Result<Vec<_>, FetchDeliverError>>()
     })?;
     let total = 2 * runs * scenes.len();
@@ -72,6 +67,21 @@ pub fn suite(
 #[pyfunction]
 pub fn is_scene_file(path: PathBuf) -> bool {
     Scene::is_scene_file(Path::new(&path))
+}
+
+/// The objects of the scene file `path` (None: the built-in breakfast)
+/// whose transports the feasibility oracle finds feasible, as `prospect
+/// suite` counts them.
+#[pyfunction]
+#[pyo3(signature = (path=None))]
+pub fn feasible_objects(py: Python<'_>, path: Option<PathBuf>) -> Result<Vec<String>, Error> {
+    let scene = py.detach(|| -> Result<SuiteScene, FetchDeliverError> {
+        match path {
+            Some(p) => SuiteScene::load(&p),
+            None => SuiteScene::judged(Domain::new(prospect_fetch_deliver::builtin::breakfast()?)?),
+        }
+    })?;
+    Ok(scene.feasibility.map(|f| f.feasible).unwrap_or_default())
 }
 
 /// The `pct`th percentile of `samples` (nearest rank), as the suite's

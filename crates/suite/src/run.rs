@@ -20,7 +20,9 @@ use prospect_fetch_deliver::experiment::{
 };
 use prospect_fetch_deliver::fidelity::FidelitySummary;
 use prospect_fetch_deliver::scenario::TransportResult;
-use prospect_fetch_deliver::{Domain, FetchDeliverError};
+use prospect_fetch_deliver::{Domain, FetchDeliverError, Scene};
+
+use crate::feasibility::{FeasibilityOptions, TransportFeasibility, check};
 
 /// A scene's transports as the feasibility oracle judged them.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
@@ -82,6 +84,29 @@ pub struct SuiteScene {
     pub domain: Arc<Domain>,
     /// The oracle's verdict, if asked.
     pub feasibility: Option<Feasibility>,
+}
+
+impl SuiteScene {
+    /// The scene of `domain` with the feasibility oracle's verdict on every
+    /// transport (its default grid), as `prospect suite` runs it.
+    pub fn judged(domain: Arc<Domain>) -> Result<SuiteScene, FetchDeliverError> {
+        let report = check(&domain, &FeasibilityOptions::default())?;
+        let (feasible, infeasible): (Vec<_>, Vec<_>) =
+            report.transports.into_iter().partition(|t| t.feasible);
+        let names = |ts: Vec<TransportFeasibility>| ts.into_iter().map(|t| t.object).collect();
+        Ok(SuiteScene {
+            domain,
+            feasibility: Some(Feasibility {
+                feasible: names(feasible),
+                infeasible: names(infeasible),
+            }),
+        })
+    }
+
+    /// The scene file `file`, loaded and [`judged`](Self::judged).
+    pub fn load(file: &Path) -> Result<SuiteScene, FetchDeliverError> {
+        SuiteScene::judged(Domain::new(Scene::load(file)?)?)
+    }
 }
 
 /// What one scene's experiment leaves for the pooled rows.
