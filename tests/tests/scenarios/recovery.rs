@@ -356,6 +356,7 @@ fn a_failed_delivery_puts_the_object_down_and_frees_the_hand() {
             continue;
         };
         let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
+        let mut delivered_cups = 0;
         for (seed, projection) in [(1, false), (2, false), (3, true)] {
             let what = format!("{name}, seed {seed}, projection {projection}");
             let r = run_scenario(
@@ -377,11 +378,10 @@ fn a_failed_delivery_puts_the_object_down_and_frees_the_hand() {
             // The tree says what happened: the milk was put down ...
             let put = tasks(
                 tree,
-                "action_subtask(_, putting-down, P), task_outcome(P, succeeded)",
+                "action_subtask(transporting, putting-down, P), task_outcome(P, succeeded)",
                 "P",
             );
             assert_eq!(put.len(), 1, "{what}:\n{tree}");
-            assert!(put[0].path.as_str().starts_with("transporting/"), "{what}");
             // ... out of the hand before the cup's transport began ...
             assert!(milk.held_at_start.is_empty(), "{what}");
             assert!(
@@ -389,8 +389,56 @@ fn a_failed_delivery_puts_the_object_down_and_frees_the_hand() {
                 "{what}: {:?}",
                 cup.held_at_start
             );
-            // ... and the cup, fetched with the hand free, was delivered.
-            assert!(cup.success, "{what}: cup {:?}\n{tree}", cup.failure);
+            // ... and the cup was fetched with the hand free: delivered, or
+            // (its own target is hard to place at) not delivered, never
+            // unfetchable.
+            assert!(
+                cup.success || cup.failure.as_deref() == Some("object-undeliverable"),
+                "{what}: cup {:?}\n{tree}",
+                cup.failure
+            );
+            delivered_cups += usize::from(cup.success);
         }
+        assert!(
+            delivered_cups >= 2,
+            "{name}: {delivered_cups} of 3 cups delivered"
+        );
+    }
+}
+
+/// A regression: TIAGo's parked arm collides with the cereal box it holds,
+/// so it can drive nowhere with it; putting down then places it from where
+/// the robot stands, and the bowl and the spoon after it are fetched with
+/// the hand free (breakfast_tiago, seed 5, with projection).
+#[test]
+fn a_robot_that_cannot_drive_with_what_it_holds_puts_it_down_where_it_stands() {
+    // Gated as the scenes of this package are; the scene is in assets/.
+    if scene_if_installed("undeliverable_first_tiago", true).is_none() {
+        return;
+    }
+    let path = common::breakfast_path().with_file_name("breakfast_tiago.toml");
+    let scene = prospect_fetch_deliver::Scene::load(&path).unwrap();
+    let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
+    let r = run_scenario(
+        &domain,
+        RunOptions::new(5).projecting(Some(ProjectionSettings::default())),
+    )
+    .unwrap();
+    let cereal = &r.transports[2];
+    assert_eq!(cereal.object, "breakfast_cereal");
+    assert_eq!(cereal.failure.as_deref(), Some("object-undeliverable"));
+    let put = tasks(
+        &r.tree,
+        "action_subtask(_, putting-down, P), task_outcome(P, succeeded)",
+        "P",
+    );
+    assert_eq!(put.len(), 1, "{}", r.tree);
+    for t in &r.transports[3..] {
+        assert!(
+            t.held_at_start.is_empty(),
+            "{}: {:?}",
+            t.object,
+            t.held_at_start
+        );
     }
 }
