@@ -1,9 +1,9 @@
 //! Putting down: after a delivery failed for good, the robot frees its hand
 //! so that the transports after it are not hampered by the object it still
 //! holds. It places the object where it was found, else on the nearest spot
-//! of a support surface of the scene: from where it stands if it can, else
-//! with the delivering plan's own reasoning and recovery. The transport
-//! still counts as failed.
+//! of a support surface of the scene, with the delivering plan's own
+//! reasoning and recovery, else from where it stands. The transport still
+//! counts as failed.
 
 use prospect_designators::{Designator, Pose};
 use prospect_plan_core::{Ctx, Failure, FailureClass, PlanResult};
@@ -24,9 +24,9 @@ const SURFACES_TRIED: usize = 3;
 /// designator (with its arm and grasp), P where it was found. The spots are
 /// P, then the spot nearest the robot on each support surface of the
 /// scene's transports (the nearest surfaces first), each with the object
-/// unturned and turned by quarter turns. Each is tried first by placing
-/// from where the robot stands, then each as a delivering target (driving
-/// to base locations around it);
+/// unturned and turned by quarter turns. Each is tried as a delivering
+/// target (driving to base locations around it), then, if none worked, by
+/// placing from where the robot stands;
 /// fails with `object-undeliverable` ("could not put the object down") when
 /// none worked.
 pub(super) async fn putting_down(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
@@ -41,27 +41,27 @@ pub(super) async fn putting_down(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .flat_map(turned)
         .collect();
     let mut last = None;
-    // First from where the robot stands, without driving: a robot whose
+    // From base locations around each spot, as delivering reasons.
+    for (surface, pose) in &spots {
+        let target = Designator::location()
+            .with("on", surface.as_str())
+            .with("target-pose", *pose);
+        let deliver = Designator::action("delivering")
+            .with("object", object.clone())
+            .with("target", target);
+        match ctx.perform(deliver).await {
+            Ok(_) => return Ok(None),
+            Err(f) if f.is_recoverable() => last = Some(f),
+            Err(f) => return Err(f),
+        }
+    }
+    // Then from where the robot stands, without driving: a robot whose
     // parked arm collides with what it holds cannot drive anywhere with it.
     for (_, pose) in &spots {
         let place = Designator::action("placing")
             .with("object", object.clone())
             .with("target", Designator::location().with("pose", *pose));
         match ctx.perform(place).await {
-            Ok(_) => return Ok(None),
-            Err(f) if f.is_recoverable() => last = Some(f),
-            Err(f) => return Err(f),
-        }
-    }
-    // Then from base locations around each spot, as delivering reasons.
-    for (surface, pose) in spots {
-        let target = Designator::location()
-            .with("on", surface.as_str())
-            .with("target-pose", pose);
-        let deliver = Designator::action("delivering")
-            .with("object", object.clone())
-            .with("target", target);
-        match ctx.perform(deliver).await {
             Ok(_) => return Ok(None),
             Err(f) if f.is_recoverable() => last = Some(f),
             Err(f) => return Err(f),
