@@ -4,31 +4,14 @@
 // Tests may unwrap (clippy.toml): a panic here is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+use common::{one_error_line, prospect};
 
 fn assets() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
-}
-
-fn prospect(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prospect"))
-        .args(args)
-        .output()
-        .expect("run prospect")
-}
-
-fn one_error_line(out: &Output, expected: &[&str]) {
-    assert_eq!(out.status.code(), Some(2), "{out:?}");
-    assert!(out.stdout.is_empty(), "{out:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{err}");
-    assert!(lines[0].starts_with("error: "), "{err}");
-    for e in expected {
-        assert!(lines[0].contains(e), "{e:?} not in {err}");
-    }
-    assert!(!err.contains("panicked"), "{err}");
 }
 
 #[test]

@@ -6,23 +6,14 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use common::{one_error_line, prospect, s};
+use common::{one_error_line, prospect, repo, s};
 
 fn temp(name: &str) -> PathBuf {
     let dir = common::temp("report-suite", name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .to_str()
-        .unwrap()
-        .to_owned()
 }
 
 #[test]

@@ -7,18 +7,7 @@
 
 mod common;
 
-use std::path::Path;
-
-use common::{one_error_line, prospect, s};
-
-fn repo(path: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-        .to_str()
-        .unwrap()
-        .to_owned()
-}
+use common::{one_error_line, prospect, repo, s};
 
 #[test]
 fn the_json_has_a_row_per_scene_and_pooled_rows_over_every_transport() {

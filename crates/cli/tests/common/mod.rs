@@ -43,3 +43,13 @@ pub fn one_error_line(out: &Output, expected: &[&str]) {
 pub fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
+
+/// The path of `path` (relative to the repository's root) as an argument.
+pub fn repo(path: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
