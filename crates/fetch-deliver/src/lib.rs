@@ -12,6 +12,7 @@ pub mod error;
 pub mod experiment;
 pub mod fidelity;
 pub mod grasp;
+pub mod grasping;
 pub mod noise;
 pub mod params;
 pub mod plans;

@@ -319,7 +319,11 @@ pub fn pick_poses(
     pose: &nalgebra::Isometry3<f64>,
     grasp: Grasp,
 ) -> PickKeyPoses {
-    pick_key_poses(&(pose * object.grasp_frame), grasp, object.half_height)
+    pick_key_poses(
+        &(pose * object.grasp_reference(grasp)),
+        grasp,
+        object.half_height,
+    )
 }
 
 /// How far above its target pose `placing` lets an object go (metres).
@@ -334,7 +338,9 @@ pub fn place_poses(
     target: &nalgebra::Isometry3<f64>,
     grasp: Grasp,
 ) -> PlaceKeyPoses {
-    let t = nalgebra::Translation3::new(0.0, 0.0, RELEASE_HEIGHT) * target * object.grasp_frame;
+    let t = nalgebra::Translation3::new(0.0, 0.0, RELEASE_HEIGHT)
+        * target
+        * object.grasp_reference(grasp);
     place_key_poses(&t, grasp, object.half_height)
 }
 

@@ -20,6 +20,7 @@ use serde::Deserialize;
 
 use crate::error::FetchDeliverError;
 use crate::grasp::Grasp;
+use crate::grasping::{Hand, frame_extents, grasps_for};
 use crate::noise::{NoiseModel, Timing};
 
 /// A movable object of a scene, beyond its geometry.
@@ -29,7 +30,8 @@ pub struct SceneObject {
     pub name: String,
     /// Its type, e.g. `milk`: what designators describe it by.
     pub object_type: String,
-    /// The grasps its shape allows.
+    /// Its grasps: the scene's `grasps`, or those derived from its shape
+    /// and the robot's hand ([`crate::grasping::grasps_for`]).
     pub grasps: Vec<Grasp>,
     /// Half its height (metres): where a top grasp takes it.
     pub half_height: f64,
@@ -41,16 +43,28 @@ pub struct SceneObject {
     /// makes a top grasp take the rim, one raised above the centre makes
     /// a side grasp take a box higher up.
     pub grasp_frame: Isometry3<f64>,
+    /// How far (metres) above the grasp frame a side grasp takes it, for
+    /// the robot's hand to clear the surface the object stands on
+    /// ([`crate::grasping::Hand::side_grasp_raise`]).
+    pub side_grasp_raise: f64,
 }
 
 impl SceneObject {
+    /// The frame that `grasp` is taken relative to, in the object's frame:
+    /// the grasp frame, raised by [`SceneObject::side_grasp_raise`] for a
+    /// side grasp.
+    pub fn grasp_reference(&self, grasp: Grasp) -> Isometry3<f64> {
+        if grasp == Grasp::Top || self.side_grasp_raise == 0.0 {
+            self.grasp_frame
+        } else {
+            self.grasp_frame * nalgebra::Translation3::new(0.0, 0.0, self.side_grasp_raise)
+        }
+    }
+
     /// The extents of its bounding box along the axes of its grasp frame
     /// (x, y, z; metres): what the gripper's fingers close across.
     pub fn grasp_size(&self) -> [f64; 3] {
-        let r = self.grasp_frame.rotation.to_rotation_matrix();
-        let size = nalgebra::Vector3::from(self.size);
-        let along = r.matrix().abs().transpose() * size;
-        [along.x, along.y, along.z]
+        frame_extents(&self.grasp_frame, self.size)
     }
 }
 
@@ -130,7 +144,8 @@ struct ObjectEntry {
     object_type: String,
     model: PathBuf,
     pose: PoseEntry,
-    grasps: Vec<String>,
+    #[serde(default)]
+    grasps: Option<Vec<String>>,
     #[serde(default)]
     grasp_frame: Option<PoseEntry>,
 }
@@ -255,6 +270,7 @@ impl Scene {
             }
         }
         let robot = load_robot(&resolve(&file.robot.description, "[robot] description")?)?;
+        let hand = Hand::of(&robot);
         if !all_finite(&file.robot.base) {
             return Err(bad(
                 "[robot] base".into(),
@@ -294,21 +310,54 @@ impl Scene {
                         format!("model {} has no collision geometry", o.model.display()),
                     )
                 })?;
-            let half_height = half_height_of(&geometry);
-            let mut grasps = Vec::new();
-            for g in &o.grasps {
-                grasps.push(
-                    g.parse::<Grasp>()
-                        .map_err(|m| bad(format!("{element} grasps"), m))?,
-                );
-            }
-            if grasps.is_empty() {
-                return Err(bad(
-                    element,
-                    "grasps: an object needs at least one grasp".into(),
-                ));
-            }
-            let model = ObjectModel::new(&o.name, &o.object_type, geometry)
+            let given_frame = match &o.grasp_frame {
+                Some(g) if !all_finite(&g.xyz) || !all_finite(&g.rpy) => {
+                    return Err(bad(
+                        element,
+                        "grasp_frame: every number must be finite".into(),
+                    ));
+                }
+                Some(g) => Some(pose_of(g.xyz, g.rpy)),
+                None => None,
+            };
+            let (grasps, grasp_frame) = match &o.grasps {
+                Some(list) => {
+                    let mut grasps = Vec::new();
+                    for g in list {
+                        grasps.push(
+                            g.parse::<Grasp>()
+                                .map_err(|m| bad(format!("{element} grasps"), m))?,
+                        );
+                    }
+                    if grasps.is_empty() {
+                        return Err(bad(
+                            element,
+                            "grasps: an object needs at least one grasp (leave `grasps` out to derive them from its shape)".into(),
+                        ));
+                    }
+                    (grasps, given_frame.unwrap_or_else(Isometry3::identity))
+                }
+                None => {
+                    let derived = hand
+                        .as_ref()
+                        .and_then(|h| grasps_for(&geometry, h, given_frame.as_ref()))
+                        .ok_or_else(|| {
+                            bad(
+                                element.clone(),
+                                format!(
+                                    "grasps: none can be derived for model {} and the robot's gripper{}; list them in `grasps`",
+                                    o.model.display(),
+                                    hand.as_ref().map_or(String::new(), |h| format!(
+                                        " (opening up to {:.3} m, reaching {:.3} m below its tool frame)",
+                                        h.max_opening, h.reach_below
+                                    ))
+                                ),
+                            )
+                        })?;
+                    (derived.grasps, derived.grasp_frame)
+                }
+            };
+            let model = ObjectModel::new(&o.name, &o.object_type, geometry.clone())
                 .map_err(|e| bad(element.clone(), format!("model {}: {e}", o.model.display())))?;
             let extents = model.local_aabb.maxs - model.local_aabb.mins;
             let size = [
@@ -316,16 +365,11 @@ impl Scene {
                 f64::from(extents.y),
                 f64::from(extents.z),
             ];
-            let grasp_frame = match &o.grasp_frame {
-                Some(g) if !all_finite(&g.xyz) || !all_finite(&g.rpy) => {
-                    return Err(bad(
-                        element,
-                        "grasp_frame: every number must be finite".into(),
-                    ));
-                }
-                Some(g) => pose_of(g.xyz, g.rpy),
-                None => Isometry3::identity(),
-            };
+            let half_height = half_height_of(&geometry);
+            let side_grasp_raise = hand.as_ref().map_or(0.0, |h| {
+                let along_frame = frame_extents(&grasp_frame, size);
+                h.side_grasp_raise(along_frame[2] / 2.0, grasp_frame.translation.z)
+            });
             models.push(model);
             poses.push(pose_of(o.pose.xyz, o.pose.rpy));
             objects.push(SceneObject {
@@ -335,6 +379,7 @@ impl Scene {
                 half_height,
                 size,
                 grasp_frame,
+                side_grasp_raise,
             });
         }
 
@@ -684,6 +729,62 @@ target = {{ surface = "dining_table_surface", xyz = [-0.86, -0.95, 0.84] }}
         let scene = Scene::load(&file);
         std::fs::remove_dir_all(&dir).unwrap();
         scene
+    }
+
+    #[test]
+    fn grasps_left_out_are_derived_from_the_shape_and_the_hand() {
+        let derived = load_edited("derived", &[("grasps = [\"front\"]\n", "")]).unwrap();
+        let milk = &derived.objects[0];
+        // The 1 l carton is 9.5 cm across its front: too wide for the
+        // PR2's 9 cm gripper; 6 cm across its sides.
+        let names: Vec<&str> = milk.grasps.iter().map(|g| g.as_str()).collect();
+        assert_eq!(names, ["left", "right"]);
+        assert_eq!(milk.grasp_frame, Isometry3::identity());
+        // 20 cm high: the PR2's fingers clear the counter at its centre.
+        assert_eq!(milk.side_grasp_raise, 0.0);
+
+        let bowl = load_edited(
+            "derived-bowl",
+            &[
+                ("grasps = [\"front\"]\n", ""),
+                ("objects/milk.urdf", "objects/bowl.urdf"),
+                ("0.95] }", "0.8775] }"),
+                ("-0.95, 0.84]", "-0.95, 0.7675]"),
+            ],
+        )
+        .unwrap();
+        let o = &bowl.objects[0];
+        assert_eq!(o.grasps, [Grasp::Top]);
+        assert!(
+            (o.grasp_frame.translation.x + 0.06).abs() < 1e-9,
+            "{:?}",
+            o.grasp_frame
+        );
+    }
+
+    #[test]
+    fn side_grasps_are_raised_for_the_hand_to_clear_the_surface() {
+        // The cup, 9 cm high: the PR2's gripper reaches 3 cm below its tool
+        // frame, so a side grasp takes the cup 2 cm higher than its centre
+        // minus the clearance left: about 5 mm above it.
+        let cup = load_edited(
+            "raise-cup",
+            &[
+                ("objects/milk.urdf", "objects/cup.urdf"),
+                ("0.95] }", "0.895] }"),
+                ("-0.95, 0.84]", "-0.95, 0.785]"),
+            ],
+        )
+        .unwrap();
+        let o = &cup.objects[0];
+        assert!(
+            o.side_grasp_raise > 0.002 && o.side_grasp_raise < 0.01,
+            "{}",
+            o.side_grasp_raise
+        );
+        let front = o.grasp_reference(Grasp::Front);
+        assert!((front.translation.z - o.side_grasp_raise).abs() < 1e-12);
+        assert_eq!(o.grasp_reference(Grasp::Top), o.grasp_frame);
     }
 
     #[test]

@@ -131,7 +131,9 @@ pub fn scene_toml(t: &SceneText<'_>, layout: &Layout, items: &[Item]) -> String 
             .map(|g| format!("\"{g}\""))
             .collect();
         let _ = writeln!(s, "grasps = [{}]", grasps.join(", "));
-        if let Some([x, y, z]) = it.model.grasping.grasp_frame {
+        let frame = it.model.grasping.grasp_frame.translation;
+        if frame.vector != nalgebra::Vector3::zeros() {
+            let (x, y, z) = (frame.x, frame.y, frame.z);
             let _ = writeln!(
                 s,
                 "grasp_frame = {{ xyz = [{x:.3}, {y:.3}, {z:.3}], rpy = [0, 0, 0] }}   # at its near rim"

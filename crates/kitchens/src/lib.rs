@@ -42,7 +42,8 @@ pub use error::KitchenError;
 
 use crate::geometry::mm;
 use crate::layout::{Builder, Layout};
-use crate::objects::{Model, Shape, grasps_for};
+use crate::objects::{Model, Shape};
+use prospect_fetch_deliver::grasping::{Hand, grasps_for};
 
 /// A passage is at least the robot's base width plus this (metres).
 pub const PASSAGE_MARGIN: f64 = 0.10;
@@ -130,7 +131,7 @@ pub struct GenerateReport {
 struct RobotInfo {
     footprint_radius: f64,
     park_radius: f64,
-    max_opening: f64,
+    hand: Hand,
 }
 
 /// Generates `options.count` scenes into `options.out`; `accept` is asked
@@ -181,7 +182,7 @@ where
             (file, "robots/pr2/pr2.toml".to_string(), info)
         }
     };
-    let models = write_models(out, robot.max_opening)?;
+    let models = write_models(out, &robot.hand)?;
     let base_width = 2.0 * robot.footprint_radius;
     let passage = mm(base_width + PASSAGE_MARGIN);
     let mut report = GenerateReport {
@@ -291,12 +292,7 @@ fn robot_info(file: &Path) -> Result<RobotInfo, KitchenError> {
         .ok_or_else(|| {
             bad("has no [base] footprint_radius: a kitchen is for a mobile robot".into())
         })?;
-    let max_opening = description
-        .arms
-        .iter()
-        .filter_map(|a| a.gripper.as_ref().map(|g| g.opening[1]))
-        .fold(None, |m: Option<f64>, o| Some(m.map_or(o, |m| m.max(o))))
-        .ok_or_else(|| bad("has no arm with a gripper".into()))?;
+    let hand = Hand::of(&robot).ok_or_else(|| bad("has no arm with a gripper".into()))?;
     let statics = std::sync::Arc::new(
         StaticWorld::new(robot, Environment::empty(), Vec::new())
             .map_err(|e| bad(e.to_string()))?,
@@ -322,7 +318,7 @@ fn robot_info(file: &Path) -> Result<RobotInfo, KitchenError> {
     Ok(RobotInfo {
         footprint_radius,
         park_radius,
-        max_opening,
+        hand,
     })
 }
 
@@ -343,8 +339,8 @@ fn copy_builtin_robot(out: &Path) -> Result<PathBuf, KitchenError> {
 }
 
 /// Writes the object models into `out/objects/` and returns those the
-/// gripper (opening up to `max_opening`) can take.
-fn write_models(out: &Path, max_opening: f64) -> Result<Vec<Model>, KitchenError> {
+/// robot's `hand` can take, with their grasps.
+fn write_models(out: &Path, hand: &Hand) -> Result<Vec<Model>, KitchenError> {
     let dir = out.join("objects");
     std::fs::create_dir_all(&dir).map_err(|e| KitchenError::io(&dir, &e))?;
     let mut models = Vec::new();
@@ -361,7 +357,7 @@ fn write_models(out: &Path, max_opening: f64) -> Result<Vec<Model>, KitchenError
             name: (*name).into(),
             message: "is neither a box nor a cylinder".into(),
         })?;
-        if let Some(grasping) = grasps_for(&shape, max_opening) {
+        if let Some(grasping) = grasps_for(&model.geometry, hand, None) {
             models.push(Model {
                 name: (*name).into(),
                 shape,
@@ -371,7 +367,9 @@ fn write_models(out: &Path, max_opening: f64) -> Result<Vec<Model>, KitchenError
     }
     if models.len() < 3 {
         return Err(KitchenError::InvalidOptions(format!(
-            "the robot's gripper (opening up to {max_opening:.3} m) can take only {} of the object models; a scene needs 3",
+            "the robot's gripper (opening up to {:.3} m, reaching {:.3} m below its tool frame) can take only {} of the object models; a scene needs 3",
+            hand.max_opening,
+            hand.reach_below,
             models.len()
         )));
     }

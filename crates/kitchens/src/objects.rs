@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use prospect_fetch_deliver::grasp::Grasp;
+use prospect_fetch_deliver::grasping::Grasping;
 use prospect_fetch_deliver::random::Rng;
 use prospect_world::Geometry;
 
@@ -26,15 +26,6 @@ pub const MODELS: &[(&str, &str)] = &[
         include_str!("../../../assets/objects/bottle.urdf"),
     ),
 ];
-
-/// Objects lower than this (metres) are taken from above only: a hand
-/// beside them would hit the surface they stand on.
-pub const MIN_SIDE_GRASP_HEIGHT: f64 = 0.05;
-
-/// A round object wider than the gripper opens and no higher than its
-/// radius (a bowl, a plate) is taken from above at its near rim: its grasp
-/// frame is this far (metres) inside the rim.
-pub const RIM_INSET: f64 = 0.02;
 
 /// Objects stand at least this far apart (metres), and as far inside the
 /// edges of their surface.
@@ -94,56 +85,6 @@ impl Shape {
             Shape::Box([a, b, _]) => a.hypot(b) / 2.0,
             Shape::Cylinder { radius, .. } => radius,
         }
-    }
-}
-
-/// How a gripper takes an object: its grasps, and where on it they are
-/// taken (a point in the object's frame; its centre by default).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Grasping {
-    /// The grasps the shape allows.
-    pub grasps: Vec<Grasp>,
-    /// The grasp frame's offset from the centre, if any.
-    pub grasp_frame: Option<[f64; 3]>,
-}
-
-/// The grasps `shape` allows a gripper that opens `max_opening` metres,
-/// from the shape alone (docs/generated-kitchens.md): a grasp whose
-/// fingers close across a side no wider than the opening
-/// ([`Grasp::width_across_fingers`]); side grasps only on objects at
-/// least [`MIN_SIDE_GRASP_HEIGHT`] high; a round object too wide for every
-/// grasp but no higher than its radius from above at its near rim. `None`:
-/// the gripper cannot take it.
-///
-/// ```
-/// use prospect_kitchens::objects::{Shape, grasps_for};
-/// // A 1 l milk carton, 6 x 9.5 x 20 cm, for a 9 cm gripper: only across its 6 cm.
-/// let milk = grasps_for(&Shape::Box([0.06, 0.095, 0.2]), 0.09).unwrap();
-/// let names: Vec<&str> = milk.grasps.iter().map(|g| g.as_str()).collect();
-/// assert_eq!(names, ["left", "right"]);
-/// // A bowl 16 cm across: from above at its rim.
-/// let bowl = grasps_for(&Shape::Cylinder { radius: 0.08, height: 0.055 }, 0.09).unwrap();
-/// assert_eq!(bowl.grasp_frame, Some([-0.06, 0.0, 0.0]));
-/// ```
-pub fn grasps_for(shape: &Shape, max_opening: f64) -> Option<Grasping> {
-    let size = shape.size();
-    let grasps: Vec<Grasp> = Grasp::ALL
-        .into_iter()
-        .filter(|g| *g == Grasp::Top || size[2] >= MIN_SIDE_GRASP_HEIGHT)
-        .filter(|g| g.width_across_fingers(size) <= max_opening + 1e-9)
-        .collect();
-    if !grasps.is_empty() {
-        return Some(Grasping {
-            grasps,
-            grasp_frame: None,
-        });
-    }
-    match *shape {
-        Shape::Cylinder { radius, height } if height <= radius => Some(Grasping {
-            grasps: vec![Grasp::Top],
-            grasp_frame: Some([mm(-(radius - RIM_INSET)), 0.0, 0.0]),
-        }),
-        _ => None,
     }
 }
 
@@ -374,44 +315,4 @@ fn spot(
         depth,
         placement,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn grasps_follow_the_shape_and_the_opening() {
-        let names = |g: Option<Grasping>| -> Vec<&'static str> {
-            g.map(|g| g.grasps.iter().map(|x| x.as_str()).collect())
-                .unwrap_or_default()
-        };
-        // A mug 8 cm across: every grasp for a 9 cm gripper, none for a 7 cm one.
-        let cup = Shape::Cylinder {
-            radius: 0.04,
-            height: 0.09,
-        };
-        assert_eq!(
-            names(grasps_for(&cup, 0.09)),
-            ["front", "back", "left", "right", "top"]
-        );
-        assert!(grasps_for(&cup, 0.07).is_none());
-        // A spoon lying flat: from above only, across its 3 cm.
-        assert_eq!(
-            names(grasps_for(&Shape::Box([0.15, 0.03, 0.02]), 0.09)),
-            ["top"]
-        );
-        // A box too wide every way.
-        assert!(grasps_for(&Shape::Box([0.2, 0.2, 0.3]), 0.09).is_none());
-        // A plate: at its rim.
-        let plate = grasps_for(
-            &Shape::Cylinder {
-                radius: 0.12,
-                height: 0.02,
-            },
-            0.09,
-        )
-        .unwrap();
-        assert_eq!(plate.grasp_frame, Some([-0.1, 0.0, 0.0]));
-    }
 }
