@@ -32,6 +32,9 @@ pub struct ArmKinematics {
     gripper_links: Vec<usize>,
     /// The park pose as (tree variable, value).
     park: Vec<(usize, f64)>,
+    /// The pose it parks in while holding an object (the description's
+    /// `carry`), as (tree variable, value); the park pose if empty.
+    carry: Vec<(usize, f64)>,
 }
 
 /// What teleporting needs to know about a robot, built once per scene.
@@ -66,8 +69,14 @@ impl Kinematics {
                 let v = robot.variable(joint)?;
                 park.push((v, value));
             }
+            let mut carry = Vec::new();
+            for (joint, &value) in arm.description.joints.iter().zip(&arm.description.carry) {
+                let v = robot.variable(joint)?;
+                carry.push((v, value));
+            }
             arms.push(ArmKinematics {
                 park,
+                carry,
                 name: arm.description.name.clone(),
                 index,
                 mount_variables: mount.tree_variables().to_vec(),
@@ -98,11 +107,22 @@ impl Kinematics {
         self.arms.iter().find(|a| a.name == name)
     }
 
-    /// Puts every arm of `state` in its park pose; whether any joint moved.
+    /// Puts every arm of `state` in its park pose, or its carry pose while
+    /// its gripper holds an object; whether any joint moved.
     pub fn park(&self, state: &mut prospect_world::WorldState) -> bool {
         let mut moved = false;
         for k in &self.arms {
-            for &(v, x) in &k.park {
+            let holding = state.objects.iter().any(|o| {
+                o.attached
+                    .as_ref()
+                    .is_some_and(|a| k.gripper_links.contains(&a.link))
+            });
+            let pose = if holding && !k.carry.is_empty() {
+                &k.carry
+            } else {
+                &k.park
+            };
+            for &(v, x) in pose {
                 moved |= (state.q[v] - x).abs() > 1e-6;
                 state.q[v] = x;
             }
@@ -667,4 +687,38 @@ pub fn wrap_angle(a: f64) -> f64 {
         x += std::f64::consts::TAU;
     }
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_arm_that_holds_an_object_parks_in_its_carry_pose() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let mut k = Kinematics::new(&scene.statics).unwrap();
+        let carry: Vec<(usize, f64)> = k.arms[0].park.iter().map(|&(v, _)| (v, 0.1)).collect();
+        k.arms[0].carry = carry.clone();
+        let tool = scene.statics.robot().arms()[0].tool_link;
+        let tool_name = scene.statics.robot().link_name(tool).to_string();
+
+        let mut world = scene.initial.fork();
+        world.attach("milk", &tool_name).unwrap();
+        let mut state = world.state().clone();
+        k.park(&mut state);
+        for &(v, x) in &carry {
+            assert_eq!(state.q[v], x, "holding: the carry pose");
+        }
+        // The other arm holds nothing: its park pose.
+        for &(v, x) in &k.arms[1].park {
+            assert_eq!(state.q[v], x);
+        }
+
+        world.detach("milk").unwrap();
+        let mut state = world.state().clone();
+        k.park(&mut state);
+        for &(v, x) in &k.arms[0].park {
+            assert_eq!(state.q[v], x, "empty-handed: the park pose");
+        }
+    }
 }

@@ -113,6 +113,11 @@ pub struct ArmDescription {
     /// The park pose, one value per joint.
     #[serde(default)]
     pub park: Vec<f64>,
+    /// The pose the arm parks in while its gripper holds an object, one
+    /// value per joint; the park pose if empty. For an arm whose park pose
+    /// folds the hand against the body, where a held object would collide.
+    #[serde(default)]
+    pub carry: Vec<f64>,
     /// The arm's gripper.
     #[serde(default)]
     pub gripper: Option<GripperDescription>,
@@ -282,6 +287,19 @@ impl RobotDescription {
             }
             if let Some(v) = arm.park.iter().find(|v| !v.is_finite()) {
                 return Err(err(t(), format!("park value {v} is not finite")));
+            }
+            if !arm.carry.is_empty() && arm.carry.len() != arm.joints.len() {
+                return Err(err(
+                    t(),
+                    format!(
+                        "carry has {} values for {} joints",
+                        arm.carry.len(),
+                        arm.joints.len()
+                    ),
+                ));
+            }
+            if let Some(v) = arm.carry.iter().find(|v| !v.is_finite()) {
+                return Err(err(t(), format!("carry value {v} is not finite")));
             }
             if let Some(g) = &arm.gripper {
                 let tg = || format!("[[arms]] \"{}\" gripper", arm.name);
