@@ -14,7 +14,8 @@ use prospect_world::loader::{
     LoadConfig, expand_path, load_environment, load_robot, one_line_toml_error, read_urdf,
 };
 use prospect_world::{
-    Body, CollisionQuery, Geometry, ObjectModel, StaticWorld, SupportSurface, World,
+    Body, CollisionConfig, CollisionMode, CollisionQuery, Geometry, ObjectModel, StaticWorld,
+    SupportSurface, World,
 };
 use serde::Deserialize;
 
@@ -94,6 +95,8 @@ pub struct Scene {
 struct SceneFile {
     name: String,
     environment: PathBuf,
+    #[serde(default = "environment_collision")]
+    collision: CollisionConfig,
     #[serde(default)]
     surfaces: Vec<String>,
     robot: RobotEntry,
@@ -150,6 +153,15 @@ struct TransportEntry {
     object: String,
     search_surface: String,
     target: TargetEntry,
+}
+
+/// How a scene's environment meshes become collision shapes when the scene
+/// does not say: convex decompositions, which keep sinks, shelves and the
+/// space under table tops open (docs/scene.md).
+pub const DEFAULT_ENVIRONMENT_COLLISION: CollisionMode = CollisionMode::Decomposition;
+
+fn environment_collision() -> CollisionConfig {
+    DEFAULT_ENVIRONMENT_COLLISION.into()
 }
 
 fn pose_of(xyz: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
@@ -233,7 +245,11 @@ impl Scene {
 
         let environment = load_environment(
             &resolve(&file.environment, "environment")?,
-            &LoadConfig::default(),
+            &LoadConfig {
+                collision: file.collision.default,
+                link_collision: file.collision.links.clone(),
+                ..LoadConfig::default()
+            },
         )?;
         let known_surfaces = || {
             let names: Vec<&str> = environment
@@ -632,16 +648,20 @@ fn half_height_of(geometry: &Geometry) -> f64 {
         Geometry::Box { size } => size[2] / 2.0,
         Geometry::Cylinder { length, .. } => length / 2.0,
         Geometry::Sphere { radius } => *radius,
-        Geometry::Mesh(m) => {
-            let (lo, hi) = m
-                .vertices
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v[2] as f64), hi.max(v[2] as f64))
-                });
-            if lo.is_finite() { (hi - lo) / 2.0 } else { 0.0 }
-        }
+        Geometry::Mesh(m) => half_height_of_vertices(std::slice::from_ref(m)),
+        Geometry::ConvexParts(parts) => half_height_of_vertices(parts),
     }
+}
+
+/// Half the height of the vertices of `meshes` (0 without vertices).
+fn half_height_of_vertices(meshes: &[prospect_world::MeshData]) -> f64 {
+    let (lo, hi) = meshes
+        .iter()
+        .flat_map(|m| &m.vertices)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v[2] as f64), hi.max(v[2] as f64))
+        });
+    if lo.is_finite() { (hi - lo) / 2.0 } else { 0.0 }
 }
 
 #[cfg(test)]

@@ -378,7 +378,7 @@ impl PyRobot {
         let config = LoadConfig {
             package_paths: package_dirs,
             collision,
-            check_visual_meshes: false,
+            ..LoadConfig::default()
         };
         PyRobot::new(
             RobotSource::Urdf {

@@ -16,9 +16,25 @@
 //! `<mesh scale>` multiplies the vertices. COLLADA files honour
 //! `<unit meter>` (applied by mesh-loader) and `<up_axis>`: `Y_UP` and
 //! `X_UP` files are rotated so that their up axis becomes +z, as ROS tools do.
-//! All sub-meshes of a file form one geometry (one convex hull).
+//! All sub-meshes of a file form one geometry, which becomes a collision
+//! shape in its link's [`CollisionMode`] ([`LoadConfig::collision`] and
+//! [`LoadConfig::link_collision`]): one convex hull, a convex decomposition,
+//! or the exact triangles.
+//!
+//! # The decomposition cache
+//!
+//! A convex decomposition ([`crate::shape::convex_parts`]) takes from
+//! milliseconds to seconds per mesh, so the loader keeps each on disk, in
+//! `decompositions/` under [`LoadConfig::cache`] (by default
+//! `$PROSPECT_CACHE_DIR`, else `$XDG_CACHE_HOME/prospect`, else
+//! `~/.cache/prospect`: [`default_cache_dir`]). An entry is named by a
+//! 128-bit FNV-1a hash of the mesh's scaled, z-up vertices and triangles,
+//! the decomposition's parameters and [`DECOMPOSITION_FORMAT`], and carries a
+//! checksum. A cache that cannot be read or written, or an entry that is
+//! corrupt, never fails a load: the decomposition is computed again, and
+//! [`LoadStats::cache_problems`] says what happened.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Unit, Vector3};
@@ -30,18 +46,71 @@ use crate::error::WorldError;
 use crate::object::ObjectModel;
 use crate::robot::Robot;
 use crate::robot_model::{CollisionModel, JointKind, JointModel, LinkModel, RobotModel, UrdfModel};
-use crate::shape::{CollisionMode, Geometry, MeshData};
+use crate::shape::{CollisionConfig, CollisionMode, Geometry, MeshData};
 
 /// How to load a URDF.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LoadConfig {
     /// Directories searched for `package://` URIs, in order.
     pub package_paths: Vec<PathBuf>,
-    /// Convex hulls (default) or exact triangle meshes.
+    /// How meshes become collision shapes: convex hulls (default), convex
+    /// decompositions or exact triangle meshes.
     pub collision: CollisionMode,
+    /// Per-link exceptions to [`collision`](Self::collision), by link name
+    /// (a name that is not a link of the URDF is an error).
+    pub link_collision: BTreeMap<String, CollisionMode>,
+    /// Where convex decompositions are cached.
+    pub cache: CacheDir,
     /// Also load every `<visual>` mesh (to check that they exist and parse;
     /// their geometry is not kept). Off by default.
     pub check_visual_meshes: bool,
+}
+
+impl LoadConfig {
+    /// [`collision`](Self::collision) with its per-link exceptions.
+    pub fn collision_config(&self) -> CollisionConfig {
+        CollisionConfig {
+            default: self.collision,
+            links: self.link_collision.clone(),
+        }
+    }
+}
+
+/// Where the loader keeps convex decompositions (module doc).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum CacheDir {
+    /// [`default_cache_dir`], from the environment variables.
+    #[default]
+    FromEnvironment,
+    /// This folder (created when missing).
+    At(PathBuf),
+    /// No disk cache: every load computes its decompositions.
+    Off,
+}
+
+impl CacheDir {
+    /// The folder, if there is one.
+    pub fn folder(&self) -> Option<PathBuf> {
+        match self {
+            CacheDir::FromEnvironment => default_cache_dir(),
+            CacheDir::At(p) => Some(p.clone()),
+            CacheDir::Off => None,
+        }
+    }
+}
+
+/// prospect's cache folder: `$PROSPECT_CACHE_DIR`, else
+/// `$XDG_CACHE_HOME/prospect`, else `$HOME/.cache/prospect` (empty
+/// variables count as unset); `None` without any of them.
+pub fn default_cache_dir() -> Option<PathBuf> {
+    let var = |name: &str| std::env::var_os(name).filter(|v| !v.is_empty());
+    if let Some(dir) = var("PROSPECT_CACHE_DIR") {
+        return Some(PathBuf::from(dir));
+    }
+    if let Some(dir) = var("XDG_CACHE_HOME") {
+        return Some(PathBuf::from(dir).join("prospect"));
+    }
+    var("HOME").map(|home| PathBuf::from(home).join(".cache").join("prospect"))
 }
 
 /// What a URDF load read, for reports.
@@ -53,6 +122,14 @@ pub struct LoadStats {
     pub collision_elements: usize,
     /// Visual meshes checked (when [`LoadConfig::check_visual_meshes`]).
     pub visual_meshes_checked: usize,
+    /// Convex decompositions computed (not found in the cache).
+    pub decompositions_computed: usize,
+    /// Convex decompositions read from the cache.
+    pub decompositions_cached: usize,
+    /// Why the cache was not used where it could have been: an entry that
+    /// was corrupt or could not be read, one that could not be written. The
+    /// load went on without it.
+    pub cache_problems: Vec<String>,
 }
 
 /// Reads a URDF and every collision mesh it references into a file-free
@@ -69,14 +146,27 @@ pub fn read_urdf(path: &Path, config: &LoadConfig) -> Result<(UrdfModel, LoadSta
             file: path.to_path_buf(),
             message: e.to_string(),
         })?;
+    if let Some(name) = config
+        .link_collision
+        .keys()
+        .find(|name| !robot.links.iter().any(|l| &l.name == *name))
+    {
+        return Err(WorldError::invalid_urdf(
+            path,
+            "robot",
+            format!("a collision mode is given for link \"{name}\", which it does not have"),
+        ));
+    }
+    let collision = config.collision_config();
     let mut meshes = MeshCache::new(path, config);
     let mut links = Vec::with_capacity(robot.links.len());
     let mut stats = LoadStats::default();
     for link in &robot.links {
         let mut collisions = Vec::with_capacity(link.collision.len());
+        let mode = collision.mode(&link.name);
         for (i, c) in link.collision.iter().enumerate() {
             let element = format!("link \"{}\" collision {i}", link.name);
-            let geometry = meshes.geometry(&c.geometry, &element)?;
+            let geometry = meshes.geometry(&c.geometry, &element, mode, &mut stats)?;
             collisions.push(CollisionModel {
                 origin: iso_from_xyz_rpy(c.origin.xyz.0, c.origin.rpy.0),
                 geometry,
@@ -87,7 +177,7 @@ pub fn read_urdf(path: &Path, config: &LoadConfig) -> Result<(UrdfModel, LoadSta
             for (i, v) in link.visual.iter().enumerate() {
                 if let urdf_rs::Geometry::Mesh { .. } = v.geometry {
                     let element = format!("link \"{}\" visual {i}", link.name);
-                    meshes.geometry(&v.geometry, &element)?;
+                    meshes.geometry(&v.geometry, &element, CollisionMode::Convex, &mut stats)?;
                     stats.visual_meshes_checked += 1;
                 }
             }
@@ -200,7 +290,7 @@ pub fn read_urdf(path: &Path, config: &LoadConfig) -> Result<(UrdfModel, LoadSta
 /// Loads a URDF as a [`RobotModel`] (kinematics and collision shapes).
 pub fn load_robot_model(path: &Path, config: &LoadConfig) -> Result<RobotModel, WorldError> {
     let (urdf, _) = read_urdf(path, config)?;
-    RobotModel::new(urdf, config.collision)
+    RobotModel::new(urdf, config.collision_config())
 }
 
 /// Reads a robot description TOML file (without checking it against a URDF).
@@ -282,7 +372,7 @@ fn load_described(
     let urdf_path = dir.join(expand("urdf", &desc.urdf)?);
     let (mut urdf, _) = read_urdf(&urdf_path, &cfg)?;
     add_frames(&mut urdf, &desc, description)?;
-    let model = RobotModel::new(urdf, cfg.collision)?;
+    let model = RobotModel::new(urdf, cfg.collision_config())?;
     Robot::new(model, desc, description)
 }
 
@@ -413,6 +503,10 @@ struct MeshCache<'a> {
     urdf: &'a Path,
     config: &'a LoadConfig,
     cache: HashMap<MeshKey, MeshData>,
+    /// Convex decompositions made or read in this load.
+    parts: HashMap<MeshKey, Vec<MeshData>>,
+    /// The decomposition cache folder, resolved once.
+    folder: Option<PathBuf>,
 }
 
 impl<'a> MeshCache<'a> {
@@ -421,10 +515,20 @@ impl<'a> MeshCache<'a> {
             urdf,
             config,
             cache: HashMap::new(),
+            parts: HashMap::new(),
+            folder: config.cache.folder(),
         }
     }
 
-    fn geometry(&mut self, g: &urdf_rs::Geometry, element: &str) -> Result<Geometry, WorldError> {
+    /// The geometry of `g`; a mesh of a link in mode
+    /// [`CollisionMode::Decomposition`] as its convex parts.
+    fn geometry(
+        &mut self,
+        g: &urdf_rs::Geometry,
+        element: &str,
+        mode: CollisionMode,
+        stats: &mut LoadStats,
+    ) -> Result<Geometry, WorldError> {
         Ok(match g {
             urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
             urdf_rs::Geometry::Cylinder { radius, length } => Geometry::Cylinder {
@@ -450,17 +554,30 @@ impl<'a> MeshCache<'a> {
                 }
                 let file = self.resolve(filename, element)?;
                 let key = (file.clone(), scale.map(f64::to_bits));
-                if let Some(m) = self.cache.get(&key) {
-                    return Ok(Geometry::Mesh(m.clone()));
-                }
-                let mesh = read_mesh(&file, scale).map_err(|message| WorldError::BadMesh {
+                let bad = |message: String| WorldError::BadMesh {
                     file: self.urdf.to_path_buf(),
                     element: element.to_string(),
                     mesh: file.clone(),
                     message,
-                })?;
-                self.cache.insert(key, mesh.clone());
-                Geometry::Mesh(mesh)
+                };
+                let mesh = match self.cache.get(&key) {
+                    Some(m) => m.clone(),
+                    None => {
+                        let mesh = read_mesh(&file, scale).map_err(bad)?;
+                        self.cache.insert(key.clone(), mesh.clone());
+                        mesh
+                    }
+                };
+                if mode != CollisionMode::Decomposition {
+                    return Ok(Geometry::Mesh(mesh));
+                }
+                if let Some(parts) = self.parts.get(&key) {
+                    return Ok(Geometry::ConvexParts(parts.clone()));
+                }
+                let parts = cached_convex_parts(&mesh, self.folder.as_deref(), stats)
+                    .map_err(|m| bad(format!("convex decomposition: {m}")))?;
+                self.parts.insert(key, parts.clone());
+                Geometry::ConvexParts(parts)
             }
         })
     }
@@ -571,6 +688,210 @@ fn first_joint_elements(text: &str) -> String {
     }
     out.push_str(rest);
     out
+}
+
+/// The version of the decomposition cache's entries (their layout and the
+/// decomposition they hold): part of every entry's name, so that a change
+/// of either leaves old entries unused.
+pub const DECOMPOSITION_FORMAT: u32 = 1;
+
+const DECOMPOSITION_MAGIC: &[u8; 8] = b"PRSPCVXD";
+
+/// 128-bit FNV-1a.
+struct Fnv128(u128);
+
+impl Fnv128 {
+    fn new() -> Self {
+        Fnv128(0x6c62_272e_07bb_0142_62b8_2175_6295_c58d)
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= u128::from(*b);
+            self.0 = self.0.wrapping_mul(0x0000_0000_0100_0000_0000_0000_0000_013b);
+        }
+    }
+}
+
+/// The cache key of `mesh`'s decomposition: its vertices and triangles,
+/// the decomposition's parameters and [`DECOMPOSITION_FORMAT`].
+fn decomposition_key(mesh: &MeshData) -> u128 {
+    let mut h = Fnv128::new();
+    h.write(&DECOMPOSITION_FORMAT.to_le_bytes());
+    h.write(format!("{:?}", crate::shape::decomposition_parameters()).as_bytes());
+    h.write(&(mesh.vertices.len() as u64).to_le_bytes());
+    for v in mesh.vertices.iter().flatten() {
+        h.write(&v.to_le_bytes());
+    }
+    h.write(&(mesh.triangles.len() as u64).to_le_bytes());
+    for i in mesh.triangles.iter().flatten() {
+        h.write(&i.to_le_bytes());
+    }
+    h.0
+}
+
+/// `mesh`'s convex parts from the cache in `folder`, or computed (and
+/// stored there).
+fn cached_convex_parts(
+    mesh: &MeshData,
+    folder: Option<&Path>,
+    stats: &mut LoadStats,
+) -> Result<Vec<MeshData>, String> {
+    let Some(folder) = folder else {
+        stats.decompositions_computed += 1;
+        return crate::shape::convex_parts(mesh);
+    };
+    let key = decomposition_key(mesh);
+    let file = folder.join("decompositions").join(format!("{key:032x}.bin"));
+    match std::fs::read(&file) {
+        Ok(bytes) => match decode_parts(&bytes, key) {
+            Ok(parts) => {
+                stats.decompositions_cached += 1;
+                return Ok(parts);
+            }
+            Err(why) => stats.cache_problems.push(format!(
+                "{}: corrupt cache entry ({why}), computed again",
+                file.display()
+            )),
+        },
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => stats.cache_problems.push(format!(
+            "{}: cannot read the cache entry ({e}), computed again",
+            file.display()
+        )),
+    }
+    let parts = crate::shape::convex_parts(mesh)?;
+    stats.decompositions_computed += 1;
+    if let Err(e) = write_atomically(&file, &encode_parts(&parts, key)) {
+        stats.cache_problems.push(format!(
+            "{}: cannot write the cache entry: {e}",
+            file.display()
+        ));
+    }
+    Ok(parts)
+}
+
+/// Writes `bytes` to a temporary file beside `file` and renames it, so that
+/// a reader never sees half an entry.
+fn write_atomically(file: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = file.with_extension(format!("tmp{}", std::process::id()));
+    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, file));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// A cache entry: magic, format, key, the parts (vertex count, vertices,
+/// triangle count, triangles; little-endian), and the FNV-1a checksum of
+/// all that.
+fn encode_parts(parts: &[MeshData], key: u128) -> Vec<u8> {
+    let mut out = Vec::new();
+    out.extend_from_slice(DECOMPOSITION_MAGIC);
+    out.extend_from_slice(&DECOMPOSITION_FORMAT.to_le_bytes());
+    out.extend_from_slice(&key.to_le_bytes());
+    out.extend_from_slice(&(parts.len() as u32).to_le_bytes());
+    for p in parts {
+        out.extend_from_slice(&(p.vertices.len() as u32).to_le_bytes());
+        for v in p.vertices.iter().flatten() {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        out.extend_from_slice(&(p.triangles.len() as u32).to_le_bytes());
+        for i in p.triangles.iter().flatten() {
+            out.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    let mut h = Fnv128::new();
+    h.write(&out);
+    out.extend_from_slice(&h.0.to_le_bytes());
+    out
+}
+
+/// The parts of a cache entry written by [`encode_parts`] for `key`, or why
+/// it is not one.
+fn decode_parts(bytes: &[u8], key: u128) -> Result<Vec<MeshData>, String> {
+    let body_len = bytes
+        .len()
+        .checked_sub(16)
+        .ok_or("shorter than its header")?;
+    let (body, sum) = bytes.split_at(body_len);
+    let mut h = Fnv128::new();
+    h.write(body);
+    if sum != h.0.to_le_bytes() {
+        return Err("checksum mismatch".into());
+    }
+    let mut r = Reader(body);
+    if r.take(8)? != DECOMPOSITION_MAGIC {
+        return Err("not a decomposition cache entry".into());
+    }
+    if r.u32()? != DECOMPOSITION_FORMAT {
+        return Err("another format version".into());
+    }
+    if r.take(16)? != key.to_le_bytes() {
+        return Err("written for another mesh".into());
+    }
+    let n = r.u32()? as usize;
+    let mut parts = Vec::with_capacity(n.min(1024));
+    for _ in 0..n {
+        let nv = r.u32()? as usize;
+        let mut vertices = Vec::with_capacity(nv.min(r.0.len() / 12));
+        for _ in 0..nv {
+            let v = [r.f32()?, r.f32()?, r.f32()?];
+            if v.iter().any(|c| !c.is_finite()) {
+                return Err("a vertex is not finite".into());
+            }
+            vertices.push(v);
+        }
+        let nt = r.u32()? as usize;
+        let mut triangles = Vec::with_capacity(nt.min(r.0.len() / 12));
+        for _ in 0..nt {
+            let t = [r.u32()?, r.u32()?, r.u32()?];
+            if t.iter().any(|&i| i as usize >= nv) {
+                return Err("a triangle refers to a vertex that does not exist".into());
+            }
+            triangles.push(t);
+        }
+        if nv < 4 || nt == 0 {
+            return Err("a part without volume".into());
+        }
+        parts.push(MeshData {
+            vertices,
+            triangles,
+        });
+    }
+    if !r.0.is_empty() {
+        return Err("trailing bytes".into());
+    }
+    if parts.is_empty() {
+        return Err("no parts".into());
+    }
+    Ok(parts)
+}
+
+/// Reads little-endian values off the front of a byte slice.
+struct Reader<'a>(&'a [u8]);
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if self.0.len() < n {
+            return Err("truncated".into());
+        }
+        let (head, rest) = self.0.split_at(n);
+        self.0 = rest;
+        Ok(head)
+    }
+
+    fn u32(&mut self) -> Result<u32, String> {
+        let b = self.take(4)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+
+    fn f32(&mut self) -> Result<f32, String> {
+        self.u32().map(f32::from_bits)
+    }
 }
 
 /// Reads a mesh file into z-up metres, scaled by `scale`.

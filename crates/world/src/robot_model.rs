@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Unit, Vector3};
 
 use crate::error::WorldError;
-use crate::shape::{CollisionMode, Geometry, Shape};
+use crate::shape::{CollisionConfig, Geometry, Shape};
 
 /// The kind of a URDF joint that prospect supports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,8 +108,14 @@ pub struct RobotModel {
 impl RobotModel {
     /// Checks the URDF's structure (unique names, every joint's links exist,
     /// exactly one root, no cycles, mimic masters are movable joints), builds
-    /// the collision shapes and the kinematic tree.
-    pub fn new(urdf: UrdfModel, mode: CollisionMode) -> Result<RobotModel, WorldError> {
+    /// the collision shapes (each link's meshes in its mode of `collision`: a
+    /// [`CollisionMode`](crate::CollisionMode) for all, or a
+    /// [`CollisionConfig`] with per-link overrides) and the kinematic tree.
+    pub fn new(
+        urdf: UrdfModel,
+        collision: impl Into<CollisionConfig>,
+    ) -> Result<RobotModel, WorldError> {
+        let collision = collision.into();
         let file = urdf.file.clone();
         let fname = file_name(&file);
         let mut by_name: HashMap<&str, usize> = HashMap::new();
@@ -258,6 +264,7 @@ impl RobotModel {
         for &old in &order {
             let lm = &urdf.links[old];
             let mut shapes = Vec::with_capacity(lm.collisions.len());
+            let mode = collision.mode(&lm.name);
             for (ci, c) in lm.collisions.iter().enumerate() {
                 let what = format!("{fname}: link \"{}\" collision {ci}", lm.name);
                 let shape = Shape::new(&c.geometry, mode, &what)?;

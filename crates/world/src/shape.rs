@@ -1,28 +1,148 @@
 //! Collision shapes: URDF geometry (boxes, cylinders, spheres, meshes) turned
-//! into parry shapes, convex hulls by default and exact triangle meshes on
-//! request.
+//! into parry shapes. A mesh becomes one of three shapes ([`CollisionMode`]):
+//! its convex hull, a union of convex parts from parry's approximate convex
+//! decomposition (V-HACD, [`decomposition_parameters`]), or its exact
+//! triangles under a BVH.
 //!
 //! A shape is described in the frame of its URDF `<collision>` element. parry's
 //! cylinder stands on its y axis while URDF's stands on z, so a cylinder
 //! carries a fixed correction rotation ([`Shape::offset`]); boxes, spheres and
 //! meshes have none.
 
+use std::collections::BTreeMap;
+
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use parry3d::bounding_volume::Aabb;
-use parry3d::math::Vector;
+use parry3d::math::{Pose, Vector};
 use parry3d::shape::SharedShape;
+use parry3d::transformation::vhacd::{VHACD, VHACDParameters};
+use parry3d::transformation::voxelization::FillMode;
 
 use crate::error::WorldError;
 
-/// How meshes become collision shapes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+/// How meshes become collision shapes (boxes, cylinders and spheres are
+/// exact in every mode).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CollisionMode {
-    /// The convex hull of each mesh (fast, conservative; the default).
+    /// The convex hull of each mesh: fast and conservative, but a sink basin
+    /// or the space under a table top becomes solid. The default of robots.
     #[default]
     Convex,
-    /// The exact triangles of each mesh (slower; concave parts stay open).
+    /// A union of convex parts from parry's approximate convex decomposition
+    /// (V-HACD with [`decomposition_parameters`]): concave parts stay open,
+    /// enclosed volumes stay solid, and queries stay convex-fast. The loader
+    /// caches decompositions on disk (see `loader`); the default of scenes'
+    /// environments.
+    Decomposition,
+    /// The exact triangles of each mesh under a BVH: concave parts stay open,
+    /// but only the surface collides (a shape wholly inside a closed mesh does
+    /// not touch it).
     Mesh,
+}
+
+impl CollisionMode {
+    /// The mode's name as scene and description files write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            CollisionMode::Convex => "convex",
+            CollisionMode::Decomposition => "decomposition",
+            CollisionMode::Mesh => "mesh",
+        }
+    }
+}
+
+/// A collision mode for every link of a URDF, with per-link overrides.
+///
+/// In TOML it is either one mode, `"decomposition"`, or a table
+/// `{ default = "decomposition", links = { sink_area = "mesh" } }`.
+///
+/// ```
+/// use prospect_world::{CollisionConfig, CollisionMode};
+/// #[derive(serde::Deserialize)]
+/// struct Scene { collision: CollisionConfig }
+/// let one: Scene = toml::from_str(r#"collision = "mesh""#).unwrap();
+/// assert_eq!(one.collision.mode("any_link"), CollisionMode::Mesh);
+/// let per_link: Scene = toml::from_str(
+///     r#"collision = { default = "decomposition", links = { sink_area = "mesh" } }"#,
+/// ).unwrap();
+/// assert_eq!(per_link.collision.mode("sink_area"), CollisionMode::Mesh);
+/// assert_eq!(per_link.collision.mode("oven"), CollisionMode::Decomposition);
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(from = "CollisionConfigRepr")]
+pub struct CollisionConfig {
+    /// The mode of every link without an override.
+    pub default: CollisionMode,
+    /// Per-link modes, by link name.
+    pub links: BTreeMap<String, CollisionMode>,
+}
+
+impl CollisionConfig {
+    /// The mode of link `link`.
+    pub fn mode(&self, link: &str) -> CollisionMode {
+        self.links.get(link).copied().unwrap_or(self.default)
+    }
+}
+
+impl From<CollisionMode> for CollisionConfig {
+    fn from(default: CollisionMode) -> Self {
+        CollisionConfig {
+            default,
+            links: BTreeMap::new(),
+        }
+    }
+}
+
+#[derive(serde::Deserialize)]
+#[serde(
+    untagged,
+    expecting = "\"convex\", \"decomposition\", \"mesh\" or a table { default = MODE, links = { LINK = MODE } }"
+)]
+enum CollisionConfigRepr {
+    One(CollisionMode),
+    Table(CollisionTable),
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CollisionTable {
+    #[serde(default)]
+    default: CollisionMode,
+    #[serde(default)]
+    links: BTreeMap<String, CollisionMode>,
+}
+
+impl From<CollisionConfigRepr> for CollisionConfig {
+    fn from(r: CollisionConfigRepr) -> Self {
+        match r {
+            CollisionConfigRepr::One(m) => m.into(),
+            CollisionConfigRepr::Table(t) => CollisionConfig {
+                default: t.default,
+                links: t.links,
+            },
+        }
+    }
+}
+
+/// The V-HACD parameters of [`CollisionMode::Decomposition`]: parry's
+/// defaults (a 64-voxel grid along the longest side, concavity 0.01,
+/// flood fill) except for a finer concavity and a bound on the parts per
+/// mesh.
+///
+/// The voxel grid only chooses where to cut: each part is the exact convex
+/// hull of the mesh triangles that fall in it, so flat surfaces (a counter
+/// top) stay where the mesh has them.
+pub fn decomposition_parameters() -> VHACDParameters {
+    VHACDParameters {
+        resolution: 64,
+        concavity: 0.005,
+        max_convex_hulls: 64,
+        fill_mode: FillMode::FloodFill {
+            detect_cavities: false,
+        },
+        ..VHACDParameters::default()
+    }
 }
 
 /// A triangle mesh in metres, already scaled and converted to z-up.
@@ -56,6 +176,10 @@ pub enum Geometry {
     },
     /// A triangle mesh in its frame.
     Mesh(MeshData),
+    /// The union of convex parts, each the convex hull of its vertices (a
+    /// mesh's convex decomposition, as [`convex_parts`] computes it). Every
+    /// collision mode keeps it as it is.
+    ConvexParts(Vec<MeshData>),
 }
 
 /// A parry shape ready for queries, with its local bounding box.
@@ -81,8 +205,12 @@ impl std::fmt::Debug for Shape {
 
 impl Shape {
     /// What the shape is, for reports: `box`, `cylinder`, `ball`,
-    /// `convex hull (N vertices)` or `triangle mesh (N triangles)`.
+    /// `convex hull (N vertices)`, `triangle mesh (N triangles)` or
+    /// `N convex parts`.
     pub fn describe(&self) -> String {
+        if let Some(c) = self.shape.as_compound() {
+            return format!("{} convex parts", c.shapes().len());
+        }
         if let Some(c) = self.shape.as_convex_polyhedron() {
             return format!("convex hull ({} vertices)", c.points().len());
         }
@@ -131,6 +259,7 @@ impl Shape {
             }
             Geometry::Sphere { radius } => SharedShape::ball(positive("sphere radius", *radius)?),
             Geometry::Mesh(mesh) => mesh_shape(mesh, mode).map_err(bad)?,
+            Geometry::ConvexParts(parts) => parts_shape(parts).map_err(bad)?,
         };
         let local_aabb = shape.compute_local_aabb();
         Ok(Shape {
@@ -141,7 +270,9 @@ impl Shape {
     }
 }
 
-fn mesh_shape(mesh: &MeshData, mode: CollisionMode) -> Result<SharedShape, String> {
+/// Checks that `mesh` has triangles, finite vertices and valid indices, and
+/// returns its vertices as parry points.
+fn checked_points(mesh: &MeshData) -> Result<Vec<Vector>, String> {
     if mesh.vertices.is_empty() || mesh.triangles.is_empty() {
         return Err("the mesh has no triangles".into());
     }
@@ -152,17 +283,90 @@ fn mesh_shape(mesh: &MeshData, mode: CollisionMode) -> Result<SharedShape, Strin
     if mesh.triangles.iter().flatten().any(|&i| i >= n) {
         return Err("a triangle refers to a vertex that does not exist".into());
     }
-    let points: Vec<Vector> = mesh
+    Ok(mesh
         .vertices
         .iter()
         .map(|v| Vector::new(v[0], v[1], v[2]))
-        .collect();
+        .collect())
+}
+
+const DEGENERATE_HULL: &str = "its convex hull is degenerate (all vertices on a plane or a line?)";
+
+fn mesh_shape(mesh: &MeshData, mode: CollisionMode) -> Result<SharedShape, String> {
+    let points = checked_points(mesh)?;
     match mode {
-        CollisionMode::Convex => SharedShape::convex_hull(&points).ok_or_else(|| {
-            "its convex hull is degenerate (all vertices on a plane or a line?)".to_string()
-        }),
+        CollisionMode::Convex => {
+            SharedShape::convex_hull(&points).ok_or_else(|| DEGENERATE_HULL.to_string())
+        }
+        CollisionMode::Decomposition => parts_shape(&convex_parts(mesh)?),
         CollisionMode::Mesh => SharedShape::trimesh(points, mesh.triangles.clone())
             .map_err(|e| format!("not a valid triangle mesh: {e}")),
+    }
+}
+
+/// The convex decomposition of `mesh` with [`decomposition_parameters`]:
+/// each part is the exact convex hull of the mesh triangles in one V-HACD
+/// cell, as vertices and triangles. A mesh with no volume (all vertices on
+/// a plane) has one part, its vertices, whose hull [`Shape::new`] refuses
+/// as degenerate.
+///
+/// ```
+/// use prospect_world::MeshData;
+/// use prospect_world::shape::convex_parts;
+/// // A tetrahedron is convex: one part.
+/// let tet = MeshData {
+///     vertices: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+///     triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+/// };
+/// assert_eq!(convex_parts(&tet)?.len(), 1);
+/// # Ok::<(), String>(())
+/// ```
+pub fn convex_parts(mesh: &MeshData) -> Result<Vec<MeshData>, String> {
+    let points = checked_points(mesh)?;
+    let aabb = Aabb::from_points(points.iter().copied());
+    let extents = aabb.extents();
+    // V-HACD voxelizes the bounding box: a flat mesh has no volume to cut.
+    if extents.min_element() <= f32::EPSILON * extents.max_element().max(1.0) {
+        return Ok(vec![mesh.clone()]);
+    }
+    let decomposition = VHACD::decompose(
+        &decomposition_parameters(),
+        &points,
+        &mesh.triangles,
+        true,
+    );
+    let parts: Vec<MeshData> = decomposition
+        .compute_exact_convex_hulls(&points, &mesh.triangles)
+        .into_iter()
+        .filter(|(v, t)| v.len() >= 4 && !t.is_empty())
+        .map(|(v, t)| MeshData {
+            vertices: v.iter().map(|p| [p.x, p.y, p.z]).collect(),
+            triangles: t,
+        })
+        .collect();
+    if parts.is_empty() {
+        // V-HACD found no voxel part (a mesh thinner than a voxel): keep
+        // the whole mesh as one part.
+        return Ok(vec![mesh.clone()]);
+    }
+    Ok(parts)
+}
+
+/// The union of the convex hulls of `parts` (the part itself when there
+/// is one). Degenerate parts (flat slivers) are left out; all of them
+/// degenerate is an error.
+fn parts_shape(parts: &[MeshData]) -> Result<SharedShape, String> {
+    let mut shapes = Vec::with_capacity(parts.len());
+    for part in parts {
+        let points = checked_points(part)?;
+        if let Some(hull) = SharedShape::convex_hull(&points) {
+            shapes.push((Pose::IDENTITY, hull));
+        }
+    }
+    match shapes.len() {
+        0 => Err(DEGENERATE_HULL.to_string()),
+        1 => Ok(shapes.swap_remove(0).1),
+        _ => Ok(SharedShape::compound(shapes)),
     }
 }
 

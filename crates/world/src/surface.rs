@@ -2,13 +2,13 @@
 //!
 //! A surface is the top face of an environment link, computed from its
 //! collision geometry in world coordinates: the highest points of its shapes
-//! (box corners, cylinder rims, hull or mesh vertices) within
+//! (box corners, cylinder rims, hull, convex part or mesh vertices) within
 //! [`TOP_TOLERANCE`] of the top, bounded by a rectangle aligned with the
 //! link's yaw. Links whose top face is smaller than [`MIN_AREA`] or narrower
 //! than [`MIN_WIDTH`] (posts, panels, handles, tilted parts) have no surface. A surface is named after its link.
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use parry3d::shape::{ConvexPolyhedron, Cuboid, Cylinder, TriMesh};
+use parry3d::shape::{Compound, ConvexPolyhedron, Cuboid, Cylinder, TriMesh};
 
 use crate::convert::na_from_vec;
 use crate::environment::EnvShape;
@@ -152,6 +152,15 @@ fn top_candidates(s: &EnvShape, out: &mut Vec<Point3<f64>>) {
         c.points().iter().for_each(|p| push(na_from_vec(*p)));
     } else if let Some(m) = shape.as_shape::<TriMesh>() {
         m.vertices().iter().for_each(|p| push(na_from_vec(*p)));
+    } else if let Some(c) = shape.as_shape::<Compound>() {
+        // A convex decomposition: its parts are convex hulls.
+        for (pose, part) in c.shapes() {
+            if let Some(h) = part.as_shape::<ConvexPolyhedron>() {
+                h.points()
+                    .iter()
+                    .for_each(|p| push(na_from_vec(pose.transform_point(*p))));
+            }
+        }
     }
     // Balls and other shapes have no flat top.
 }
