@@ -6,6 +6,7 @@
 mod assets;
 mod bad_input;
 mod collision;
+mod concave;
 mod fast_path;
 mod loading;
 mod real_pr2;
