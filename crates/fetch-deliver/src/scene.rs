@@ -15,7 +15,7 @@ use prospect_world::loader::{
 };
 use prospect_world::{
     Body, CollisionConfig, CollisionMode, CollisionQuery, Geometry, ObjectModel, StaticWorld,
-    SupportSurface, World,
+    SupportSurface, World, WorldError,
 };
 use serde::Deserialize;
 
@@ -250,7 +250,20 @@ impl Scene {
                 link_collision: file.collision.links.clone(),
                 ..LoadConfig::default()
             },
-        )?;
+        )
+        .map_err(|e| match e {
+            WorldError::UnknownCollisionLink { file: urdf, link } => bad(
+                "collision".into(),
+                format!(
+                    "links: \"{link}\" is not a link of {}",
+                    urdf.file_name().map_or_else(
+                        || urdf.display().to_string(),
+                        |n| n.to_string_lossy().into_owned()
+                    )
+                ),
+            ),
+            e => e.into(),
+        })?;
         let known_surfaces = || {
             let names: Vec<&str> = environment
                 .surfaces()

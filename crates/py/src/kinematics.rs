@@ -368,10 +368,11 @@ impl PyRobot {
     ) -> Result<PyRobot, Error> {
         let collision = match collision {
             "convex" => CollisionMode::Convex,
+            "decomposition" => CollisionMode::Decomposition,
             "mesh" => CollisionMode::Mesh,
             other => {
                 return Err(Error::Value(format!(
-                    "collision must be \"convex\" or \"mesh\", got \"{other}\""
+                    "collision must be \"convex\", \"decomposition\" or \"mesh\", got \"{other}\""
                 )));
             }
         };

@@ -12,8 +12,8 @@
 //! only if it penetrates deeper than [`CollisionQuery::resting_tolerance`],
 //! and an attached object never collides with the link it is attached to or
 //! with its arm's gripper links. A pair of shapes that parry cannot test
-//! (none among boxes, cylinders, spheres, hulls and meshes) counts as
-//! colliding when their bounding boxes overlap.
+//! (none among boxes, cylinders, spheres, hulls, convex decompositions and
+//! meshes) counts as colliding when their bounding boxes overlap.
 //!
 //! # How it is fast
 //!

@@ -62,6 +62,16 @@ pub enum WorldError {
         /// What is wrong with it.
         message: String,
     },
+    /// A collision mode is given for a link that the URDF does not have
+    /// ([`LoadConfig::link_collision`](crate::LoadConfig::link_collision)):
+    /// check the link's spelling against the URDF's `<link name>`s.
+    #[error("{}: a collision mode is given for link \"{link}\", which it does not have", file.display())]
+    UnknownCollisionLink {
+        /// The URDF file.
+        file: PathBuf,
+        /// The link name as given.
+        link: String,
+    },
     /// A robot description file is not valid TOML or has unknown/missing keys.
     #[error("{}: malformed robot description: {message}", file.display())]
     MalformedDescription {

@@ -151,11 +151,10 @@ pub fn read_urdf(path: &Path, config: &LoadConfig) -> Result<(UrdfModel, LoadSta
         .keys()
         .find(|name| !robot.links.iter().any(|l| &l.name == *name))
     {
-        return Err(WorldError::invalid_urdf(
-            path,
-            "robot",
-            format!("a collision mode is given for link \"{name}\", which it does not have"),
-        ));
+        return Err(WorldError::UnknownCollisionLink {
+            file: path.to_path_buf(),
+            link: name.clone(),
+        });
     }
     let collision = config.collision_config();
     let mut meshes = MeshCache::new(path, config);
@@ -708,7 +707,9 @@ impl Fnv128 {
     fn write(&mut self, bytes: &[u8]) {
         for b in bytes {
             self.0 ^= u128::from(*b);
-            self.0 = self.0.wrapping_mul(0x0000_0000_0100_0000_0000_0000_0000_013b);
+            self.0 = self
+                .0
+                .wrapping_mul(0x0000_0000_0100_0000_0000_0000_0000_013b);
         }
     }
 }
@@ -742,7 +743,9 @@ fn cached_convex_parts(
         return crate::shape::convex_parts(mesh);
     };
     let key = decomposition_key(mesh);
-    let file = folder.join("decompositions").join(format!("{key:032x}.bin"));
+    let file = folder
+        .join("decompositions")
+        .join(format!("{key:032x}.bin"));
     match std::fs::read(&file) {
         Ok(bytes) => match decode_parts(&bytes, key) {
             Ok(parts) => {

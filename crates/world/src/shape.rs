@@ -329,12 +329,8 @@ pub fn convex_parts(mesh: &MeshData) -> Result<Vec<MeshData>, String> {
     if extents.min_element() <= f32::EPSILON * extents.max_element().max(1.0) {
         return Ok(vec![mesh.clone()]);
     }
-    let decomposition = VHACD::decompose(
-        &decomposition_parameters(),
-        &points,
-        &mesh.triangles,
-        true,
-    );
+    let decomposition =
+        VHACD::decompose(&decomposition_parameters(), &points, &mesh.triangles, true);
     let parts: Vec<MeshData> = decomposition
         .compute_exact_convex_hulls(&points, &mesh.triangles)
         .into_iter()

@@ -159,7 +159,8 @@ fn concavities_are_solid_only_under_convex_hulls() {
     let dir = scratch_dir("modes");
     let urdf = kitchen(&dir);
     let cache = dir.join("cache");
-    let at = |mode: CollisionMode, p: [f64; 3]| cube_collides(load(&urdf, &config(mode, &cache)).0, p);
+    let at =
+        |mode: CollisionMode, p: [f64; 3]| cube_collides(load(&urdf, &config(mode, &cache)).0, p);
     // The hulls fill the basin and the space under the table.
     assert!(at(CollisionMode::Convex, IN_BASIN));
     assert!(at(CollisionMode::Convex, UNDER_TABLE));
@@ -188,7 +189,10 @@ fn surfaces_are_the_same_in_every_mode() {
         let t = env.surface_region("table").unwrap();
         assert!((t.z - expected.z).abs() < 1e-5, "{mode:?}: {t:?}");
         for k in 0..2 {
-            assert!((t.center[k] - expected.center[k]).abs() < 1e-5, "{mode:?}: {t:?}");
+            assert!(
+                (t.center[k] - expected.center[k]).abs() < 1e-5,
+                "{mode:?}: {t:?}"
+            );
             assert!(
                 (t.half_extents[k] - expected.half_extents[k]).abs() < 1e-5,
                 "{mode:?}: {t:?}"
@@ -221,7 +225,11 @@ fn a_second_load_reads_the_decompositions_from_the_cache() {
         (stats.decompositions_computed, stats.decompositions_cached),
         (2, 0)
     );
-    assert!(stats.cache_problems.is_empty(), "{:?}", stats.cache_problems);
+    assert!(
+        stats.cache_problems.is_empty(),
+        "{:?}",
+        stats.cache_problems
+    );
     let entries = std::fs::read_dir(dir.join("cache/decompositions"))
         .unwrap()
         .count();
@@ -231,12 +239,17 @@ fn a_second_load_reads_the_decompositions_from_the_cache() {
         (stats.decompositions_computed, stats.decompositions_cached),
         (0, 2)
     );
-    assert!(stats.cache_problems.is_empty(), "{:?}", stats.cache_problems);
+    assert!(
+        stats.cache_problems.is_empty(),
+        "{:?}",
+        stats.cache_problems
+    );
     assert_eq!(part_vertices(&first), part_vertices(&second));
     // Another scale is another mesh: not the cached entry.
-    let scaled = std::fs::read_to_string(&urdf)
-        .unwrap()
-        .replace(r#"filename="basin.obj""#, r#"filename="basin.obj" scale="2 2 2""#);
+    let scaled = std::fs::read_to_string(&urdf).unwrap().replace(
+        r#"filename="basin.obj""#,
+        r#"filename="basin.obj" scale="2 2 2""#,
+    );
     std::fs::write(&urdf, scaled).unwrap();
     let (_, stats) = load(&urdf, &cfg);
     assert_eq!(
@@ -316,7 +329,10 @@ fn links_choose_their_own_mode() {
     let describe = |link: &str| {
         let i = env.link_names().iter().position(|l| l == link).unwrap() as u32;
         let s = env.shapes().iter().find(|s| s.link == i).unwrap();
-        (s.shape.as_compound().is_some(), s.shape.as_convex_polyhedron().is_some())
+        (
+            s.shape.as_compound().is_some(),
+            s.shape.as_convex_polyhedron().is_some(),
+        )
     };
     assert_eq!(describe("sink"), (true, false));
     assert_eq!(describe("table"), (false, true));
@@ -326,7 +342,10 @@ fn links_choose_their_own_mode() {
     cfg.link_collision
         .insert("no_such_link".into(), CollisionMode::Mesh);
     let e = loader::read_urdf(&urdf, &cfg).unwrap_err();
-    assert!(matches!(e, WorldError::InvalidUrdf { .. }), "{e:?}");
+    assert!(
+        matches!(e, WorldError::UnknownCollisionLink { .. }),
+        "{e:?}"
+    );
     let message = e.to_string();
     assert!(
         message.contains("kitchen.urdf") && message.contains("\"no_such_link\""),
@@ -346,9 +365,13 @@ fn decomposition_without_the_loader() {
         model.links[1].collisions[0].geometry.clone()
     };
     assert!(matches!(mesh, Geometry::Mesh(_)));
-    let shape = prospect_world::shape::Shape::new(&mesh, CollisionMode::Decomposition, "basin")
-        .unwrap();
-    assert!(shape.describe().ends_with("convex parts"), "{}", shape.describe());
+    let shape =
+        prospect_world::shape::Shape::new(&mesh, CollisionMode::Decomposition, "basin").unwrap();
+    assert!(
+        shape.describe().ends_with("convex parts"),
+        "{}",
+        shape.describe()
+    );
     let Geometry::Mesh(data) = &mesh else {
         unreachable!()
     };
