@@ -3,7 +3,10 @@
 //! decomposition cache (the first load computes, the second reads the
 //! cache), and checks a robot against it in seeded configurations near its
 //! support surfaces (the base 0.25 to 0.9 m outside an edge of a counter,
-//! table or island top 0.3 to 1.0 m high, facing it, every joint uniform in its limits).
+//! table or island top 0.3 to 1.0 m high, facing it, every joint uniform in
+//! its limits; with `--parked`, the robot's default configuration and the
+//! base 0.3 to 0.8 m outside the edge, where only its base and torso meet the
+//! counters' overhangs and toe kicks).
 //!
 //! Prints the load times, the shapes and the check speed of each mode; with
 //! `--json FILE` it also writes every configuration, each mode's verdict,
@@ -14,7 +17,7 @@
 //! ```text
 //! cargo run --release -p prospect-world --example collision_modes -- \
 //!     --environment ../shared/assets/iai_kitchen/kitchen.urdf --package-path ../shared/assets/iai_kitchen \
-//!     [--robot assets/robots/pr2/pr2.toml] [--configs 1000] [--seed 1] [--json FILE]
+//!     [--robot assets/robots/pr2/pr2.toml] [--configs 1000] [--seed 1] [--parked] [--json FILE]
 //! ```
 //!
 //! Exit code 0 on success, 2 for bad input.
@@ -106,6 +109,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut n = 1000usize;
     let mut seed = 1u64;
     let mut json = None;
+    let mut parked = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
@@ -116,6 +120,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             "--configs" => n = value()?.parse().map_err(|e| format!("--configs: {e}"))?,
             "--seed" => seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--json" => json = Some(PathBuf::from(value()?)),
+            "--parked" => parked = true,
             other => return Err(format!("unknown argument {other:?}").into()),
         }
     }
@@ -221,6 +226,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .map(|b| r.link_name(b.link).to_string())
         .collect();
     let variables = r.model().tree().variables().to_vec();
+    let parked_q = r.default_configuration().to_vec();
     let query = CollisionQuery::robot_environment();
     let mut rng = Rng(seed);
     let mut hits = [0usize; 3];
@@ -231,7 +237,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         // A point just outside one of the rectangle's four edges, facing it.
         let side = rng.next() % 4;
         let [hu, hv] = s.half_extents;
-        let away = rng.uniform(0.25, 0.9);
+        let away = if parked {
+            rng.uniform(0.3, 0.8)
+        } else {
+            rng.uniform(0.25, 0.9)
+        };
         let (u, v, facing) = match side {
             0 => (hu + away, rng.uniform(-hv, hv), std::f64::consts::PI),
             1 => (-hu - away, rng.uniform(-hv, hv), 0.0),
@@ -250,7 +260,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let yaw = s.yaw + facing + rng.uniform(-0.6, 0.6);
         let q: Vec<(&str, f64)> = variables
             .iter()
-            .map(|v| {
+            .zip(&parked_q)
+            .map(|(v, &park)| {
+                if parked {
+                    return (v.name.as_str(), park);
+                }
                 let (lo, hi) = v
                     .limits
                     .map_or((-std::f64::consts::PI, std::f64::consts::PI), |l| {

@@ -306,9 +306,10 @@ fn mesh_shape(mesh: &MeshData, mode: CollisionMode) -> Result<SharedShape, Strin
 
 /// The convex decomposition of `mesh` with [`decomposition_parameters`]:
 /// each part is the exact convex hull of the mesh triangles in one V-HACD
-/// cell, as vertices and triangles. A mesh with no volume (all vertices on
-/// a plane) has one part, its vertices, whose hull [`Shape::new`] refuses
-/// as degenerate.
+/// cell, as vertices and triangles. A mesh that is already convex (closed,
+/// and filling its hull to within 1%) is one part, itself; so is a mesh
+/// with no volume (all vertices on a plane), whose hull [`Shape::new`]
+/// refuses as degenerate.
 ///
 /// ```
 /// use prospect_world::MeshData;
@@ -329,6 +330,11 @@ pub fn convex_parts(mesh: &MeshData) -> Result<Vec<MeshData>, String> {
     if extents.min_element() <= f32::EPSILON * extents.max_element().max(1.0) {
         return Ok(vec![mesh.clone()]);
     }
+    // V-HACD measures concavity on voxels, so it cuts even a convex mesh
+    // into staircase-shaped parts: a mesh that is already convex is one.
+    if is_convex(&points, &mesh.triangles) {
+        return Ok(vec![mesh.clone()]);
+    }
     let decomposition =
         VHACD::decompose(&decomposition_parameters(), &points, &mesh.triangles, true);
     let parts: Vec<MeshData> = decomposition
@@ -346,6 +352,48 @@ pub fn convex_parts(mesh: &MeshData) -> Result<Vec<MeshData>, String> {
         return Ok(vec![mesh.clone()]);
     }
     Ok(parts)
+}
+
+/// The volume enclosed by `triangles` as seen from `reference`: the sum of
+/// the signed volumes of the tetrahedra from `reference` to each triangle.
+/// For a closed, consistently oriented mesh it is the mesh's volume, from
+/// any reference point.
+fn enclosed_volume(points: &[Vector], triangles: &[[u32; 3]], reference: [f64; 3]) -> f64 {
+    let at = |i: u32| {
+        let p = points[i as usize];
+        nalgebra::Vector3::new(
+            f64::from(p.x) - reference[0],
+            f64::from(p.y) - reference[1],
+            f64::from(p.z) - reference[2],
+        )
+    };
+    triangles
+        .iter()
+        .map(|&[a, b, c]| at(a).dot(&at(b).cross(&at(c))) / 6.0)
+        .sum()
+}
+
+/// Whether the mesh `points`, `triangles` (indices checked) is convex:
+/// closed (its enclosed volume is the same from two reference points) and
+/// filling its convex hull to within 1%.
+fn is_convex(points: &[Vector], triangles: &[[u32; 3]]) -> bool {
+    let Ok((hull_points, hull_triangles)) = parry3d::transformation::try_convex_hull(points)
+    else {
+        return false;
+    };
+    let hull = enclosed_volume(&hull_points, &hull_triangles, [0.0; 3]).abs();
+    if hull.is_nan() || hull <= 0.0 {
+        return false;
+    }
+    let aabb = Aabb::from_points(points.iter().copied());
+    let far = [
+        f64::from(aabb.maxs.x),
+        f64::from(aabb.maxs.y),
+        f64::from(aabb.maxs.z),
+    ];
+    let from_origin = enclosed_volume(points, triangles, [0.0; 3]);
+    let from_corner = enclosed_volume(points, triangles, far);
+    (from_origin - from_corner).abs() <= 1e-3 * hull && from_origin.abs() >= 0.99 * hull
 }
 
 /// The union of the convex hulls of `parts` (the part itself when there
@@ -386,6 +434,59 @@ mod tests {
             .transform_by(&crate::convert::pose_from_iso(&s.offset));
         assert!((aabb.maxs.z - 0.5).abs() < 1e-5, "{aabb:?}");
         assert!((aabb.maxs.x - 0.1).abs() < 1e-5);
+    }
+
+    /// A unit cube's mesh, without its top face when `open`.
+    fn cube(open: bool) -> MeshData {
+        let vertices = (0..8)
+            .map(|k| [(k & 1) as f32, ((k >> 1) & 1) as f32, ((k >> 2) & 1) as f32])
+            .collect();
+        let quads: &[[u32; 4]] = &[
+            [0, 2, 3, 1],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+            [4, 5, 7, 6], // the top
+        ];
+        let quads = if open { &quads[..5] } else { quads };
+        let triangles = quads
+            .iter()
+            .flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]])
+            .collect();
+        MeshData {
+            vertices,
+            triangles,
+        }
+    }
+
+    #[test]
+    fn convex_meshes_stay_one_part() {
+        let closed = cube(false);
+        let points = checked_points(&closed).unwrap();
+        assert!(is_convex(&points, &closed.triangles));
+        assert_eq!(convex_parts(&closed).unwrap(), vec![closed.clone()]);
+        // Without its top the cube encloses nothing: V-HACD decides.
+        let open = cube(true);
+        let points = checked_points(&open).unwrap();
+        assert!(!is_convex(&points, &open.triangles));
+        // An L of three unit cubes (two side by side, one on the first) is
+        // closed but fills only 3/4 of its hull.
+        let mut l = MeshData::default();
+        for offset in [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]] {
+            let base = l.vertices.len() as u32;
+            let c = cube(false);
+            l.vertices.extend(
+                c.vertices
+                    .iter()
+                    .map(|v| [v[0] + offset[0], v[1] + offset[1], v[2] + offset[2]]),
+            );
+            l.triangles
+                .extend(c.triangles.iter().map(|t| t.map(|i| i + base)));
+        }
+        let points = checked_points(&l).unwrap();
+        assert!(!is_convex(&points, &l.triangles));
+        assert!(convex_parts(&l).unwrap().len() >= 2);
     }
 
     #[test]

@@ -206,7 +206,7 @@ fn surfaces_are_the_same_in_every_mode() {
 fn part_vertices(env: &Environment) -> Vec<Vec<[f32; 3]>> {
     let mut out = Vec::new();
     for s in env.shapes() {
-        let c = s.shape.as_compound().expect("a decomposition");
+        let c = s.shape.as_compound().unwrap(); // a decomposition
         for (_, part) in c.shapes() {
             let h = part.as_convex_polyhedron().unwrap();
             out.push(h.points().iter().map(|p| [p.x, p.y, p.z]).collect());
