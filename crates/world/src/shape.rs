@@ -377,8 +377,7 @@ fn enclosed_volume(points: &[Vector], triangles: &[[u32; 3]], reference: [f64; 3
 /// closed (its enclosed volume is the same from two reference points) and
 /// filling its convex hull to within 1%.
 fn is_convex(points: &[Vector], triangles: &[[u32; 3]]) -> bool {
-    let Ok((hull_points, hull_triangles)) = parry3d::transformation::try_convex_hull(points)
-    else {
+    let Ok((hull_points, hull_triangles)) = parry3d::transformation::try_convex_hull(points) else {
         return false;
     };
     let hull = enclosed_volume(&hull_points, &hull_triangles, [0.0; 3]).abs();
