@@ -829,4 +829,80 @@ target = {{ surface = "dining_table_surface", xyz = [-0.86, -0.95, 0.84] }}
             assert!(e.contains(expected), "{name}: {e}");
         }
     }
+
+    #[test]
+    fn the_environment_collision_mode_is_read() {
+        let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+        let dir = std::env::temp_dir().join(format!("prospect-scene-{}-modes", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A closed box 5 m away from the robot, as a mesh.
+        let mut obj = String::new();
+        for k in 0..8 {
+            let (x, y, z) = (
+                5.0 + (k & 1) as f64,
+                (k >> 1 & 1) as f64,
+                (k >> 2 & 1) as f64,
+            );
+            obj.push_str(&format!("v {x} {y} {z}\n"));
+        }
+        for [a, b, c, d] in [
+            [1, 3, 4, 2],
+            [5, 6, 8, 7],
+            [1, 2, 6, 5],
+            [3, 7, 8, 4],
+            [1, 5, 7, 3],
+            [2, 4, 8, 6],
+        ] {
+            obj.push_str(&format!("f {a} {b} {c}\nf {a} {c} {d}\n"));
+        }
+        std::fs::write(dir.join("block.obj"), obj).unwrap();
+        std::fs::write(
+            dir.join("room.urdf"),
+            r#"<robot name="room"><link name="floor"/><link name="block"><collision><geometry><mesh filename="block.obj"/></geometry></collision></link>
+<joint name="j" type="fixed"><parent link="floor"/><child link="block"/></joint></robot>"#,
+        )
+        .unwrap();
+        let load = |collision: &str| {
+            let file = dir.join("scene.toml");
+            std::fs::write(
+                &file,
+                format!(
+                    "name = \"t\"\nenvironment = \"room.urdf\"\n{collision}\n[robot]\ndescription = \"{}/robots/pr2/pr2.toml\"\nbase = [0.0, 0.0, 0.0]\n",
+                    assets.display()
+                ),
+            )
+            .unwrap();
+            Scene::load(&file)
+        };
+        let block = |scene: &Scene| {
+            let env = scene.statics.environment();
+            let shape = &env.shapes()[0].shape;
+            (
+                shape.as_convex_polyhedron().is_some(),
+                shape.as_trimesh().is_some(),
+            )
+        };
+        assert_eq!(
+            block(&load("collision = \"convex\"").unwrap()),
+            (true, false)
+        );
+        assert_eq!(block(&load("collision = \"mesh\"").unwrap()), (false, true));
+        let per_link = load("collision = { default = \"mesh\", links = { block = \"convex\" } }");
+        assert_eq!(block(&per_link.unwrap()), (true, false));
+        let e = load("collision = { default = \"mesh\", links = { blok = \"convex\" } }")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scene.toml")
+                && e.contains("collision")
+                && e.contains("\"blok\" is not a link of room.urdf"),
+            "{e}"
+        );
+        let e = load("collision = \"hull\"").unwrap_err().to_string();
+        assert!(
+            e.contains("line 3") && e.contains("\"decomposition\""),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
