@@ -97,7 +97,7 @@ impl From<CollisionMode> for CollisionConfig {
 #[derive(serde::Deserialize)]
 #[serde(
     untagged,
-    expecting = "\"convex\", \"decomposition\", \"mesh\" or a table { default = MODE, links = { LINK = MODE } }"
+    expecting = "expected \"convex\", \"decomposition\", \"mesh\" or a table { default = MODE, links = { LINK = MODE } }"
 )]
 enum CollisionConfigRepr {
     One(CollisionMode),
