@@ -14,7 +14,8 @@ use prospect_world::loader::{
     LoadConfig, expand_path, load_environment, load_robot, one_line_toml_error, read_urdf,
 };
 use prospect_world::{
-    Body, CollisionQuery, Geometry, ObjectModel, StaticWorld, SupportSurface, World,
+    Body, CollisionConfig, CollisionMode, CollisionQuery, Geometry, ObjectModel, StaticWorld,
+    SupportSurface, World, WorldError,
 };
 use serde::Deserialize;
 
@@ -108,6 +109,8 @@ pub struct Scene {
 struct SceneFile {
     name: String,
     environment: PathBuf,
+    #[serde(default = "environment_collision")]
+    collision: CollisionConfig,
     #[serde(default)]
     surfaces: Vec<String>,
     robot: RobotEntry,
@@ -165,6 +168,15 @@ struct TransportEntry {
     object: String,
     search_surface: String,
     target: TargetEntry,
+}
+
+/// How a scene's environment meshes become collision shapes when the scene
+/// does not say: convex decompositions, which keep sinks, shelves and the
+/// space under table tops open (docs/scene.md).
+pub const DEFAULT_ENVIRONMENT_COLLISION: CollisionMode = CollisionMode::Decomposition;
+
+fn environment_collision() -> CollisionConfig {
+    DEFAULT_ENVIRONMENT_COLLISION.into()
 }
 
 fn pose_of(xyz: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
@@ -248,8 +260,25 @@ impl Scene {
 
         let environment = load_environment(
             &resolve(&file.environment, "environment")?,
-            &LoadConfig::default(),
-        )?;
+            &LoadConfig {
+                collision: file.collision.default,
+                link_collision: file.collision.links.clone(),
+                ..LoadConfig::default()
+            },
+        )
+        .map_err(|e| match e {
+            WorldError::UnknownCollisionLink { file: urdf, link } => bad(
+                "collision".into(),
+                format!(
+                    "links: \"{link}\" is not a link of {}",
+                    urdf.file_name().map_or_else(
+                        || urdf.display().to_string(),
+                        |n| n.to_string_lossy().into_owned()
+                    )
+                ),
+            ),
+            e => e.into(),
+        })?;
         let known_surfaces = || {
             let names: Vec<&str> = environment
                 .surfaces()
@@ -677,16 +706,20 @@ fn half_height_of(geometry: &Geometry) -> f64 {
         Geometry::Box { size } => size[2] / 2.0,
         Geometry::Cylinder { length, .. } => length / 2.0,
         Geometry::Sphere { radius } => *radius,
-        Geometry::Mesh(m) => {
-            let (lo, hi) = m
-                .vertices
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v[2] as f64), hi.max(v[2] as f64))
-                });
-            if lo.is_finite() { (hi - lo) / 2.0 } else { 0.0 }
-        }
+        Geometry::Mesh(m) => half_height_of_vertices(std::slice::from_ref(m)),
+        Geometry::ConvexParts(parts) => half_height_of_vertices(parts),
     }
+}
+
+/// Half the height of the vertices of `meshes` (0 without vertices).
+fn half_height_of_vertices(meshes: &[prospect_world::MeshData]) -> f64 {
+    let (lo, hi) = meshes
+        .iter()
+        .flat_map(|m| &m.vertices)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v[2] as f64), hi.max(v[2] as f64))
+        });
+    if lo.is_finite() { (hi - lo) / 2.0 } else { 0.0 }
 }
 
 #[cfg(test)]
@@ -896,5 +929,81 @@ target = {{ surface = "dining_table_surface", xyz = [-0.86, -0.95, 0.84] }}
             };
             assert!(e.contains(expected), "{name}: {e}");
         }
+    }
+
+    #[test]
+    fn the_environment_collision_mode_is_read() {
+        let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
+        let dir = std::env::temp_dir().join(format!("prospect-scene-{}-modes", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // A closed box 5 m away from the robot, as a mesh.
+        let mut obj = String::new();
+        for k in 0..8 {
+            let (x, y, z) = (
+                5.0 + (k & 1) as f64,
+                (k >> 1 & 1) as f64,
+                (k >> 2 & 1) as f64,
+            );
+            obj.push_str(&format!("v {x} {y} {z}\n"));
+        }
+        for [a, b, c, d] in [
+            [1, 3, 4, 2],
+            [5, 6, 8, 7],
+            [1, 2, 6, 5],
+            [3, 7, 8, 4],
+            [1, 5, 7, 3],
+            [2, 4, 8, 6],
+        ] {
+            obj.push_str(&format!("f {a} {b} {c}\nf {a} {c} {d}\n"));
+        }
+        std::fs::write(dir.join("block.obj"), obj).unwrap();
+        std::fs::write(
+            dir.join("room.urdf"),
+            r#"<robot name="room"><link name="floor"/><link name="block"><collision><geometry><mesh filename="block.obj"/></geometry></collision></link>
+<joint name="j" type="fixed"><parent link="floor"/><child link="block"/></joint></robot>"#,
+        )
+        .unwrap();
+        let load = |collision: &str| {
+            let file = dir.join("scene.toml");
+            std::fs::write(
+                &file,
+                format!(
+                    "name = \"t\"\nenvironment = \"room.urdf\"\n{collision}\n[robot]\ndescription = \"{}/robots/pr2/pr2.toml\"\nbase = [0.0, 0.0, 0.0]\n",
+                    assets.display()
+                ),
+            )
+            .unwrap();
+            Scene::load(&file)
+        };
+        let block = |scene: &Scene| {
+            let env = scene.statics.environment();
+            let shape = &env.shapes()[0].shape;
+            (
+                shape.as_convex_polyhedron().is_some(),
+                shape.as_trimesh().is_some(),
+            )
+        };
+        assert_eq!(
+            block(&load("collision = \"convex\"").unwrap()),
+            (true, false)
+        );
+        assert_eq!(block(&load("collision = \"mesh\"").unwrap()), (false, true));
+        let per_link = load("collision = { default = \"mesh\", links = { block = \"convex\" } }");
+        assert_eq!(block(&per_link.unwrap()), (true, false));
+        let e = load("collision = { default = \"mesh\", links = { blok = \"convex\" } }")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scene.toml")
+                && e.contains("collision")
+                && e.contains("\"blok\" is not a link of room.urdf"),
+            "{e}"
+        );
+        let e = load("collision = \"hull\"").unwrap_err().to_string();
+        assert!(
+            e.contains("line 3") && e.contains("\"decomposition\""),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -368,17 +368,18 @@ impl PyRobot {
     ) -> Result<PyRobot, Error> {
         let collision = match collision {
             "convex" => CollisionMode::Convex,
+            "decomposition" => CollisionMode::Decomposition,
             "mesh" => CollisionMode::Mesh,
             other => {
                 return Err(Error::Value(format!(
-                    "collision must be \"convex\" or \"mesh\", got \"{other}\""
+                    "collision must be \"convex\", \"decomposition\" or \"mesh\", got \"{other}\""
                 )));
             }
         };
         let config = LoadConfig {
             package_paths: package_dirs,
             collision,
-            check_visual_meshes: false,
+            ..LoadConfig::default()
         };
         PyRobot::new(
             RobotSource::Urdf {
