@@ -409,15 +409,44 @@ fn a_failed_delivery_puts_the_object_down_and_frees_the_hand() {
 /// A regression: TIAGo's parked arm collides with the cereal box it holds,
 /// so it can drive nowhere with it; putting down then places it from where
 /// the robot stands, and the bowl and the spoon after it are fetched with
-/// the hand free (breakfast_tiago, seed 5, with projection).
+/// the hand free (breakfast_tiago, seed 5, with projection). TIAGo's
+/// description has a carry pose that avoids this, so the test takes it out.
 #[test]
 fn a_robot_that_cannot_drive_with_what_it_holds_puts_it_down_where_it_stands() {
     // Gated as the scenes of this package are; the scene is in assets/.
     if scene_if_installed("undeliverable_first_tiago", true).is_none() {
         return;
     }
-    let path = common::breakfast_path().with_file_name("breakfast_tiago.toml");
+    let assets = common::breakfast_path()
+        .parent()
+        .and_then(|p| p.parent())
+        .unwrap()
+        .to_path_buf();
+    let dir = std::env::temp_dir().join(format!("prospect-no-carry-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("scenes")).unwrap();
+    std::fs::create_dir_all(dir.join("robots/tiago")).unwrap();
+    for link in ["kitchen", "objects"] {
+        let to = dir.join(link);
+        if !to.exists() {
+            std::os::unix::fs::symlink(assets.join(link), to).unwrap();
+        }
+    }
+    let description = std::fs::read_to_string(assets.join("robots/tiago/tiago.toml")).unwrap();
+    let without_carry: String = description
+        .lines()
+        .filter(|l| !l.starts_with("carry ="))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(
+        without_carry.len(),
+        description.len() + 1,
+        "tiago.toml has a carry pose"
+    );
+    std::fs::write(dir.join("robots/tiago/tiago.toml"), without_carry).unwrap();
+    let path = dir.join("scenes/breakfast_tiago.toml");
+    std::fs::copy(assets.join("scenes/breakfast_tiago.toml"), &path).unwrap();
     let scene = prospect_fetch_deliver::Scene::load(&path).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
     let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
     let r = run_scenario(
         &domain,
