@@ -64,16 +64,14 @@ impl Kinematics {
                     arm.description.name
                 ))
             })?;
-            let mut park = Vec::new();
-            for (joint, &value) in arm.description.joints.iter().zip(&arm.description.park) {
-                let v = robot.variable(joint)?;
-                park.push((v, value));
-            }
-            let mut carry = Vec::new();
-            for (joint, &value) in arm.description.joints.iter().zip(&arm.description.carry) {
-                let v = robot.variable(joint)?;
-                carry.push((v, value));
-            }
+            let variables = |pose: &[f64]| -> Result<Vec<(usize, f64)>, FetchDeliverError> {
+                let joints = arm.description.joints.iter().zip(pose);
+                Ok(joints
+                    .map(|(joint, &value)| robot.variable(joint).map(|v| (v, value)))
+                    .collect::<Result<_, _>>()?)
+            };
+            let park = variables(&arm.description.park)?;
+            let carry = variables(&arm.description.carry)?;
             arms.push(ArmKinematics {
                 park,
                 carry,

@@ -275,31 +275,20 @@ impl RobotDescription {
             for j in &arm.joints {
                 joint(&t, "joint", j)?;
             }
-            if !arm.park.is_empty() && arm.park.len() != arm.joints.len() {
-                return Err(err(
-                    t(),
-                    format!(
-                        "park has {} values for {} joints",
-                        arm.park.len(),
-                        arm.joints.len()
-                    ),
-                ));
-            }
-            if let Some(v) = arm.park.iter().find(|v| !v.is_finite()) {
-                return Err(err(t(), format!("park value {v} is not finite")));
-            }
-            if !arm.carry.is_empty() && arm.carry.len() != arm.joints.len() {
-                return Err(err(
-                    t(),
-                    format!(
-                        "carry has {} values for {} joints",
-                        arm.carry.len(),
-                        arm.joints.len()
-                    ),
-                ));
-            }
-            if let Some(v) = arm.carry.iter().find(|v| !v.is_finite()) {
-                return Err(err(t(), format!("carry value {v} is not finite")));
+            for (what, pose) in [("park", &arm.park), ("carry", &arm.carry)] {
+                if !pose.is_empty() && pose.len() != arm.joints.len() {
+                    return Err(err(
+                        t(),
+                        format!(
+                            "{what} has {} values for {} joints",
+                            pose.len(),
+                            arm.joints.len()
+                        ),
+                    ));
+                }
+                if let Some(v) = pose.iter().find(|v| !v.is_finite()) {
+                    return Err(err(t(), format!("{what} value {v} is not finite")));
+                }
             }
             if let Some(g) = &arm.gripper {
                 let tg = || format!("[[arms]] \"{}\" gripper", arm.name);
