@@ -49,6 +49,11 @@ UPRIGHT_RAD = math.radians(20.0)
 GRIP_MU = 1.0
 #: Finger lever (m): finger force = actuator torque / lever.
 FINGER_LEVER_M = 0.1
+#: Penetration (metres) of the robot into the environment after a drive that
+#: counts as having driven into it.
+PENETRATION_M = 0.01
+#: How far (metres) park_arms first lifts each tool straight up.
+PARK_LIFT_M = 0.08
 #: Physics steps between two controller updates (2 ms each).
 SUBSTEPS = 5
 
@@ -218,15 +223,45 @@ class MujocoReality:
                 a = int(m.body_parentid[a])
         return out
 
+    def _penetrating(self) -> Optional[Tuple[str, float, str]]:
+        """The deepest penetration of a robot body (or a held object) into the
+        environment deeper than `PENETRATION_M`: (body, depth, environment geom)."""
+        mj, m, d = self._mj, self.m, self.d
+        bodies = set(self.robot_bodies) | {self.object_body[o] for o, _ in self.held.values()}
+        worst: Optional[Tuple[str, float, str]] = None
+        for i in range(d.ncon):
+            c = d.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if b1 == 0 and b2 in bodies:
+                b, g = b2, c.geom1
+            elif b2 == 0 and b1 in bodies:
+                b, g = b1, c.geom2
+            else:
+                continue
+            depth = -float(c.dist)
+            if depth > PENETRATION_M and (worst is None or depth > worst[1]):
+                worst = (mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b), depth, mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g))
+        return worst
+
     def _hits(self, moving: Set[int]) -> List[str]:
         """Bodies of `moving` that press on the environment harder than
         `HIT_FORCE_N`, with what they hit."""
+        mj, m, d = self._mj, self.m, self.d
         out = []
-        for b1, b2, f in self._contacts():
-            if f < HIT_FORCE_N:
+        f = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if b1 == 0 and b2 in moving:
+                b, g = b2, c.geom1
+            elif b2 == 0 and b1 in moving:
+                b, g = b1, c.geom2
+            else:
                 continue
-            if (b1 == 0 and b2 in moving) or (b2 == 0 and b1 in moving):
-                out.append(self._mj.mj_id2name(self.m, self._mj.mjtObj.mjOBJ_BODY, b2 if b1 == 0 else b1))
+            mj.mj_contactForce(m, d, i, f)
+            if abs(float(f[0])) >= HIT_FORCE_N:
+                env = self.c.env_geoms.get(mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g) or "", "the environment")
+                out.append(f"{mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b)} hit {env}")
         return out
 
     def _run_trajectory(
@@ -260,13 +295,16 @@ class MujocoReality:
                 if moving and i % 4 == 0:
                     hits = self._hits(moving)
                     if hits:
-                        self._hold()
+                        # The controller stops and backs off to where the motion began.
+                        for j, v in start.items():
+                            self.d.ctrl[self.act[j]] = v
+                        self._advance(0.5)
                         self._count("manipulation-goal-in-collision")
                         raise _plan_failure(
-                            "manipulation-goal-in-collision", f"{what}: {hits[0]} hit the environment on the way"
+                            "manipulation-goal-in-collision", f"{what}: {hits[0]} on the way"
                         )
             prev = wp
-        self._advance(0.3)
+        self._advance(0.15)
         if self._dropped is not None:
             self._raise_drop(what)
         return float(self.d.time) - t0
@@ -330,6 +368,19 @@ class MujocoReality:
         self.m.geom_conaffinity[self.free_object_geoms()] |= ENV_BIT
         try:
             took = self._run_trajectory([{"base_x": gx, "base_y": gy, "base_yaw": gyaw}], [dur], False, "navigate")
+            self.m.geom_conaffinity[:] = saved
+            self._mj.mj_forward(self.m, self.d)
+            inside = self._penetrating()
+            if inside:
+                # It would not have driven into the furniture: back to where it came from.
+                self.m.geom_conaffinity[ghost] &= ~ENV_BIT
+                self.m.geom_conaffinity[self.env_geoms] &= ~(ROBOT_BIT | OBJECT_BIT)
+                self._run_trajectory([{"base_x": fx, "base_y": fy, "base_yaw": fyaw}], [dur], False, "navigate")
+                self.m.geom_conaffinity[:] = saved
+                self._count("navigation-goal-in-collision")
+                raise _plan_failure(
+                    "navigation-goal-in-collision", f"at the goal {inside[0]} is {inside[1] * 100:.1f} cm inside {inside[2]}"
+                )
         finally:
             self.m.geom_conaffinity[:] = saved
         err = math.hypot(self._q("base_x") - gx, self._q("base_y") - gy)
@@ -349,13 +400,43 @@ class MujocoReality:
         bodies = set(self.object_body.values()) - held
         return np.array([g for g in range(self.m.ngeom) if int(self.m.geom_bodyid[g]) in bodies], dtype=int)
 
+    def _lift(self, arm: str, up: float) -> Dict[str, float]:
+        """The arm's joints with its tool `up` metres higher, if IK finds them."""
+        a = self.c.robot.arms[arm]
+        mj = self._mj
+        tool = self._id(mj.mjtObj.mjOBJ_BODY, a["tool"])
+        root = self.root_of[arm]
+        t_root = np.eye(4)
+        t_root[:3, :3] = self.d.xmat[root].reshape(3, 3)
+        t_root[:3, 3] = self.d.xpos[root]
+        target = np.eye(4)
+        target[:3, :3] = self.d.xmat[tool].reshape(3, 3)
+        target[:3, 3] = self.d.xpos[tool] + [0.0, 0.0, up]
+        q = np.array([self._q(j) for j in a["joints"]])
+        try:
+            sol = self.robot.ik(self.robot.arms[arm], np.linalg.inv(t_root) @ target, q0=q)
+        except Exception:
+            return {}
+        return {j: self._q(j) + _wrap(float(v) - self._q(j)) for j, v in zip(a["joints"], sol.q)}
+
     def park_arms(self) -> float:
+        """Lifts each arm's tool by `PARK_LIFT_M` (when IK allows), then
+        moves both arms to their park poses in joint space."""
+        took = 0.0
+        for arm in self.c.robot.arms:
+            park = self.c.robot.arms[arm]["park"]
+            if all(abs(self._q(j) - self._near(j, v)) < 0.05 for j, v in zip(self.c.robot.arms[arm]["joints"], park)):
+                continue
+            lift = self._lift(arm, PARK_LIFT_M)
+            if lift:
+                cur = {j: self._q(j) for j in lift}
+                took += self._run_trajectory([lift], [self._duration(cur, lift)], True, f"park_arms (lifting {arm})")
         wp = {}
         for a in self.c.robot.arms.values():
             for j, v in zip(a["joints"], a["park"]):
                 wp[j] = self._near(j, v)
         cur = {j: self._q(j) for j in wp}
-        return self._run_trajectory([wp], [self._duration(cur, wp)], True, "park_arms")
+        return took + self._run_trajectory([wp], [self._duration(cur, wp)], True, "park_arms")
 
     def _near(self, j: str, v: float) -> float:
         """`v`, for a joint without limits the equivalent angle nearest now."""
@@ -495,7 +576,7 @@ class MujocoReality:
             return 0.0
         self._set_finger_force(arm, 50.0)
         wp = {j: self._gripper_joint_of(arm, opening)}
-        return self._run_trajectory([wp], [max(0.5, float(self.timing.get("gripper_s", 1.0)))], False, f"set_gripper {arm}")
+        return self._run_trajectory([wp], [0.5], False, f"set_gripper {arm}")
 
     def _touching(self, arm: str, obj: str) -> Tuple[float, float]:
         """The contact force of each finger (left, right) on `obj`."""
@@ -522,7 +603,7 @@ class MujocoReality:
         t0 = float(self.d.time)
         self.d.ctrl[self.act[j]] = a["joint_range"][0]
         self._dropped = None
-        self._advance(max(0.8, float(self.timing.get("gripper_s", 1.0))))
+        self._advance(0.6)
         if self._opening(arm) < 0.004:
             self._count("gripper-closed-completely")
             raise _plan_failure("gripper-closed-completely", f"the {arm} gripper closed on nothing")
@@ -566,7 +647,7 @@ class MujocoReality:
         if j is not None:
             self._set_finger_force(arm, 50.0)
             self.d.ctrl[self.act[j]] = a["joint_range"][1]
-        self._advance(max(0.8, float(self.timing.get("gripper_s", 1.0))))
+        self._advance(0.6)
         return float(self.d.time) - t0
 
     # ------------------------------------------------------------ judging
