@@ -220,6 +220,7 @@ def experiment(
     projection: ProjectionSettings = ProjectionSettings(),
     run_threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
+    reality: str = "simulated",
 ) -> ExperimentReport:
     """The paper's breakfast experiment on `scene` (default: the breakfast
     scene): `runs` scenario runs without projection and `runs` with it (as
@@ -235,10 +236,25 @@ def experiment(
     `run_threads` is the pool the scenario runs share; a projection inside
     a run uses that pool too unless `projection.threads` gives it its own.
 
+    `reality="mujoco"` executes every run in MuJoCo's physics instead of
+    the simulated reality (`prospect.mujoco`, the extra `[mujoco]`): the
+    runs go one after the other in this thread, each object judged
+    delivered by physics; `projection.reproject` and `run_threads` are not
+    used there.
+
     >>> report = prospect.experiment(runs=2, run_threads=2)
     >>> sorted(report.to_dict()) == ["cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"]
     True
     """
+    if reality == "mujoco":
+        from prospect.mujoco.experiment import experiment as mujoco_experiment, report_object
+
+        if not isinstance(projection, ProjectionSettings):
+            raise TypeError(f"projection must be a prospect.ProjectionSettings, got {projection!r}")
+        d, _rows, first = mujoco_experiment(_scene(scene), runs, seed=seed, projection=projection, progress=progress)
+        return report_object(d, first)
+    if reality != "simulated":
+        raise ValueError(f'reality must be "simulated" or "mujoco", got {reality!r}')
     settings = _settings(projection, "projection")
     native = _native.experiment(_scene(scene), runs, seed=seed, projection=settings, run_threads=run_threads, progress=progress)
     return ExperimentReport.from_native(native)

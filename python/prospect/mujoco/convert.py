@@ -550,7 +550,7 @@ def convert(scene_file: "os.PathLike[str] | str", package_dirs: Sequence["os.Pat
     ET.SubElement(
         mj,
         "option",
-        {"timestep": "0.002", "integrator": "implicitfast", "cone": "elliptic", "impratio": "10"},
+        {"timestep": "0.004", "integrator": "implicitfast", "cone": "elliptic", "impratio": "10"},
     )
     asset_el = ET.SubElement(mj, "asset")
     world = ET.SubElement(mj, "worldbody")
@@ -634,7 +634,7 @@ def convert(scene_file: "os.PathLike[str] | str", package_dirs: Sequence["os.Pat
             raise ConversionError(desc_file, f"joint {jn!r}", f"is not a movable joint of {robot_urdf}")
         lo, hi, vel, effort = limits[jn]
         is_finger = any(jn == arms[a]["gripper_joint"] for a in arms)
-        kp = "1500" if jn == torso else ("20" if is_finger else "300")
+        kp = "3000" if jn == torso else ("20" if is_finger else "1000")
         force = min(effort, 2000.0) if jn == torso else (min(effort, 5.0) if is_finger else max(effort, 30.0))
         attrs = {"name": f"act:{jn}", "joint": jn, "kp": kp, "dampratio": "1", "forcerange": _fmt([-force, force])}
         if math.isfinite(lo) and math.isfinite(hi):

@@ -49,13 +49,15 @@ UPRIGHT_RAD = math.radians(20.0)
 GRIP_MU = 1.0
 #: Finger lever (m): finger force = actuator torque / lever.
 FINGER_LEVER_M = 0.1
+#: How far (radians, metres) a joint may end from its goal.
+GOAL_TOLERANCE_RAD = 0.03
 #: Penetration (metres) of the robot into the environment after a drive that
 #: counts as having driven into it.
 PENETRATION_M = 0.01
 #: How far (metres) park_arms first lifts each tool straight up.
 PARK_LIFT_M = 0.08
-#: Physics steps between two controller updates (2 ms each).
-SUBSTEPS = 5
+#: Physics steps between two controller updates (4 ms each).
+SUBSTEPS = 3
 
 
 def _plan_failure(cls: str, message: str) -> Exception:
@@ -304,7 +306,12 @@ class MujocoReality:
                             "manipulation-goal-in-collision", f"{what}: {hits[0]} on the way"
                         )
             prev = wp
-        self._advance(0.15)
+        # Settle until the joints are within GOAL_TOLERANCE_RAD (at most 1 s).
+        last = waypoints[-1]
+        for _ in range(10):
+            if max(abs(self._q(j) - v) for j, v in last.items()) < GOAL_TOLERANCE_RAD / 4:
+                break
+            self._advance(0.1)
         if self._dropped is not None:
             self._raise_drop(what)
         return float(self.d.time) - t0
@@ -343,8 +350,16 @@ class MujocoReality:
         return (self._q("base_x"), self._q("base_y"), _wrap(self._q("base_yaw")))
 
     def joint_states(self) -> Dict[str, float]:
-        """The actuated joints as MuJoCo has them."""
-        return {j: self._q(j) for j in self.c.robot.actuated}
+        """The actuated joints as MuJoCo has them, but for the grippers (the
+        belief keeps its own opening, since it holds an object where it
+        believed it: a finger closed on the true object would pierce the
+        believed one)."""
+        keep = {a["gripper_joint"] for a in self.c.robot.arms.values()}
+        # Nor an arm that holds an object: the belief's held object does not
+        # follow joints set from outside (it would stay behind in the belief).
+        for arm in self.held:
+            keep |= set(self.c.robot.arms[arm]["joints"])
+        return {j: self._q(j) for j in self.c.robot.actuated if j not in keep}
 
     def navigate(self, x: float, y: float, yaw: float) -> float:
         if not self.has_base:
@@ -548,7 +563,7 @@ class MujocoReality:
             q = np.array([wp[j] for j in a["joints"]])
         took = self._run_trajectory(waypoints, durations, True, f"move_arm {arm}")
         err = max(abs(self._q(j) - v) for j, v in waypoints[-1].items())
-        if err > 0.1:
+        if err > GOAL_TOLERANCE_RAD:
             self._count("manipulation-goal-not-reached")
             raise _plan_failure("manipulation-goal-not-reached", f"the {arm} arm stopped {err:.2f} rad from its last key pose")
         return took
