@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import subprocess
 import sys
 import time
@@ -193,35 +192,50 @@ def test_a_robot_without_actuable_joints_is_a_conversion_error(tmp_path: Path) -
     assert e.value.file == str(desc) and "base_footprint_joint" in e.value.element
 
 
-def test_the_command_line_runs_the_breakfast_once_each_way_with_the_experiment_keys() -> None:
+def test_the_breakfast_once_each_way_in_physics_has_the_experiment_keys() -> None:
     started = time.perf_counter()
+    report = prospect.experiment(runs=1, reality="mujoco")
+    wall = time.perf_counter() - started
+    d = report.to_dict()
+    assert sorted(d) == ["cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"]
+    for s in (report.without_projection, report.with_projection):
+        assert s.success_rate.n == 5 and s.failures_per_run.n == 1
+    assert report.with_projection.fidelity is not None and report.without_projection.fidelity is None
+    assert report.first_with.projection and not report.first_without.projection
+    print(f"1 breakfast run each way in MuJoCo: {wall:.1f} s")
+
+
+def test_the_command_line_prints_the_experiment_keys_both_ways(tmp_path: Path) -> None:
     out = subprocess.run(
-        [sys.executable, "-m", "prospect.mujoco", "experiment", "--runs", "1", "--json"],
+        [sys.executable, "-m", "prospect.mujoco", "experiment", "--scene", str(_cup_scene(tmp_path)), "--runs", "1", "--json"],
         capture_output=True,
         text=True,
         cwd=REPO,
-        env={**os.environ},
         timeout=600,
     )
-    wall = time.perf_counter() - started
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
     keys = {"cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"}
     assert keys <= set(report)
     for way in ("without_projection", "with_projection"):
         s = report[way]
-        assert s["success_rate"]["n"] == 5 and s["failures_per_run"]["n"] == 1
-        assert isinstance(s["physics_failures"], dict)
-    assert report["with_projection"]["fidelity"] is not None
-    print(f"1 run each way in {wall:.1f} s")
+        assert s["success_rate"]["n"] == 1 and s["failures_per_run"]["n"] == 1
+        assert isinstance(s["physics_failures"], dict) and s["wall_s_per_run"] > 0
+    assert report["with_projection"]["fidelity"]["transports"] == 1
 
 
-def test_bad_runs_on_the_command_line_is_exit_code_2() -> None:
-    out = subprocess.run(
-        [sys.executable, "-m", "prospect.mujoco", "experiment", "--runs", "0"],
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-        timeout=60,
-    )
+def test_an_unknown_reality_is_a_value_error() -> None:
+    with pytest.raises(ValueError, match="reality"):
+        prospect.experiment(runs=1, reality="bullet")
+
+
+def test_bad_input_on_the_command_line_is_exit_code_2(tmp_path: Path) -> None:
+    def run(*args: str) -> Any:
+        return subprocess.run(
+            [sys.executable, "-m", "prospect.mujoco", "experiment", *args], capture_output=True, text=True, cwd=REPO, timeout=60
+        )
+
+    out = run("--runs", "0")
     assert out.returncode == 2 and "--runs" in out.stderr
+    out = run("--scene", str(tmp_path / "nowhere.toml"))
+    assert out.returncode == 2 and "nowhere.toml" in out.stderr

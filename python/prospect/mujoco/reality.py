@@ -99,6 +99,8 @@ class MujocoReality:
         self.robot = scene.robot
         #: Held object per arm (while the weld is on), and the grip force.
         self.held: Dict[str, Tuple[str, float]] = {}
+        #: Arms that reached for an object and have not released it since.
+        self.engaged: Set[str] = set()
         #: Physics failures raised, by class name.
         self.raised: Dict[str, int] = {}
         self._ids()
@@ -277,6 +279,9 @@ class MujocoReality:
         segment in its duration; returns the seconds taken."""
         self._dropped: Optional[Tuple[str, str]] = None
         moving = self._moving(waypoints[0]) if check_hits else set()
+        # Contacts pressing already when the motion begins do not stop it
+        # (it may be what frees the arm).
+        pressing = set(self._hits(moving)) if moving else set()
         start = {j: float(self.d.ctrl[self.act[j]]) for j in waypoints[0]}
         t0 = float(self.d.time)
         prev = start
@@ -295,7 +300,7 @@ class MujocoReality:
                     self._hold()
                     self._raise_drop(what)
                 if moving and i % 4 == 0:
-                    hits = self._hits(moving)
+                    hits = [h for h in self._hits(moving) if h not in pressing]
                     if hits:
                         # The controller stops and backs off to where the motion began.
                         for j, v in start.items():
@@ -355,9 +360,9 @@ class MujocoReality:
         believed it: a finger closed on the true object would pierce the
         believed one)."""
         keep = {a["gripper_joint"] for a in self.c.robot.arms.values()}
-        # Nor an arm that holds an object: the belief's held object does not
-        # follow joints set from outside (it would stay behind in the belief).
-        for arm in self.held:
+        # Nor an arm that reached for an object until it released it: set
+        # from outside, the belief's grasp no longer matches its hand.
+        for arm in set(self.held) | self.engaged:
             keep |= set(self.c.robot.arms[arm]["joints"])
         return {j: self._q(j) for j in self.c.robot.actuated if j not in keep}
 
@@ -534,6 +539,8 @@ class MujocoReality:
     def move_arm(self, arm: str, key_poses: np.ndarray, touching: Optional[str]) -> float:
         from prospect import IkNotConverged
 
+        if touching is not None:
+            self.engaged.add(arm)
         a = self.c.robot.arms[arm]
         chain = self.robot.arms[arm]
         root = self.root_of[arm]
@@ -630,6 +637,10 @@ class MujocoReality:
                 f"the {arm} gripper closed to {self._opening(arm) * 100:.1f} cm without both fingers on the {object}",
             )
         self._weld_on(arm, object)
+        # The weld takes over the squeeze: the fingers hold where they
+        # closed, so that the weld carries only the object's load.
+        self.d.ctrl[self.act[j]] = self._q(j)
+        self._advance(0.1)
         self.held[arm] = (object, force)
         return float(self.d.time) - t0
 
@@ -654,6 +665,7 @@ class MujocoReality:
 
     def release(self, arm: str) -> float:
         t0 = float(self.d.time)
+        self.engaged.discard(arm)
         if arm in self.held:
             obj, _ = self.held.pop(arm)
             self.d.eq_active[self.weld[(arm, obj)]] = 0
