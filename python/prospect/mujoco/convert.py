@@ -36,7 +36,7 @@ import numpy as np
 try:  # Python >= 3.11
     import tomllib
 except ImportError:  # pragma: no cover
-    import tomli as tomllib  # type: ignore[no-redef]
+    import tomli as tomllib  # type: ignore[no-redef,import-not-found]
 
 #: Density (kg/m^3) of robot links whose URDF gives no inertial.
 ROBOT_DENSITY = 400.0
@@ -98,11 +98,11 @@ def matrix_quat(m: np.ndarray) -> np.ndarray:
     else:
         s = math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1]) * 2
         q = [(m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s]
-    q = np.array(q)
-    return q / np.linalg.norm(q)
+    arr = np.array(q)
+    return arr / np.linalg.norm(arr)
 
 
-def quat_matrix(q: Sequence[float]) -> np.ndarray:
+def quat_matrix(q: Any) -> np.ndarray:
     """The rotation matrix of a quaternion (w, x, y, z)."""
     w, x, y, z = q
     return np.array(
@@ -126,7 +126,7 @@ def _origin(el: Optional[ET.Element], file: str, where: str) -> np.ndarray:
     return t
 
 
-def _fmt(v: Sequence[float]) -> str:
+def _fmt(v: Any) -> str:
     return " ".join(f"{float(x):.9g}" for x in v)
 
 
@@ -603,7 +603,8 @@ def convert(scene_file: "os.PathLike[str] | str", package_dirs: Sequence["os.Pat
     if torso:
         actuated_names.append(str(torso))
     arms: Dict[str, Dict[str, Any]] = {}
-    for a in desc.get("arms", []):
+    for arm_desc in desc.get("arms", []):
+        a = arm_desc
         arm_name = str(a.get("name"))
         joints = [str(j) for j in a.get("joints", [])]
         actuated_names += joints
@@ -623,9 +624,9 @@ def convert(scene_file: "os.PathLike[str] | str", package_dirs: Sequence["os.Pat
             "fingers": links[1:],
         }
     cam = desc.get("camera", {}) or {}
-    for k in ("pan_joint", "tilt_joint"):
-        if cam.get(k):
-            actuated_names.append(str(cam[k]))
+    for key in ("pan_joint", "tilt_joint"):
+        if cam.get(key):
+            actuated_names.append(str(cam[key]))
     actuator = ET.SubElement(mj, "actuator")
     actuated: Dict[str, Tuple[str, float, float, float]] = {}
     desc_file = str(desc_path)

@@ -24,7 +24,7 @@ def scenario_run(scene: Any, converted: Any, seed: int, projection: Any) -> Tupl
     run = prospect.run(scene, seed=seed, projection=projection, backend=reality)
     delivered = reality.delivered(scene.transports)
     wall_ms = (time.perf_counter() - started) * 1000.0
-    transports = []
+    transports: List[Dict[str, Any]] = []
     for t in run.transports:
         p, f = t.projection, t.fidelity
         transports.append(
@@ -51,7 +51,7 @@ def scenario_run(scene: Any, converted: Any, seed: int, projection: Any) -> Tupl
         "run_seed": seed,
         "projection": projection is not None,
         "transports": transports,
-        "delivered": sum(t["success"] for t in transports),
+        "delivered": sum(1 for t in transports if t["success"]),
         "wall_ms": wall_ms,
         "sim_time_s": float(reality.d.time),
         "physics_failures": dict(reality.raised),

@@ -99,6 +99,8 @@ class MujocoReality:
         self.robot = scene.robot
         #: Held object per arm (while the weld is on), and the grip force.
         self.held: Dict[str, Tuple[str, float]] = {}
+        #: An (arm, object) whose object slipped out during the current motion.
+        self._dropped: Optional[Tuple[str, str]] = None
         #: Arms that reached for an object and have not released it since.
         self.engaged: Set[str] = set()
         #: Physics failures raised, by class name.
@@ -141,13 +143,13 @@ class MujocoReality:
         self.fingers: Dict[str, Tuple[Set[int], Set[int]]] = {}
         self.arm_bodies: Dict[str, Set[int]] = {}
         self.palm: Dict[str, int] = {}
-        for arm, a in self.c.robot.arms.items():
-            fl = [f for f in a["fingers"] if "_l_" in f or "left" in f]
-            fr = [f for f in a["fingers"] if f not in fl]
+        for arm, arm_info in self.c.robot.arms.items():
+            fl = [f for f in arm_info["fingers"] if "_l_" in f or "left" in f]
+            fr = [f for f in arm_info["fingers"] if f not in fl]
             self.fingers[arm] = ({self._id(B, f) for f in fl}, {self._id(B, f) for f in fr})
-            if a["palm"]:
-                self.palm[arm] = self._id(B, a["palm"])
-        self.root_of = {arm: self._id(B, a["root"]) for arm, a in self.c.robot.arms.items()}
+            if arm_info["palm"]:
+                self.palm[arm] = self._id(B, arm_info["palm"])
+        self.root_of = {arm: self._id(B, info["root"]) for arm, info in self.c.robot.arms.items()}
         cam = self.c.robot.camera.get("frame")
         self.camera = self._id(B, cam) if cam else None
         self.has_base = "base_x" in self.jq
@@ -277,7 +279,7 @@ class MujocoReality:
     ) -> float:
         """Drives the actuators through `waypoints` (joint -> target), each
         segment in its duration; returns the seconds taken."""
-        self._dropped: Optional[Tuple[str, str]] = None
+        self._dropped = None
         moving = self._moving(waypoints[0]) if check_hits else set()
         # Contacts pressing already when the motion begins do not stop it
         # (it may be what frees the arm).
@@ -500,7 +502,7 @@ class MujocoReality:
         p = self.noise.get("perception", {}) or {}
         cam = self.c.robot.camera
         held = {o for o, _ in self.held.values()}
-        out = []
+        out: List[Tuple[str, np.ndarray]] = []
         if self.camera is None:
             return out
         c = self.d.xpos[self.camera]
