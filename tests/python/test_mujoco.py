@@ -1,5 +1,5 @@
 """The MuJoCo reality (prospect.mujoco): physics sanity, bad input, and one
-breakfast run each way. Skips when mujoco is not importable, unless
+run each way of a one-object scene. Skips when mujoco is not importable, unless
 PROSPECT_REQUIRE_REFERENCES=1, where that fails."""
 
 from __future__ import annotations
@@ -192,17 +192,16 @@ def test_a_robot_without_actuable_joints_is_a_conversion_error(tmp_path: Path) -
     assert e.value.file == str(desc) and "base_footprint_joint" in e.value.element
 
 
-def test_the_breakfast_once_each_way_in_physics_has_the_experiment_keys() -> None:
-    started = time.perf_counter()
-    report = prospect.experiment(runs=1, reality="mujoco")
-    wall = time.perf_counter() - started
+def test_an_experiment_in_physics_has_the_experiment_keys(tmp_path: Path) -> None:
+    # One object, once each way: the full breakfast takes minutes in physics
+    # (benchmarks/mujoco_experiment.py runs it).
+    report = prospect.experiment(prospect.Scene.load(str(_cup_scene(tmp_path))), runs=1, reality="mujoco")
     d = report.to_dict()
     assert sorted(d) == ["cost", "rollouts", "runs", "seed", "wall_s", "with_projection", "without_projection"]
     for s in (report.without_projection, report.with_projection):
-        assert s.success_rate.n == 5 and s.failures_per_run.n == 1
+        assert s.success_rate.n == 1 and s.failures_per_run.n == 1
     assert report.with_projection.fidelity is not None and report.without_projection.fidelity is None
     assert report.first_with.projection and not report.first_without.projection
-    print(f"1 breakfast run each way in MuJoCo: {wall:.1f} s")
 
 
 def test_the_command_line_prints_the_experiment_keys_both_ways(tmp_path: Path) -> None:
