@@ -1,11 +1,12 @@
 //! `prospect robot check FILE`: loads a robot description and the URDF it
 //! names and reports what plans will use (docs/adding-a-robot.md): the base,
-//! the torso, each arm's chain, tool frame, joint limits and park pose, the
-//! gripper, the camera, the collision shapes per link, and the
-//! self-collision pairs that are checked and those in collision in the park
-//! pose. A description that loads but has problems (a park value outside its
-//! joint's limits, links in collision in the park pose) is reported, then
-//! refused like any bad input (exit 2).
+//! the torso, each arm's chain, tool frame, joint limits, park and carry
+//! poses, the gripper, the hand that derived grasps are for, the camera, the
+//! collision shapes per link, and the self-collision pairs that are checked
+//! and those in collision in the park pose and in each carry pose. A
+//! description that loads but has problems (a park or carry value outside its
+//! joint's limits, links in collision in the park or a carry pose) is
+//! reported, then refused like any bad input (exit 2).
 
 use std::path::Path;
 use std::sync::Arc;
@@ -38,7 +39,17 @@ struct Report {
     self_collision_pairs: usize,
     /// Pairs of links in collision in the park pose (the default configuration).
     park_collisions: Vec<[String; 2]>,
+    /// What grasps are derived for (`prospect_fetch_deliver::grasping`).
+    hand: Option<HandReport>,
     problems: Vec<String>,
+}
+
+#[derive(Debug, Serialize)]
+struct HandReport {
+    /// The narrowest of the grippers' widest openings.
+    max_opening_m: f64,
+    /// How far the gripper links reach below the tool frame.
+    reach_below_m: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -55,6 +66,8 @@ struct JointReport {
     upper: Option<f64>,
     /// The value in the park pose (the default configuration).
     park: f64,
+    /// The value in the arm's carry pose, if it has one.
+    carry: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -149,6 +162,7 @@ fn joint_report(robot: &Robot, name: &str, q: &[f64]) -> Result<JointReport> {
         lower: var.limits.map(|l| l.lower),
         upper: var.limits.map(|l| l.upper),
         park: q[v],
+        carry: None,
     })
 }
 
@@ -162,15 +176,19 @@ fn check(statics: &Arc<StaticWorld>, file: &Path) -> Result<Report> {
     for arm in robot.arms() {
         let d = &arm.description;
         let mut joints = Vec::new();
-        for j in &d.joints {
-            let r = joint_report(robot, j, q)?;
-            if let (Some(lo), Some(hi)) = (r.lower, r.upper)
-                && !(lo..=hi).contains(&r.park)
-            {
-                problems.push(format!(
-                    "arm \"{}\": park value {} of {} is outside [{lo}, {hi}]",
-                    d.name, r.park, r.name
-                ));
+        for (k, j) in d.joints.iter().enumerate() {
+            let mut r = joint_report(robot, j, q)?;
+            r.carry = d.carry.get(k).copied();
+            let poses = [("park", Some(r.park)), ("carry", r.carry)];
+            for (what, value) in poses {
+                if let (Some(lo), Some(hi), Some(v)) = (r.lower, r.upper, value)
+                    && !(lo..=hi).contains(&v)
+                {
+                    problems.push(format!(
+                        "arm \"{}\": {what} value {v} of {} is outside [{lo}, {hi}]",
+                        d.name, r.name
+                    ));
+                }
             }
             joints.push(r);
         }
@@ -224,6 +242,28 @@ fn check(statics: &Arc<StaticWorld>, file: &Path) -> Result<Report> {
             "links \"{a}\" and \"{b}\" collide in the park pose (allow the pair in [collision_filter] if they always touch)"
         ));
     }
+    for arm in robot
+        .arms()
+        .iter()
+        .filter(|a| !a.description.carry.is_empty())
+    {
+        let d = &arm.description;
+        let mut carrying = world.fork();
+        let joints: Vec<(&str, f64)> = d
+            .joints
+            .iter()
+            .map(String::as_str)
+            .zip(d.carry.iter().copied())
+            .collect();
+        carrying.set_joints(&joints)?;
+        carrying.check(&mut scratch, &query)?;
+        for p in carrying.named_pairs(&scratch) {
+            problems.push(format!(
+                "arm \"{}\": links \"{}\" and \"{}\" collide in its carry pose",
+                d.name, p.a.1, p.b.1
+            ));
+        }
+    }
     let shapes = robot
         .bodies()
         .iter()
@@ -252,6 +292,10 @@ fn check(statics: &Arc<StaticWorld>, file: &Path) -> Result<Report> {
         shapes,
         self_collision_pairs: robot.self_collision_pairs().len(),
         park_collisions,
+        hand: prospect_fetch_deliver::grasping::Hand::of(robot).map(|h| HandReport {
+            max_opening_m: h.max_opening,
+            reach_below_m: h.reach_below,
+        }),
         problems,
     })
 }
@@ -297,7 +341,7 @@ fn print_report(r: &Report) {
             f(p.rpy[1], 3),
             f(p.rpy[2], 3)
         );
-        let mut t = Table::new(["joint", "kind", "lower", "upper", "park"]);
+        let mut t = Table::new(["joint", "kind", "lower", "upper", "park", "carry"]);
         for j in &a.joints {
             t.row([
                 j.name.clone(),
@@ -305,6 +349,7 @@ fn print_report(r: &Report) {
                 j.lower.map_or("-".into(), |v| f(v, 3)),
                 j.upper.map_or("-".into(), |v| f(v, 3)),
                 f(j.park, 3),
+                j.carry.map_or("-".into(), |v| f(v, 3)),
             ]);
         }
         print!("{}", t.render());
@@ -318,6 +363,13 @@ fn print_report(r: &Report) {
             ),
             None => println!("gripper: none"),
         }
+    }
+    if let Some(h) = &r.hand {
+        println!(
+            "\nhand (for derived grasps): opens up to {} m, reaches {} m below its tool frame",
+            f(h.max_opening_m, 3),
+            f(h.reach_below_m, 3)
+        );
     }
     match &r.camera {
         Some(c) => println!(

@@ -62,6 +62,11 @@ fn the_pr2_description_checks_out() {
     assert!(r["self_collision_pairs"].as_u64().unwrap() > 0);
     assert_eq!(r["park_collisions"].as_array().unwrap().len(), 0);
     assert!(r["shapes"].as_array().unwrap().len() > 10);
+    // The hand derived grasps are for: the 9 cm gripper, its fingers and
+    // palm a few centimetres below the tool frame.
+    assert_eq!(r["hand"]["max_opening_m"], 0.09);
+    let below = r["hand"]["reach_below_m"].as_f64().unwrap();
+    assert!(below > 0.01 && below < 0.05, "{below}");
     // The table for people names the same things.
     let out = prospect(&["robot", "check", file.to_str().unwrap()], &[]);
     assert!(out.status.success());
@@ -113,8 +118,20 @@ fn bad_files_exit_2_with_one_line() {
     let file = dir.join("pr2.toml");
     std::fs::write(&file, bad).unwrap();
     let out = prospect(&["robot", "check", file.to_str().unwrap()], &[]);
-    std::fs::remove_dir_all(&dir).unwrap();
     one_error_line(&out, &["park value -9 of r_shoulder_pan_joint is outside"]);
+    // So is a carry value outside its joint's limits.
+    let carrying = std::fs::read_to_string(&file)
+        .unwrap()
+        .replacen("park = [-9.0,", "park = [-1.712,", 1)
+        .replacen(
+            "park = [-1.712,",
+            "carry = [-9.0, -0.256, -1.463, -2.12, 1.766, -0.07, 0.0]\npark = [-1.712,",
+            1,
+        );
+    std::fs::write(&file, carrying).unwrap();
+    let out = prospect(&["robot", "check", file.to_str().unwrap()], &[]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    one_error_line(&out, &["carry value -9 of r_shoulder_pan_joint is outside"]);
 }
 
 /// The installed example-robot-data, if known (see the module doc).
@@ -157,6 +174,7 @@ fn tiago_and_panda_check_out_from_the_installed_package() {
         assert_eq!(r["base"].is_null(), !mobile, "{robot}");
         assert!(r["camera"]["frame"].is_string(), "{robot}");
         assert_eq!(r["park_collisions"].as_array().unwrap().len(), 0, "{robot}");
+        assert!(r["problems"].as_array().unwrap().is_empty(), "{robot}: {r}");
         assert!(
             r["urdf"].as_str().unwrap().contains("example-robot-data"),
             "{robot}"
