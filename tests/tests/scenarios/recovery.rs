@@ -471,3 +471,30 @@ fn a_robot_that_cannot_drive_with_what_it_holds_puts_it_down_where_it_stands() {
         );
     }
 }
+
+/// A retreat that fails after the object is released goes back up to the
+/// pre-place pose instead, and the placing succeeds: the object stands where
+/// it should (a regression: the placing failed and was tried again with the
+/// object already on the table). The built-in breakfast without projection
+/// has such retreats within its first seeds.
+#[test]
+fn a_failed_retreat_after_placing_goes_back_up_instead() {
+    let domain = prospect_fetch_deliver::Domain::new(common::breakfast()).unwrap();
+    let mut recovered = 0;
+    for seed in 1..=40 {
+        let r = run_scenario(&domain, RunOptions::new(seed)).unwrap();
+        let placings = tasks(
+            &r.tree,
+            "action_subtask(_, placing, P), action_subtask(P, retracting, R), task_outcome(R, failed)",
+            "P",
+        );
+        for p in placings {
+            assert_eq!(p.status, Status::Succeeded, "seed {seed}: {}", r.tree);
+            recovered += 1;
+        }
+    }
+    assert!(
+        recovered > 0,
+        "no retreat failed in 40 runs: the test checks nothing"
+    );
+}

@@ -112,16 +112,36 @@ pub(super) async fn placing(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     ctx.perform(
         Designator::action("reaching")
             .with("arm", arm.as_str())
-            .with("motion", tcp(reach)),
+            .with("motion", tcp(reach.clone())),
     )
     .await?;
     ctx.perform(Designator::motion("releasing").with("arm", arm.as_str()))
         .await?;
-    ctx.perform(
-        Designator::action("retracting")
-            .with("arm", arm.as_str())
-            .with("motion", tcp(retreat)),
-    )
-    .await?;
+    let retracted = ctx
+        .perform(
+            Designator::action("retracting")
+                .with("arm", arm.as_str())
+                .with("motion", tcp(retreat)),
+        )
+        .await;
+    if let Err(failure) = retracted {
+        // Backing off along the approach can leave the arm's reach (a hand
+        // whose forearm comes from the side of the grasp) or hit something;
+        // the object stands where it should, so the hand goes back up to the
+        // first reach pose instead, above the place, which the arm held a
+        // moment ago. The backing off's failure stays in the task tree.
+        let Value::List(reach_poses) = &reach else {
+            return Err(failure);
+        };
+        let Some(above) = reach_poses.first().cloned() else {
+            return Err(failure);
+        };
+        ctx.perform(
+            Designator::action("retracting")
+                .with("arm", arm.as_str())
+                .with("motion", tcp(Value::List(vec![above]))),
+        )
+        .await?;
+    }
     Ok(None)
 }
