@@ -58,6 +58,21 @@ PENETRATION_M = 0.01
 PARK_LIFT_M = 0.08
 #: Physics steps between two controller updates (4 ms each).
 SUBSTEPS = 3
+#: The physics step (seconds) while the base drives: the robot and what it
+#: holds pass through the environment then, so nothing but resting objects
+#: and the base's own joints are simulated, and a coarser step keeps them
+#: stable (MuJoCo's contact time constant is 20 ms).
+DRIVE_TIMESTEP = 0.008
+#: Depth (metres) of a robot link (or held object) inside the environment at
+#: which a sampled configuration of a planned arm path counts as blocked.
+PATH_CLEARANCE_M = 0.0
+#: Samples per segment when a joint-space path is checked for clearance.
+PATH_SAMPLES = 16
+#: Height (metres) above the first key pose of an approach from which the
+#: tool comes down when the direct path is blocked.
+ABOVE_M = 0.12
+#: Length (metres) of the Cartesian steps between two key poses.
+CARTESIAN_STEP_M = 0.02
 
 
 def _plan_failure(cls: str, message: str) -> Exception:
@@ -92,6 +107,8 @@ class MujocoReality:
         self.c = converted
         self.m = converted.model
         self.d = mujoco.MjData(self.m)
+        #: Scratch data for checking planned paths kinematically.
+        self.scratch = mujoco.MjData(self.m)
         noise = converted.scene.get("noise", {}) or {}
         self.noise = noise
         self.timing = converted.scene.get("timing", {}) or {}
@@ -280,6 +297,12 @@ class MujocoReality:
         """Drives the actuators through `waypoints` (joint -> target), each
         segment in its duration; returns the seconds taken."""
         self._dropped = None
+        if len(waypoints) == 1 and all(
+            abs(self._q(j) - v) < GOAL_TOLERANCE_RAD / 4 and abs(float(self.d.ctrl[self.act[j]]) - v) < 1e-9
+            for j, v in waypoints[0].items()
+        ):
+            # Already there and commanded there: nothing moves.
+            return 0.0
         moving = self._moving(waypoints[0]) if check_hits else set()
         # Contacts pressing already when the motion begins do not stop it
         # (it may be what frees the arm).
@@ -323,6 +346,19 @@ class MujocoReality:
             self._raise_drop(what)
         return float(self.d.time) - t0
 
+    def _pressing(self, arm: str) -> str:
+        """What the arm's links press on (for a failure's message)."""
+        mj, m = self._mj, self.m
+        mine = self._moving(self.c.robot.arms[arm]["joints"][:1])
+        seen = []
+        for b1, b2, f in self._contacts():
+            if f < 1.0:
+                continue
+            for b, o in ((b1, b2), (b2, b1)):
+                if b in mine and o not in mine:
+                    seen.append(f"{mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b)} on {mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, o)} ({f:.0f} N)")
+        return ": " + ", ".join(sorted(set(seen))[:3]) if seen else ""
+
     def _raise_drop(self, what: str) -> None:
         assert self._dropped is not None
         arm, obj = self._dropped
@@ -347,6 +383,83 @@ class MujocoReality:
             vel = self.c.robot.actuated.get(j, ("", 0, 0, 1.0))[3] * VELOCITY_SHARE
             t = max(t, 1.875 * abs(v - frm.get(j, v)) / max(vel, 1e-6))
         return t
+
+
+    # ------------------------------------------------------------ path checks
+
+    def _blocked(self, config: Mapping[str, float]) -> Set[Tuple[int, int]]:
+        """Whether the robot at joint values `config` (the others as now),
+        with what it holds carried along, would be inside the static
+        environment (MuJoCo's own geometry, kinematics only: the planner's
+        check against the known map; objects are not in it): the (body,
+        environment geom) pairs deeper than `PATH_CLEARANCE_M`."""
+        mj, m, sd = self._mj, self.m, self.scratch
+        sd.qpos[:] = self.d.qpos
+        for j, v in config.items():
+            sd.qpos[self.jq[j]] = v
+        mj.mj_kinematics(m, sd)
+        held = []
+        for arm, (obj, _f) in self.held.items():
+            p, o = self.palm[arm], self.object_body[obj]
+            rp = self.d.xmat[p].reshape(3, 3)
+            rel_p = rp.T @ (self.d.xpos[o] - self.d.xpos[p])
+            rel_r = rp.T @ self.d.xmat[o].reshape(3, 3)
+            sp = sd.xmat[p].reshape(3, 3)
+            adr = int(m.jnt_qposadr[m.body_jntadr[o]])
+            sd.qpos[adr : adr + 3] = sd.xpos[p] + sp @ rel_p
+            q = np.zeros(4)
+            mj.mju_mat2Quat(q, (sp @ rel_r).reshape(-1))
+            sd.qpos[adr + 3 : adr + 7] = q
+            held.append(o)
+        if held:
+            mj.mj_kinematics(m, sd)
+        mj.mj_collision(m, sd)
+        bodies = self.robot_bodies | set(held)
+        out: Set[Tuple[int, int]] = set()
+        for i in range(sd.ncon):
+            c = sd.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if -float(c.dist) <= PATH_CLEARANCE_M:
+                continue
+            if b1 == 0 and b2 in bodies:
+                out.add((b2, int(c.geom1)))
+            elif b2 == 0 and b1 in bodies:
+                out.add((b1, int(c.geom2)))
+        return out
+
+    def _path_clear(self, start: Mapping[str, float], waypoints: Sequence[Mapping[str, float]]) -> bool:
+        """Whether the joint-space path from `start` through `waypoints`
+        stays out of the environment at `PATH_SAMPLES` samples a segment
+        (contacts already there at `start` excepted)."""
+        already = self._blocked(start)
+        prev = dict(start)
+        for wp in waypoints:
+            for k in range(1, PATH_SAMPLES + 1):
+                s = k / PATH_SAMPLES
+                if self._blocked({j: prev.get(j, v) + (v - prev.get(j, v)) * s for j, v in wp.items()}) - already:
+                    return False
+            prev = dict(wp)
+        return True
+
+    def _solve(self, arm: str, target_world: np.ndarray, q: np.ndarray) -> Optional[Dict[str, float]]:
+        """IK of the arm's tool at `target_world` seeded with `q`: joint ->
+        value (unbounded joints unwrapped next to `q`), or None."""
+        a = self.c.robot.arms[arm]
+        root = self.root_of[arm]
+        t_root = np.eye(4)
+        t_root[:3, :3] = self.d.xmat[root].reshape(3, 3)
+        t_root[:3, 3] = self.d.xpos[root]
+        try:
+            sol = self.robot.ik(self.robot.arms[arm], np.linalg.inv(t_root) @ target_world, q0=q)
+        except Exception:
+            return None
+        out = {}
+        for j, v, prev in zip(a["joints"], np.asarray(sol.q, dtype=float), q):
+            lo, hi = self.c.robot.actuated[j][1:3]
+            if math.isinf(lo) and math.isinf(hi):
+                v = prev + _wrap(v - prev)
+            out[j] = float(v)
+        return out
 
     # ------------------------------------------------------------ the process modules
 
@@ -388,8 +501,11 @@ class MujocoReality:
         self.m.geom_conaffinity[ghost] &= ~ENV_BIT
         self.m.geom_conaffinity[self.env_geoms] &= ~(ROBOT_BIT | OBJECT_BIT)
         self.m.geom_conaffinity[self.free_object_geoms()] |= ENV_BIT
+        step = float(self.m.opt.timestep)
+        self.m.opt.timestep = DRIVE_TIMESTEP
         try:
             took = self._run_trajectory([{"base_x": gx, "base_y": gy, "base_yaw": gyaw}], [dur], False, "navigate")
+            self.m.opt.timestep = step
             self.m.geom_conaffinity[:] = saved
             self._mj.mj_forward(self.m, self.d)
             inside = self._penetrating()
@@ -397,13 +513,16 @@ class MujocoReality:
                 # It would not have driven into the furniture: back to where it came from.
                 self.m.geom_conaffinity[ghost] &= ~ENV_BIT
                 self.m.geom_conaffinity[self.env_geoms] &= ~(ROBOT_BIT | OBJECT_BIT)
+                self.m.opt.timestep = DRIVE_TIMESTEP
                 self._run_trajectory([{"base_x": fx, "base_y": fy, "base_yaw": fyaw}], [dur], False, "navigate")
+                self.m.opt.timestep = step
                 self.m.geom_conaffinity[:] = saved
                 self._count("navigation-goal-in-collision")
                 raise _plan_failure(
                     "navigation-goal-in-collision", f"at the goal {inside[0]} is {inside[1] * 100:.1f} cm inside {inside[2]}"
                 )
         finally:
+            self.m.opt.timestep = step
             self.m.geom_conaffinity[:] = saved
         err = math.hypot(self._q("base_x") - gx, self._q("base_y") - gy)
         if err > BASE_TOLERANCE_M:
@@ -442,23 +561,36 @@ class MujocoReality:
         return {j: self._q(j) + _wrap(float(v) - self._q(j)) for j, v in zip(a["joints"], sol.q)}
 
     def park_arms(self) -> float:
-        """Lifts each arm's tool by `PARK_LIFT_M` (when IK allows), then
-        moves both arms to their park poses in joint space."""
+        """Moves each arm to its park pose along the first of these
+        joint-space paths that is clear of the environment: lift the tool by
+        `PARK_LIFT_M` (when IK allows) then straight to park; straight to
+        park; lift, fold every joint but the first (the shoulder pan) to
+        park, then the pan; lift, the pan first, then the rest. When none is
+        clear the first is run, and physics judges it."""
         took = 0.0
         for arm in self.c.robot.arms:
-            park = self.c.robot.arms[arm]["park"]
-            if all(abs(self._q(j) - self._near(j, v)) < 0.05 for j, v in zip(self.c.robot.arms[arm]["joints"], park)):
+            joints = self.c.robot.arms[arm]["joints"]
+            park = {j: self._near(j, v) for j, v in zip(joints, self.c.robot.arms[arm]["park"])}
+            if all(abs(self._q(j) - v) < 0.05 for j, v in park.items()):
                 continue
+            cur = {j: self._q(j) for j in joints}
             lift = self._lift(arm, PARK_LIFT_M)
+            pan = joints[0]
+            candidates: List[List[Dict[str, float]]] = []
             if lift:
-                cur = {j: self._q(j) for j in lift}
-                took += self._run_trajectory([lift], [self._duration(cur, lift)], True, f"park_arms (lifting {arm})")
-        wp = {}
-        for a in self.c.robot.arms.values():
-            for j, v in zip(a["joints"], a["park"]):
-                wp[j] = self._near(j, v)
-        cur = {j: self._q(j) for j in wp}
-        return took + self._run_trajectory([wp], [self._duration(cur, wp)], True, "park_arms")
+                candidates.append([lift, park])
+            candidates.append([park])
+            base = lift or cur
+            candidates.append(([lift] if lift else []) + [{**park, pan: base[pan]}, park])
+            candidates.append(([lift] if lift else []) + [{**base, pan: park[pan]}, park])
+            path = next((c for c in candidates if self._path_clear(cur, c)), candidates[0])
+            durations = []
+            prev: Mapping[str, float] = cur
+            for wp in path:
+                durations.append(self._duration(prev, wp))
+                prev = wp
+            took += self._run_trajectory(path, durations, True, f"park_arms ({arm})")
+        return took
 
     def _near(self, j: str, v: float) -> float:
         """`v`, for a joint without limits the equivalent angle nearest now."""
@@ -539,42 +671,68 @@ class MujocoReality:
         return out
 
     def move_arm(self, arm: str, key_poses: np.ndarray, touching: Optional[str]) -> float:
-        from prospect import IkNotConverged
-
+        """The arm's tool through `key_poses`: to the first along a
+        joint-space path clear of the environment (the direct one, else via
+        `ABOVE_M` above it), between the others along the straight line in
+        Cartesian steps of `CARTESIAN_STEP_M` (IK at each)."""
         if touching is not None:
             self.engaged.add(arm)
         a = self.c.robot.arms[arm]
-        chain = self.robot.arms[arm]
-        root = self.root_of[arm]
-        t_root = np.eye(4)
-        t_root[:3, :3] = self.d.xmat[root].reshape(3, 3)
-        t_root[:3, 3] = self.d.xpos[root]
-        inv = np.linalg.inv(t_root)
         q = np.array([self._q(j) for j in a["joints"]])
-        waypoints, durations = [], []
         cur = dict(zip(a["joints"], q))
-        for k, target in enumerate(np.asarray(key_poses, dtype=float)):
-            try:
-                sol = self.robot.ik(chain, inv @ target, q0=q)
-            except IkNotConverged:
+        poses = [np.asarray(t, dtype=float) for t in np.asarray(key_poses, dtype=float)]
+        waypoints: List[Dict[str, float]] = []
+        first = self._solve(arm, poses[0], q)
+        if first is None:
+            self._count("manipulation-pose-unreachable")
+            raise _plan_failure("manipulation-pose-unreachable", "no IK solution for key pose 0 from where the arm is")
+        if self._path_clear(cur, [first]):
+            waypoints.append(first)
+        else:
+            above = poses[0].copy()
+            above[2, 3] += ABOVE_M
+            via = self._solve(arm, above, q)
+            if via is not None:
+                down = self._solve(arm, poses[0], np.array([via[j] for j in a["joints"]]))
+                if down is not None and self._path_clear(cur, [via, down]):
+                    first = down
+                    waypoints.append(via)
+            waypoints.append(first)
+        for k in range(1, len(poses)):
+            prev_q = np.array([waypoints[-1][j] for j in a["joints"]])
+            goal = self._solve(arm, poses[k], prev_q)
+            if goal is None:
                 self._count("manipulation-pose-unreachable")
-                raise _plan_failure("manipulation-pose-unreachable", f"no IK solution for key pose {k} from where the arm is") from None
-            qk = np.array(sol.q, dtype=float)
-            wp = {}
-            for j, v, prev in zip(a["joints"], qk, q):
-                lo, hi = self.c.robot.actuated[j][1:3]
-                if math.isinf(lo) and math.isinf(hi):
-                    v = prev + _wrap(v - prev)
-                wp[j] = float(v)
-            durations.append(self._duration(cur, wp))
-            waypoints.append(wp)
-            cur = wp
-            q = np.array([wp[j] for j in a["joints"]])
+                raise _plan_failure("manipulation-pose-unreachable", f"no IK solution for key pose {k} from where the arm is")
+            p0, p1 = poses[k - 1][:3, 3], poses[k][:3, 3]
+            n = int(math.ceil(float(np.linalg.norm(p1 - p0)) / CARTESIAN_STEP_M))
+            line: List[Dict[str, float]] = []
+            seed = prev_q
+            for i in range(1, n):
+                t = poses[k].copy()
+                t[:3, 3] = p0 + (p1 - p0) * (i / n)
+                if i < n / 2:
+                    t[:3, :3] = poses[k - 1][:3, :3]
+                sol = self._solve(arm, t, seed)
+                if sol is None or max(abs(sol[j] - v) for j, v in zip(a["joints"], seed)) > 0.5:
+                    line = []
+                    break
+                line.append(sol)
+                seed = np.array([sol[j] for j in a["joints"]])
+            waypoints.extend(line)
+            waypoints.append(goal)
+        durations = []
+        prev: Mapping[str, float] = cur
+        for wp in waypoints:
+            durations.append(self._duration(prev, wp, minimum=0.15))
+            prev = wp
         took = self._run_trajectory(waypoints, durations, True, f"move_arm {arm}")
-        err = max(abs(self._q(j) - v) for j, v in waypoints[-1].items())
+        err, worst = max((abs(self._q(j) - v), j) for j, v in waypoints[-1].items())
         if err > GOAL_TOLERANCE_RAD:
             self._count("manipulation-goal-not-reached")
-            raise _plan_failure("manipulation-goal-not-reached", f"the {arm} arm stopped {err:.2f} rad from its last key pose")
+            raise _plan_failure(
+                "manipulation-goal-not-reached", f"the {arm} arm stopped {err:.2f} rad from its last key pose ({worst}){self._pressing(arm)}"
+            )
         return took
 
     def _gripper_joint_of(self, arm: str, opening: float) -> float:
