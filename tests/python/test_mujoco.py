@@ -116,7 +116,8 @@ def test_a_placed_object_rests_within_a_centimetre_of_where_it_was_released(tmp_
     r.move_arm("right", _top(cup[0], cup[1] + 0.06, cup[2] + 0.023)[None], None)
     released = r.object_pose("cup")[:3, 3].copy()
     r.release("right")
-    r.move_arm("right", _top(cup[0], cup[1] + 0.06, cup[2] + 0.2)[None], None)
+    # The retreat names the object it leaves, as the plans' retreat does.
+    r.move_arm("right", _top(cup[0], cup[1] + 0.06, cup[2] + 0.2)[None], "cup")
     r.delivered([], settle_s=2.0)
     rest = r.object_pose("cup")
     moved = float(np.linalg.norm(rest[:3, 3] - released))
@@ -139,6 +140,47 @@ def test_an_object_dropped_from_ten_centimetres_lands_on_the_counter_and_stays(t
     assert float(np.linalg.norm(landed[:2, 3] - rest[:2, 3])) < 0.01
     assert float(np.linalg.norm(later[:3, 3] - landed[:3, 3])) < 0.002, "the cup does not stay where it landed"
     assert landed[2, 2] > math.cos(math.radians(5)), "the cup tipped over"
+
+
+def test_an_arm_that_presses_on_an_object_stops_before_it_tips_it(tmp_path: Path) -> None:
+    r = _reality(tmp_path)
+    r.navigate(0.80, 0.30, 0.0)
+    r.move_torso(0.30)
+    cup = r.object_pose("cup")[:3, 3].copy()
+    r.set_gripper("right", 0.09)
+    # A finger (4.5 cm from the tool frame along x) comes down on the cup's rim.
+    down = np.stack([_top(cup[0] + 0.045, cup[1], cup[2] + 0.2), _top(cup[0] + 0.045, cup[1], cup[2] - 0.02)])
+    with pytest.raises(prospect.PlanFailure) as e:
+        r.move_arm("right", down, None)
+    assert e.value.args[0] == "manipulation-goal-in-collision"
+    assert "touched the cup" in e.value.args[1]
+    after = r.object_pose("cup")
+    assert float(np.linalg.norm(after[:3, 3] - cup)) < 0.01, "the arm pushed the cup"
+    assert after[2, 2] > math.cos(math.radians(5)), "the arm tipped the cup"
+
+
+def test_a_path_through_the_counter_is_not_clear_and_one_above_it_is(tmp_path: Path) -> None:
+    r = _reality(tmp_path)
+    r.navigate(0.80, 0.30, 0.0)
+    r.move_torso(0.30)
+    q = np.array([r._q(j) for j in r.c.robot.arms["right"]["joints"]])
+    cur = dict(zip(r.c.robot.arms["right"]["joints"], q))
+    x, y = 1.35, 0.0  # on the sink counter, away from the cup
+    high = r._solve("right", _top(x, y, 1.05), q)
+    inside = r._solve("right", _top(x, y, 0.80), q)
+    assert high is not None and inside is not None
+    assert not r._blocked(high)
+    assert r._blocked(inside), "the fingers 5 cm inside the counter are not blocked"
+    assert r._path_clear(cur, [high])
+    assert not r._path_clear(cur, [high, inside])
+
+
+def test_a_motion_already_at_its_goal_takes_no_time(tmp_path: Path) -> None:
+    r = _reality(tmp_path)
+    assert r.move_torso(0.25) > 0.0
+    t = float(r.d.time)
+    assert r.move_torso(0.25) == 0.0
+    assert float(r.d.time) == t
 
 
 def test_fingers_closing_on_nothing_are_gripper_closed_completely(tmp_path: Path) -> None:

@@ -28,6 +28,7 @@ motions are carried out by MuJoCo's physics on a converted scene.
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple
 
@@ -63,16 +64,25 @@ SUBSTEPS = 3
 #: and the base's own joints are simulated, and a coarser step keeps them
 #: stable (MuJoCo's contact time constant is 20 ms).
 DRIVE_TIMESTEP = 0.008
-#: Depth (metres) of a robot link (or held object) inside the environment at
-#: which a sampled configuration of a planned arm path counts as blocked.
-PATH_CLEARANCE_M = 0.0
-#: Samples per segment when a joint-space path is checked for clearance.
-PATH_SAMPLES = 16
+#: Clearance (metres) a planned arm path keeps between the robot (and what it
+#: holds) and the environment and the objects: closer, a sampled
+#: configuration counts as blocked. It covers the controllers' tracking error.
+PATH_MARGIN_M = 0.02
+#: Samples per segment (at least) when a joint-space path is checked for
+#: clearance, and the largest joint step (radians) between two samples.
+PATH_SAMPLES = 4
+PATH_STEP_RAD = 0.02
 #: Height (metres) above the first key pose of an approach from which the
 #: tool comes down when the direct path is blocked.
 ABOVE_M = 0.12
 #: Length (metres) of the Cartesian steps between two key poses.
 CARTESIAN_STEP_M = 0.02
+#: Contact force (N) of an arm's link on an object it does not hold that
+#: stops an arm motion (the approach would push or tip the object).
+TOUCH_FORCE_N = 1.0
+#: The same for the object the arm reaches for (a slight push of it is no
+#: harm: the fingers close around it).
+TARGET_PUSH_N = 5.0
 
 
 def _plan_failure(cls: str, message: str) -> Exception:
@@ -107,8 +117,12 @@ class MujocoReality:
         self.c = converted
         self.m = converted.model
         self.d = mujoco.MjData(self.m)
-        #: Scratch data for checking planned paths kinematically.
-        self.scratch = mujoco.MjData(self.m)
+        #: A copy of the model whose robot and object geoms have a margin of
+        #: `PATH_MARGIN_M`, and its data, for checking planned paths.
+        self.plan_model = copy.deepcopy(self.m)
+        movable = np.array([int(self.m.body_rootid[self.m.geom_bodyid[g]]) != 0 for g in range(self.m.ngeom)])
+        self.plan_model.geom_margin[movable] = PATH_MARGIN_M
+        self.scratch = mujoco.MjData(self.plan_model)
         noise = converted.scene.get("noise", {}) or {}
         self.noise = noise
         self.timing = converted.scene.get("timing", {}) or {}
@@ -122,6 +136,7 @@ class MujocoReality:
         self.engaged: Set[str] = set()
         #: Physics failures raised, by class name.
         self.raised: Dict[str, int] = {}
+        self._arm_links_cache: Dict[str, Set[int]] = {}
         self._ids()
         self._reset()
 
@@ -293,9 +308,15 @@ class MujocoReality:
         durations: Sequence[float],
         check_hits: bool,
         what: str,
+        guard: Optional[str] = None,
+        target: Optional[str] = None,
     ) -> float:
         """Drives the actuators through `waypoints` (joint -> target), each
-        segment in its duration; returns the seconds taken."""
+        segment in its duration; returns the seconds taken. With `guard` (an
+        arm), a link of that arm pressing on an object it does not hold
+        harder than `TOUCH_FORCE_N` (`TARGET_PUSH_N` on `target`) stops the
+        motion too: the arm goes back to the waypoint before and the motion
+        fails."""
         self._dropped = None
         if len(waypoints) == 1 and all(
             abs(self._q(j) - v) < GOAL_TOLERANCE_RAD / 4 and abs(float(self.d.ctrl[self.act[j]]) - v) < 1e-9
@@ -310,6 +331,7 @@ class MujocoReality:
         start = {j: float(self.d.ctrl[self.act[j]]) for j in waypoints[0]}
         t0 = float(self.d.time)
         prev = start
+        touched_before = set(self._touches(guard, target)) if guard else set()
         for wp, dur in zip(waypoints, durations):
             def set_ctrl(s: float, a: Mapping[str, float] = prev, b: Mapping[str, float] = wp) -> None:
                 k = _min_jerk(s)
@@ -335,6 +357,16 @@ class MujocoReality:
                         raise _plan_failure(
                             "manipulation-goal-in-collision", f"{what}: {hits[0]} on the way"
                         )
+                if guard:
+                    touched = [t for t in self._touches(guard, target) if t not in touched_before]
+                    if touched:
+                        # Felt by the fingers' and the arm's force sensing:
+                        # stop, and back off along the path.
+                        for j, v in prev.items():
+                            self.d.ctrl[self.act[j]] = v
+                        self._advance(0.5)
+                        self._count("manipulation-goal-in-collision")
+                        raise _plan_failure("manipulation-goal-in-collision", f"{what}: {touched[0]} on the way")
             prev = wp
         # Settle until the joints are within GOAL_TOLERANCE_RAD (at most 1 s).
         last = waypoints[-1]
@@ -346,10 +378,34 @@ class MujocoReality:
             self._raise_drop(what)
         return float(self.d.time) - t0
 
+    def _touches(self, arm: str, target: Optional[str] = None) -> List[str]:
+        """The objects (not held) that a link of `arm` presses on harder
+        than `TOUCH_FORCE_N` (`TARGET_PUSH_N` on `target`), as "link
+        touched object"."""
+        mj, m = self._mj, self.m
+        mine = self._arm_links(arm)
+        held = {self.object_body[o] for o, _ in self.held.values()}
+        out = []
+        tb = self.object_body.get(target, -1) if target else -1
+        for b1, b2, f in self._contacts():
+            if f < TOUCH_FORCE_N:
+                continue
+            for b, o in ((b1, b2), (b2, b1)):
+                if o == tb and f < TARGET_PUSH_N:
+                    continue
+                if b in mine and o in self.body_object and o not in held:
+                    out.append(f"{mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b)} touched the {self.body_object[o]}")
+        return out
+
+    def _arm_links(self, arm: str) -> Set[int]:
+        if arm not in self._arm_links_cache:
+            self._arm_links_cache[arm] = self._moving(self.c.robot.arms[arm]["joints"][:1])
+        return self._arm_links_cache[arm]
+
     def _pressing(self, arm: str) -> str:
         """What the arm's links press on (for a failure's message)."""
         mj, m = self._mj, self.m
-        mine = self._moving(self.c.robot.arms[arm]["joints"][:1])
+        mine = self._arm_links(arm)
         seen = []
         for b1, b2, f in self._contacts():
             if f < 1.0:
@@ -387,18 +443,19 @@ class MujocoReality:
 
     # ------------------------------------------------------------ path checks
 
-    def _blocked(self, config: Mapping[str, float]) -> Set[Tuple[int, int]]:
+    def _blocked(self, config: Mapping[str, float], target: Optional[str] = None) -> Set[Tuple[int, int]]:
         """Whether the robot at joint values `config` (the others as now),
         with what it holds carried along, would be inside the static
-        environment (MuJoCo's own geometry, kinematics only: the planner's
-        check against the known map; objects are not in it): the (body,
-        environment geom) pairs deeper than `PATH_CLEARANCE_M`."""
-        mj, m, sd = self._mj, self.m, self.scratch
+        environment or inside an object it does not hold (MuJoCo's own
+        geometry, kinematics only: a planner's check against its collision
+        map): the (body, obstacle geom) pairs closer than `PATH_MARGIN_M`.
+        The object `target` (the one the arm reaches for) is no obstacle."""
+        mj, m, sd = self._mj, self.plan_model, self.scratch
         sd.qpos[:] = self.d.qpos
         for j, v in config.items():
             sd.qpos[self.jq[j]] = v
         mj.mj_kinematics(m, sd)
-        held = []
+        held: List[int] = []
         for arm, (obj, _f) in self.held.items():
             p, o = self.palm[arm], self.object_body[obj]
             rp = self.d.xmat[p].reshape(3, 3)
@@ -415,28 +472,36 @@ class MujocoReality:
             mj.mj_kinematics(m, sd)
         mj.mj_collision(m, sd)
         bodies = self.robot_bodies | set(held)
+        ignore = self.object_body.get(target, -1) if target else -1
         out: Set[Tuple[int, int]] = set()
         for i in range(sd.ncon):
             c = sd.contact[i]
             b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
-            if -float(c.dist) <= PATH_CLEARANCE_M:
+            if float(c.dist) >= PATH_MARGIN_M or ignore in (b1, b2):
                 continue
-            if b1 == 0 and b2 in bodies:
+            # The environment and the objects not held (a planner's depth-
+            # sensed collision map has them) are obstacles.
+            o1 = b1 == 0 or (b1 in self.body_object and b1 not in held)
+            o2 = b2 == 0 or (b2 in self.body_object and b2 not in held)
+            if o1 and b2 in bodies:
                 out.add((b2, int(c.geom1)))
-            elif b2 == 0 and b1 in bodies:
+            elif o2 and b1 in bodies:
                 out.add((b1, int(c.geom2)))
         return out
 
-    def _path_clear(self, start: Mapping[str, float], waypoints: Sequence[Mapping[str, float]]) -> bool:
+    def _path_clear(self, start: Mapping[str, float], waypoints: Sequence[Mapping[str, float]], target: Optional[str] = None) -> bool:
         """Whether the joint-space path from `start` through `waypoints`
-        stays out of the environment at `PATH_SAMPLES` samples a segment
-        (contacts already there at `start` excepted)."""
-        already = self._blocked(start)
+        stays out of the obstacles (`_blocked`), sampled at most
+        `PATH_STEP_RAD` apart in every joint (contacts already there at
+        `start` excepted)."""
+        already = self._blocked(start, target)
         prev = dict(start)
         for wp in waypoints:
-            for k in range(1, PATH_SAMPLES + 1):
-                s = k / PATH_SAMPLES
-                if self._blocked({j: prev.get(j, v) + (v - prev.get(j, v)) * s for j, v in wp.items()}) - already:
+            span = max((abs(v - prev.get(j, v)) for j, v in wp.items()), default=0.0)
+            n = max(PATH_SAMPLES, int(math.ceil(span / PATH_STEP_RAD)))
+            for k in range(1, n + 1):
+                s = k / n
+                if self._blocked({j: prev.get(j, v) + (v - prev.get(j, v)) * s for j, v in wp.items()}, target) - already:
                     return False
             prev = dict(wp)
         return True
@@ -589,7 +654,7 @@ class MujocoReality:
             for wp in path:
                 durations.append(self._duration(prev, wp))
                 prev = wp
-            took += self._run_trajectory(path, durations, True, f"park_arms ({arm})")
+            took += self._run_trajectory(path, durations, True, f"park_arms ({arm})", guard=arm)
         return took
 
     def _near(self, j: str, v: float) -> float:
@@ -670,63 +735,93 @@ class MujocoReality:
             out.append((name, pose))
         return out
 
+    def _tool_pose(self, arm: str) -> np.ndarray:
+        """The (4, 4) world pose of the arm's tool frame, as MuJoCo has it."""
+        b = self._id(self._mj.mjtObj.mjOBJ_BODY, self.c.robot.arms[arm]["tool"])
+        t = np.eye(4)
+        t[:3, :3] = self.d.xmat[b].reshape(3, 3)
+        t[:3, 3] = self.d.xpos[b]
+        return t
+
+    def _cartesian(self, arm: str, p0: np.ndarray, p1: np.ndarray, seed: np.ndarray) -> Optional[List[Dict[str, float]]]:
+        """Joint waypoints that take the tool from pose `p0` to pose `p1`
+        along the straight line, in steps of `CARTESIAN_STEP_M` (orientation
+        interpolated), IK at each seeded with the one before; None when a
+        step has no solution or jumps (a joint moving more than 0.5 rad)."""
+        mj = self._mj
+        joints = self.c.robot.arms[arm]["joints"]
+        q0, q1 = np.zeros(4), np.zeros(4)
+        mj.mju_mat2Quat(q0, np.ascontiguousarray(p0[:3, :3]).reshape(-1))
+        mj.mju_mat2Quat(q1, np.ascontiguousarray(p1[:3, :3]).reshape(-1))
+        if float(q0 @ q1) < 0:
+            q1 = -q1
+        angle = 2 * math.acos(min(1.0, abs(float(q0 @ q1))))
+        n = max(1, int(math.ceil(max(float(np.linalg.norm(p1[:3, 3] - p0[:3, 3])) / CARTESIAN_STEP_M, angle / 0.1))))
+        out: List[Dict[str, float]] = []
+        for i in range(1, n + 1):
+            s = i / n
+            t = np.eye(4)
+            t[:3, 3] = p0[:3, 3] + (p1[:3, 3] - p0[:3, 3]) * s
+            q = q0 + (q1 - q0) * s
+            q /= np.linalg.norm(q)
+            r = np.zeros(9)
+            mj.mju_quat2Mat(r, q)
+            t[:3, :3] = r.reshape(3, 3)
+            sol = self._solve(arm, t if i < n else p1, seed)
+            if sol is None or max(abs(sol[j] - v) for j, v in zip(joints, seed)) > 0.5:
+                return None
+            out.append(sol)
+            seed = np.array([sol[j] for j in joints])
+        return out
+
     def move_arm(self, arm: str, key_poses: np.ndarray, touching: Optional[str]) -> float:
-        """The arm's tool through `key_poses`: to the first along a
-        joint-space path clear of the environment (the direct one, else via
-        `ABOVE_M` above it), between the others along the straight line in
-        Cartesian steps of `CARTESIAN_STEP_M` (IK at each)."""
+        """The arm's tool through `key_poses`. To the first along the first
+        path clear of the environment of: the joint-space line; the
+        Cartesian straight line; the joint-space line to `ABOVE_M` above it,
+        then straight down (else the joint-space line, and physics judges
+        it). Between the others along the Cartesian straight line in steps
+        of `CARTESIAN_STEP_M` (IK at each)."""
         if touching is not None:
             self.engaged.add(arm)
         a = self.c.robot.arms[arm]
-        q = np.array([self._q(j) for j in a["joints"]])
-        cur = dict(zip(a["joints"], q))
+        joints = a["joints"]
+        q = np.array([self._q(j) for j in joints])
+        cur = dict(zip(joints, q))
         poses = [np.asarray(t, dtype=float) for t in np.asarray(key_poses, dtype=float)]
-        waypoints: List[Dict[str, float]] = []
         first = self._solve(arm, poses[0], q)
         if first is None:
             self._count("manipulation-pose-unreachable")
             raise _plan_failure("manipulation-pose-unreachable", "no IK solution for key pose 0 from where the arm is")
-        if self._path_clear(cur, [first]):
-            waypoints.append(first)
-        else:
+        waypoints: List[Dict[str, float]] = [first]
+        if not self._path_clear(cur, [first], touching):
+            candidates: List[List[Dict[str, float]]] = []
+            line = self._cartesian(arm, self._tool_pose(arm), poses[0], q)
+            if line:
+                candidates.append(line)
             above = poses[0].copy()
             above[2, 3] += ABOVE_M
             via = self._solve(arm, above, q)
             if via is not None:
-                down = self._solve(arm, poses[0], np.array([via[j] for j in a["joints"]]))
-                if down is not None and self._path_clear(cur, [via, down]):
-                    first = down
-                    waypoints.append(via)
-            waypoints.append(first)
+                down = self._cartesian(arm, above, poses[0], np.array([via[j] for j in joints]))
+                if down:
+                    candidates.append([via] + down)
+            waypoints = next((c for c in candidates if self._path_clear(cur, c, touching)), waypoints)
         for k in range(1, len(poses)):
-            prev_q = np.array([waypoints[-1][j] for j in a["joints"]])
-            goal = self._solve(arm, poses[k], prev_q)
-            if goal is None:
-                self._count("manipulation-pose-unreachable")
-                raise _plan_failure("manipulation-pose-unreachable", f"no IK solution for key pose {k} from where the arm is")
-            p0, p1 = poses[k - 1][:3, 3], poses[k][:3, 3]
-            n = int(math.ceil(float(np.linalg.norm(p1 - p0)) / CARTESIAN_STEP_M))
-            line: List[Dict[str, float]] = []
-            seed = prev_q
-            for i in range(1, n):
-                t = poses[k].copy()
-                t[:3, 3] = p0 + (p1 - p0) * (i / n)
-                if i < n / 2:
-                    t[:3, :3] = poses[k - 1][:3, :3]
-                sol = self._solve(arm, t, seed)
-                if sol is None or max(abs(sol[j] - v) for j, v in zip(a["joints"], seed)) > 0.5:
-                    line = []
-                    break
-                line.append(sol)
-                seed = np.array([sol[j] for j in a["joints"]])
+            prev_q = np.array([waypoints[-1][j] for j in joints])
+            line = self._cartesian(arm, poses[k - 1], poses[k], prev_q)
+            if line is None:
+                goal = self._solve(arm, poses[k], prev_q)
+                if goal is None:
+                    self._count("manipulation-pose-unreachable")
+                    raise _plan_failure("manipulation-pose-unreachable", f"no IK solution for key pose {k} from where the arm is")
+                line = [goal]
             waypoints.extend(line)
-            waypoints.append(goal)
         durations = []
         prev: Mapping[str, float] = cur
         for wp in waypoints:
             durations.append(self._duration(prev, wp, minimum=0.15))
             prev = wp
-        took = self._run_trajectory(waypoints, durations, True, f"move_arm {arm}")
+        took = self._run_trajectory(waypoints, durations, True, f"move_arm {arm}", guard=arm, target=touching)
         err, worst = max((abs(self._q(j) - v), j) for j, v in waypoints[-1].items())
         if err > GOAL_TOLERANCE_RAD:
             self._count("manipulation-goal-not-reached")
