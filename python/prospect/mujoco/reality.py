@@ -6,12 +6,17 @@ motions are carried out by MuJoCo's physics on a converted scene.
   under position control; a base that ends more than `BASE_TOLERANCE_M`
   off is `navigation-goal-not-reached`.
 * `move_arm` solves IK (prospect's solver, from the joints MuJoCo reports)
-  for each key pose and runs a minimum-jerk joint-space trajectory through
-  the solutions, each segment timed so that no joint exceeds
-  `VELOCITY_SHARE` of its URDF velocity limit. The arm sweeps the space
-  between the key poses: a contact of the robot with the environment
-  pressing harder than `HIT_FORCE_N` stops the motion
-  (`manipulation-goal-in-collision`).
+  and runs minimum-jerk joint trajectories, each segment timed so that no
+  joint exceeds `VELOCITY_SHARE` of its URDF velocity limit: to the first
+  key pose along the first candidate path that keeps `PATH_MARGIN_M` from
+  the environment and the objects (`_path_clear`: the joint-space line, the
+  Cartesian line, via `ABOVE_M` above it; else the joint-space line), then
+  along the Cartesian straight line between key poses. A contact of the
+  robot with the environment pressing harder than `HIT_FORCE_N`, or of the
+  arm with an object harder than `TOUCH_FORCE_N` (`TARGET_PUSH_N` on the
+  object it reaches for), stops the motion
+  (`manipulation-goal-in-collision`). `park_arms` picks its path the same
+  way among lift-then-park, straight, and staged paths.
 * `grip` closes the gripper with the asked force (the finger actuator's
   force limit): fingers that close on nothing are
   `gripper-closed-completely`. The grasp assist: when both fingers press on
