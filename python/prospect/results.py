@@ -504,6 +504,12 @@ class ExperimentReport(_Result):
     @staticmethod
     def from_native(native: Tuple[Mapping[str, Any], Any, Any]) -> "ExperimentReport":
         d, first_without, first_with = native
+        return ExperimentReport.from_dict(d, ScenarioRun.from_native(first_without), ScenarioRun.from_native(first_with))
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any], first_without: "ScenarioRun", first_with: "ScenarioRun") -> "ExperimentReport":
+        """The report of the experiment's JSON `d` (the keys of `prospect
+        experiment --json`), with the first run of each way."""
         return ExperimentReport(
             runs=d["runs"],
             seed=d["seed"],
@@ -512,8 +518,8 @@ class ExperimentReport(_Result):
             without_projection=Summary.from_dict(d["without_projection"]),
             with_projection=Summary.from_dict(d["with_projection"]),
             wall_s=d["wall_s"],
-            first_without=ScenarioRun.from_native(first_without),
-            first_with=ScenarioRun.from_native(first_with),
+            first_without=first_without,
+            first_with=first_with,
             with_reprojection=Summary.from_dict(d["with_reprojection"]) if d.get("with_reprojection") else None,
             reprojection_thresholds=tuple(d["reprojection_thresholds"]) if d.get("reprojection_thresholds") else None,  # type: ignore[arg-type]
         )

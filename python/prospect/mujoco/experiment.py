@@ -118,16 +118,6 @@ def experiment(
 
 def report_object(report: Mapping[str, Any], first: List[Any]) -> Any:
     """The report as a `prospect.ExperimentReport`."""
-    from prospect.results import ExperimentReport, Summary
+    from prospect.results import ExperimentReport
 
-    return ExperimentReport(
-        runs=report["runs"],
-        seed=report["seed"],
-        rollouts=report["rollouts"],
-        cost=report["cost"],
-        without_projection=Summary.from_dict(report["without_projection"]),
-        with_projection=Summary.from_dict(report["with_projection"]),
-        wall_s=report["wall_s"],
-        first_without=first[0],
-        first_with=first[1],
-    )
+    return ExperimentReport.from_dict(report, first[0], first[1])

@@ -272,19 +272,25 @@ class MujocoReality:
         mj, m, d = self._mj, self.m, self.d
         bodies = set(self.robot_bodies) | {self.object_body[o] for o, _ in self.held.values()}
         worst: Optional[Tuple[str, float, str]] = None
+        for i, b, g in self._environment_contacts(bodies):
+            depth = -float(d.contact[i].dist)
+            if depth > PENETRATION_M and (worst is None or depth > worst[1]):
+                worst = (mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b), depth, mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g))
+        return worst
+
+    def _environment_contacts(self, bodies: Set[int]) -> List[Tuple[int, int, int]]:
+        """The contacts between a body of `bodies` and the static environment
+        (the world body): (contact index, that body, the environment geom)."""
+        m, d = self.m, self.d
+        out = []
         for i in range(d.ncon):
             c = d.contact[i]
             b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
             if b1 == 0 and b2 in bodies:
-                b, g = b2, c.geom1
+                out.append((i, b2, int(c.geom1)))
             elif b2 == 0 and b1 in bodies:
-                b, g = b1, c.geom2
-            else:
-                continue
-            depth = -float(c.dist)
-            if depth > PENETRATION_M and (worst is None or depth > worst[1]):
-                worst = (mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b), depth, mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g))
-        return worst
+                out.append((i, b1, int(c.geom2)))
+        return out
 
     def _hits(self, moving: Set[int]) -> List[str]:
         """Bodies of `moving` that press on the environment harder than
@@ -292,15 +298,7 @@ class MujocoReality:
         mj, m, d = self._mj, self.m, self.d
         out = []
         f = np.zeros(6)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
-            if b1 == 0 and b2 in moving:
-                b, g = b2, c.geom1
-            elif b2 == 0 and b1 in moving:
-                b, g = b1, c.geom2
-            else:
-                continue
+        for i, b, g in self._environment_contacts(moving):
             mj.mj_contactForce(m, d, i, f)
             if abs(float(f[0])) >= HIT_FORCE_N:
                 env = self.c.env_geoms.get(mj.mj_id2name(m, mj.mjtObj.mjOBJ_GEOM, g) or "", "the environment")
