@@ -19,8 +19,15 @@ use crate::pose::{base_to_desig, from_desig, to_desig};
 
 /// Room between the fingers and the object when the gripper opens (metres).
 pub const GRIPPER_CLEARANCE: f64 = 0.02;
-/// The widest a gripper is asked to open (metres).
-pub const MAX_GRIPPER_OPENING: f64 = 0.09;
+
+/// The widest the gripper of `arm` opens (its description's
+/// `[arms.gripper] opening`); 0 for an arm without a gripper.
+pub fn max_gripper_opening(robot: &prospect_world::Robot, arm: &str) -> f64 {
+    robot
+        .arm(arm)
+        .and_then(|a| a.description.gripper.as_ref())
+        .map_or(0.0, |g| g.opening[1])
+}
 
 /// The torso height for a key pose at height `z`: high surfaces need the
 /// torso up, low ones less (a linear rule, `z - offset` clamped to the
@@ -416,23 +423,30 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
     let offset = torso_offset(agent);
-    Solutions::from_iter(combos.into_iter().map(move |(arm, grasp)| {
-        let k = pick_poses(&object, &object_pose, grasp);
-        base.clone()
-            .with("arm", arm.as_str())
-            .with("grasp", grasp.as_str())
-            .with(
-                "gripper-opening",
-                grasp.gripper_opening(size, GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING),
-            )
-            .with(
-                "torso-height",
-                torso_height(&torso, k.grasp.translation.z, offset),
-            )
-            .with("grasping-force", force)
-            .with("reach-poses", poses(&[k.pre_grasp, k.grasp]))
-            .with("lift-poses", poses(&[k.lift]))
-    }))
+    let robot = agent.domain.scene.statics.robot();
+    let openings: Vec<f64> = combos
+        .iter()
+        .map(|(arm, _)| max_gripper_opening(robot, arm))
+        .collect();
+    Solutions::from_iter(combos.into_iter().zip(openings).map(
+        move |((arm, grasp), max_opening)| {
+            let k = pick_poses(&object, &object_pose, grasp);
+            base.clone()
+                .with("arm", arm.as_str())
+                .with("grasp", grasp.as_str())
+                .with(
+                    "gripper-opening",
+                    grasp.gripper_opening(size, GRIPPER_CLEARANCE, max_opening),
+                )
+                .with(
+                    "torso-height",
+                    torso_height(&torso, k.grasp.translation.z, offset),
+                )
+                .with("grasping-force", force)
+                .with("reach-poses", poses(&[k.pre_grasp, k.grasp]))
+                .with("lift-poses", poses(&[k.lift]))
+        },
+    ))
 }
 
 /// `placing`: the key poses for the arm and grasp the object is held with
@@ -473,4 +487,21 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
 /// The base pose a grounded location designator stands for.
 pub fn base_pose(d: &Designator) -> Option<BasePose> {
     d.get_pose("pose").map(crate::pose::base_of)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_gripper_opens_as_wide_as_its_description_says() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let robot = scene.statics.robot();
+        assert_eq!(max_gripper_opening(robot, "right"), 0.09);
+        assert_eq!(max_gripper_opening(robot, "left"), 0.09);
+        assert_eq!(max_gripper_opening(robot, "third"), 0.0);
+        // The opening asked for a 6 cm side is capped by the gripper's.
+        let narrow = Grasp::Left.gripper_opening([0.06, 0.095, 0.2], GRIPPER_CLEARANCE, 0.07);
+        assert!((narrow - 0.07).abs() < 1e-12);
+    }
 }

@@ -96,9 +96,7 @@ use serde::Serialize;
 use prospect_fetch_deliver::domain::Domain;
 use prospect_fetch_deliver::error::FetchDeliverError;
 use prospect_fetch_deliver::grasp::Grasp;
-use prospect_fetch_deliver::rules::{
-    GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING, pick_poses, place_poses, torso_height,
-};
+use prospect_fetch_deliver::rules::{GRIPPER_CLEARANCE, pick_poses, place_poses, torso_height};
 use prospect_fetch_deliver::scene::SceneObject;
 use prospect_fetch_deliver::teleport::{Teleporter, wrap_angle};
 
@@ -838,8 +836,9 @@ impl<'d> Setup<'d> {
         if let Some(t) = torso {
             tp.move_torso(w, t)?;
         }
-        let opening = g.gripper_opening(o.grasp_size(), GRIPPER_CLEARANCE, MAX_GRIPPER_OPENING);
-        tp.gripper(&arm.name)?.open_to(w, opening)?;
+        let gripper = tp.gripper(&arm.name)?;
+        let opening = g.gripper_opening(o.grasp_size(), GRIPPER_CLEARANCE, gripper.max_opening());
+        gripper.open_to(w, opening)?;
         tp.move_arm(w, &arm.name, &keys[..2], Some(&o.name), IK_SEED)?;
         w.attach(&o.name, &arm.tool).map_err(world_failure)?;
         tp.move_arm(w, &arm.name, &keys[2..], Some(&o.name), IK_SEED + 2)
