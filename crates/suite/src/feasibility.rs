@@ -40,7 +40,8 @@
 //!    world the pick left with the arms parked (the object in the hand): a
 //!    base pose and torso height as above, checked with the object attached,
 //!    from which the placing key poses (pre-place, place) are reachable and
-//!    free, and, the object released, the retreat.
+//!    free, and, the object released, the retreat (or, as the plans do when
+//!    backing off fails, going back up to the pre-place pose).
 //!
 //! IK uses the plans' settings ([`planning_ik_config`](prospect_fetch_deliver::teleport::planning_ik_config)),
 //! seeded from the configuration each key pose starts from, with one fixed
@@ -631,6 +632,7 @@ impl<'d> Setup<'d> {
                 self.combo_poses(
                     (a, g),
                     vec![k.pre_grasp, k.grasp, k.lift],
+                    3,
                     k.grasp.translation.z,
                 )
             })
@@ -646,9 +648,12 @@ impl<'d> Setup<'d> {
             .iter()
             .map(|&(a, g)| {
                 let k = place_poses(o, target, g);
+                // The retreat need not be in reach: the plans' placing goes
+                // back up to the pre-place pose when backing off fails.
                 self.combo_poses(
                     (a, g),
                     vec![k.pre_place, k.place, k.retreat],
+                    2,
                     k.place.translation.z,
                 )
             })
@@ -729,6 +734,7 @@ impl<'d> Setup<'d> {
         &self,
         (arm, grasp): (usize, Grasp),
         keys: Vec<Isometry3<f64>>,
+        reach_keys: usize,
         z: f64,
     ) -> ComboPoses {
         let torso = self.torso_heights(z);
@@ -737,6 +743,7 @@ impl<'d> Setup<'d> {
             arm,
             grasp,
             keys,
+            reach_keys,
             torso,
             mounts,
         }
@@ -759,7 +766,7 @@ impl<'d> Setup<'d> {
             }
             for (ti, mount) in p.mounts.iter().enumerate() {
                 c.configurations += 1;
-                if self.in_reach(p.arm, &(base * mount), &p.keys) {
+                if self.in_reach(p.arm, &(base * mount), &p.keys[..p.reach_keys]) {
                     passing.push((ci, ti));
                 }
             }
@@ -896,7 +903,10 @@ impl<'d> Setup<'d> {
         w.detach(&o.name).map_err(world_failure)?;
         let g = tp.gripper(&arm.name)?;
         g.open_to(w, g.max_opening())?;
+        // As the plans' placing: when backing off fails, back up to the
+        // pre-place pose.
         tp.move_arm(w, &arm.name, &keys[2..], Some(&o.name), IK_SEED + 6)
+            .or_else(|_| tp.move_arm(w, &arm.name, &keys[..1], Some(&o.name), IK_SEED + 6))
     }
 }
 
@@ -908,6 +918,8 @@ struct ComboPoses {
     /// The grasp.
     grasp: Grasp,
     keys: Vec<Isometry3<f64>>,
+    /// How many of `keys`, from the first, the reach test requires.
+    reach_keys: usize,
     torso: Vec<Option<f64>>,
     mounts: Vec<Isometry3<f64>>,
 }
