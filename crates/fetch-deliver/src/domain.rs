@@ -154,6 +154,9 @@ pub struct Domain {
     pub retries: Retries,
     /// The torso joint's limits, if the robot has a torso.
     pub torso_range: Option<(f64, f64)>,
+    /// Where the arms reach with each grasp family: base locations for
+    /// picking and placing are drawn from it.
+    pub reachability: crate::reachability::ReachabilityMap,
     /// The plans and reasoning rules.
     pub program: Program<Agent>,
 }
@@ -204,7 +207,9 @@ impl Domain {
             .as_ref()
             .and_then(|t| robot.model().joint(&t.joint))
             .and_then(|j| j.limits);
+        let reachability = crate::reachability::ReachabilityMap::new(robot);
         Ok(Arc::new(Domain {
+            reachability,
             scene,
             kinematics,
             floor_plan,

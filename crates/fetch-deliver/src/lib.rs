@@ -21,6 +21,7 @@ pub mod process_module;
 pub mod projected;
 pub mod projection;
 pub mod random;
+pub mod reachability;
 pub mod reality;
 pub mod recording;
 pub mod rules;

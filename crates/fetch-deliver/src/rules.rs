@@ -49,6 +49,13 @@ fn torso_offset(agent: &Agent) -> f64 {
         .map_or(0.0, |t| t.height_offset)
 }
 
+/// The share of base locations for picking and placing drawn from the
+/// arms' reachability map; the others come from the ring around the object
+/// or target, facing it. Evenly: the map knows the robot's reach, the ring
+/// keeps the robot facing its work, and each finds bases the other misses
+/// (docs/decisions/0014-base-locations-from-the-reachability-map-and-the-ring.md).
+pub const MAP_SHARE: f64 = 0.5;
+
 /// Samples a costmap may reject before the stream ends.
 const COSTMAP_TRIES: usize = 200;
 
@@ -75,20 +82,79 @@ pub fn pose_of(d: &Designator, key: &str) -> Option<prospect_designators::Pose> 
     }
 }
 
-fn ring_stream(
-    d: &Designator,
-    center: [f64; 2],
-    (lo, hi): (f64, f64),
-    count: u32,
-    seed: u64,
-) -> Solutions<Agent> {
+/// A tool pose that one arm with one grasp must reach (world frame).
+#[derive(Debug, Clone)]
+struct Reach {
+    arm: String,
+    grasp: Grasp,
+    /// The pose the base is drawn for (grasp or place).
+    tool: nalgebra::Isometry3<f64>,
+    /// Every key pose the arm must reach from that base.
+    keys: Vec<nalgebra::Isometry3<f64>>,
+}
+
+/// Where a stream of base locations draws from: a ring around a point, or
+/// for the tool poses of several arms and grasps the arms' reachability map
+/// and the ring, [`MAP_SHARE`] of the draws from the map (all from the ring
+/// when the map reaches none of the poses, or none of its draws is free).
+enum Region {
+    Ring(Ring),
+    Reach(Vec<Reach>, Ring),
+}
+
+/// The base locations of a [`Region::Reach`]: for each tool pose the map
+/// reaches, its candidate samples.
+type ReachCandidates = Vec<(Reach, crate::reachability::BaseCandidates)>;
+
+fn reach_candidates(agent: &Agent, reaches: &[Reach]) -> ReachCandidates {
+    let domain = &agent.domain;
+    let robot = domain.scene.statics.robot();
+    let offset = torso_offset(agent);
+    let mut q = robot.default_configuration().to_vec();
+    reaches
+        .iter()
+        .filter_map(|r| {
+            if let Some(slot) = domain.kinematics.torso.and_then(|v| q.get_mut(v)) {
+                *slot = torso_height(&domain.torso_range, r.tool.translation.z, offset);
+            }
+            let c = domain.reachability.bases_for(robot, &r.arm, &r.tool, &q)?;
+            Some((r.clone(), c))
+        })
+        .collect()
+}
+
+/// A base pose drawn from the map for one of `candidates` (at random),
+/// free and reachable on the floor plan, from which the arm may reach all
+/// the key poses, and which `accept`s; `None` after [`COSTMAP_TRIES`].
+fn draw_from_map<'c>(
+    agent: &Agent,
+    candidates: &'c ReachCandidates,
+    rng: &mut crate::random::Rng,
+    mut accept: impl FnMut(BasePose) -> bool,
+) -> Option<(BasePose, &'c Reach)> {
+    let domain = &agent.domain;
+    let (plan, radius) = (&domain.floor_plan, domain.footprint);
+    let robot = domain.scene.statics.robot();
+    for _ in 0..COSTMAP_TRIES {
+        let k = ((rng.uniform(0.0, 1.0) * candidates.len() as f64) as usize)
+            .min(candidates.len().checked_sub(1)?);
+        let (reach, c) = candidates.get(k)?;
+        let Some(b) = domain.reachability.draw(c, rng) else {
+            continue;
+        };
+        if plan.is_free(b.x, b.y, radius)
+            && plan.is_reachable(b.x, b.y)
+            && domain.reachability.may_reach_all(robot, c, b, &reach.keys)
+            && accept(b)
+        {
+            return Some((b, reach));
+        }
+    }
+    None
+}
+
+fn base_stream(d: &Designator, region: Region, count: u32, seed: u64) -> Solutions<Agent> {
     let d = d.clone();
-    let ring = Ring {
-        center,
-        min_radius: lo,
-        max_radius: hi,
-        yaw_sigma: 0.15,
-    };
     let mut left = count;
     // The stream is a function of the belief when it began and of its own
     // seed: every sample is drawn from its own random stream and checked
@@ -102,6 +168,7 @@ fn ring_stream(
     let mut rng = crate::random::Rng::new(seed);
     let mut scratch = None;
     let mut parked = None;
+    let mut candidates: Option<ReachCandidates> = None;
     Solutions::from_fn(move |agent: &mut Agent| {
         if left == 0 {
             return None;
@@ -109,20 +176,42 @@ fn ring_stream(
         left -= 1;
         let scratch = scratch.get_or_insert_with(|| agent.domain.scene.statics.scratch());
         let mut footprint = ParkedFootprint::new(&mut parked, agent, scratch);
-        let b = ring.sample_where(
-            &agent.domain.floor_plan,
-            agent.domain.footprint,
-            &mut rng,
-            COSTMAP_TRIES,
-            |b| footprint.is_free(b),
-        )?;
+        let (plan, radius) = (&agent.domain.floor_plan, agent.domain.footprint);
+        let ring = match &region {
+            Region::Ring(ring) => ring,
+            Region::Reach(reaches, ring) => {
+                let candidates = candidates.get_or_insert_with(|| reach_candidates(agent, reaches));
+                if !candidates.is_empty()
+                    && rng.uniform(0.0, 1.0) < MAP_SHARE
+                    && let Some((b, reach)) =
+                        draw_from_map(agent, candidates, &mut rng, |b| footprint.is_free(b))
+                {
+                    let with = Value::List(vec![
+                        Value::symbol(&reach.arm),
+                        Value::symbol(reach.grasp.as_str()),
+                    ]);
+                    return Some(
+                        d.clone()
+                            .with("pose", base_to_desig(b))
+                            .with("reaching-with", with),
+                    );
+                }
+                ring
+            }
+        };
+        let b = ring.sample_where(plan, radius, &mut rng, COSTMAP_TRIES, |b| {
+            footprint.is_free(b)
+        })?;
         Some(d.clone().with("pose", base_to_desig(b)))
     })
 }
 
 /// The robot of the belief with its arms parked, as it drives: a costmap
 /// offers only base poses where these shapes touch neither the environment
-/// nor an object (the robot's footprint in the map, made exact).
+/// nor an object (the robot's footprint in the map, made exact). The
+/// parked robot is the belief's when the stream began, with the torso
+/// where the belief has it now: a placing or pick-up may have moved it
+/// since, and the robot drives with the torso where it is.
 struct ParkedFootprint<'s> {
     world: Option<&'s mut prospect_world::World>,
     scratch: &'s mut prospect_world::CollisionScratch,
@@ -131,13 +220,14 @@ struct ParkedFootprint<'s> {
 impl<'s> ParkedFootprint<'s> {
     /// The belief of `agent` with the arms parked, in `world`: a fork of
     /// the belief made on the first call, kept for the later ones (`None`
-    /// inside when the parked state could not be set).
+    /// inside when the parked state could not be set), its torso moved to
+    /// the belief's.
     fn new(
         world: &'s mut Option<Option<prospect_world::World>>,
         agent: &Agent,
         scratch: &'s mut prospect_world::CollisionScratch,
     ) -> Self {
-        let world = world
+        let mut world = world
             .get_or_insert_with(|| {
                 let belief = agent.pm.belief();
                 let mut world = belief.fork();
@@ -146,6 +236,24 @@ impl<'s> ParkedFootprint<'s> {
                 world.set_state(state).ok().map(|()| world)
             })
             .as_mut();
+        let domain = &agent.domain;
+        let torso = domain.kinematics.torso.and_then(|v| {
+            let name = domain
+                .scene
+                .statics
+                .robot()
+                .model()
+                .tree()
+                .variables()
+                .get(v)?;
+            Some((v, &name.name, *agent.pm.belief().state().q.get(v)?))
+        });
+        if let (Some(w), Some((v, name, value))) = (world.as_deref_mut(), torso)
+            && w.state().q.get(v) != Some(&value)
+            && w.set_joint(name, value).is_err()
+        {
+            world = None;
+        }
         ParkedFootprint { world, scratch }
     }
 
@@ -210,30 +318,36 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     }
     let retries = agent.domain.retries.clone();
     if d.has("reachable-for") {
-        if let Some(p) = pose_of(d, "object") {
-            return ring_stream(
-                d,
-                [p.position[0], p.position[1]],
-                PICK_RING,
-                retries.base_locations + 1,
-                agent.rng.next_u64(),
-            );
-        }
+        // Placing first: its location names the held object too.
         if let Some(p) = pose_of(d, "target-pose") {
-            return ring_stream(
-                d,
-                [p.position[0], p.position[1]],
-                PLACE_RING,
-                retries.place_locations + 1,
-                agent.rng.next_u64(),
-            );
+            let ring = ring_around(p.position, PLACE_RING);
+            let region = match held_reaches(d, agent, &p) {
+                Some(reaches) => Region::Reach(reaches, ring),
+                None => Region::Ring(ring),
+            };
+            let seed = agent.rng.next_u64();
+            return base_stream(d, region, retries.place_locations + 1, seed);
+        }
+        if let Some(p) = pose_of(d, "object") {
+            let ring = ring_around(p.position, PICK_RING);
+            let region = match pick_reaches(d, agent, &p) {
+                Some(reaches) => Region::Reach(reaches, ring),
+                None => Region::Ring(ring),
+            };
+            let seed = agent.rng.next_u64();
+            return base_stream(d, region, retries.base_locations + 1, seed);
         }
         return Solutions::empty();
     }
     if d.has("visible-for") {
         if let Some(p) = pose_of(d, "point") {
             let seed = agent.rng.next_u64();
-            return ring_stream(d, [p.position[0], p.position[1]], SEARCH_RING, 3, seed);
+            return base_stream(
+                d,
+                Region::Ring(ring_around(p.position, SEARCH_RING)),
+                3,
+                seed,
+            );
         }
         return Solutions::empty();
     }
@@ -244,6 +358,69 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         return surface_points(d, surface, retries.search_poses + 1);
     }
     Solutions::empty()
+}
+
+/// A ring of `(lo, hi)` metres around `point`, facing it.
+fn ring_around(point: [f64; 3], (lo, hi): (f64, f64)) -> Ring {
+    Ring {
+        center: [point[0], point[1]],
+        min_radius: lo,
+        max_radius: hi,
+        yaw_sigma: 0.15,
+    }
+}
+
+/// The grasp tool poses of picking up the object of location `d` (at
+/// `pose`), for every arm and every grasp of the object; `None` when the
+/// scene does not know the object.
+fn pick_reaches(
+    d: &Designator,
+    agent: &Agent,
+    pose: &prospect_designators::Pose,
+) -> Option<Vec<Reach>> {
+    let object = scene_object(agent, d)?;
+    let at = from_desig(pose);
+    Some(
+        agent
+            .domain
+            .kinematics
+            .arms
+            .iter()
+            .flat_map(|a| {
+                object.grasps.iter().map(|&grasp| {
+                    let k = pick_poses(object, &at, grasp);
+                    Reach {
+                        arm: a.name.clone(),
+                        grasp,
+                        tool: k.grasp,
+                        keys: vec![k.pre_grasp, k.grasp, k.lift],
+                    }
+                })
+            })
+            .collect(),
+    )
+}
+
+/// The tool pose of placing the object of location `d`, held with its arm
+/// and grasp, at `target`; `None` when `d` names no held object the scene
+/// knows.
+fn held_reaches(
+    d: &Designator,
+    agent: &Agent,
+    target: &prospect_designators::Pose,
+) -> Option<Vec<Reach>> {
+    let held = d.get_designator("object")?;
+    let object = scene_object(agent, d)?;
+    let arm = held.get_symbol("arm")?.to_owned();
+    let grasp = held.get_symbol("grasp")?.parse::<Grasp>().ok()?;
+    let k = place_poses(object, &from_desig(target), grasp);
+    // The retreat is left out: when it fails, placing goes back up instead.
+    Some(vec![Reach {
+        arm,
+        grasp,
+        tool: k.place,
+        keys: vec![k.pre_place, k.place],
+    }])
 }
 
 /// The requested target first, then poses within 4 cm and 0.2 rad of it.
@@ -377,6 +554,19 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .flat_map(|a| object.grasps.iter().map(move |g| (a.clone(), *g)))
         .collect();
     agent.rng.shuffle(&mut combos);
+    // The arm and grasp the base location was drawn for come first:
+    // `(reaching-with [arm grasp])`.
+    if let Some([a, g]) = d
+        .get("reaching-with")
+        .and_then(Value::as_list)
+        .and_then(|l| Some([l.first()?.as_symbol()?, l.get(1)?.as_symbol()?]))
+        && let Some(k) = combos
+            .iter()
+            .position(|(ca, cg)| ca == a && cg.as_str() == g)
+    {
+        let first = combos.remove(k);
+        combos.insert(0, first);
+    }
     // Suggestions first, in their order: `(suggested-grasps [[arm grasp] ...])`.
     let suggested: Vec<(String, String)> = d
         .get("suggested-grasps")

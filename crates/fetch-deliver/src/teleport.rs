@@ -35,6 +35,11 @@ pub struct ArmKinematics {
     /// The pose it parks in while holding an object (the description's
     /// `carry`), as (tree variable, value); the park pose if empty.
     carry: Vec<(usize, f64)>,
+    /// The gripper's joints closed (its narrowest opening), as (tree
+    /// variable, value): an arm that parks holding nothing closes its
+    /// gripper, so that the parked robot's shape does not depend on how
+    /// the last pick attempt left the fingers.
+    closed: Vec<(usize, f64)>,
 }
 
 /// What teleporting needs to know about a robot, built once per scene.
@@ -72,9 +77,18 @@ impl Kinematics {
             };
             let park = variables(&arm.description.park)?;
             let carry = variables(&arm.description.carry)?;
+            let closed = match &arm.description.gripper {
+                Some(g) => g
+                    .joints
+                    .iter()
+                    .map(|j| robot.variable(j).map(|v| (v, g.joint_range[0])))
+                    .collect::<Result<_, _>>()?,
+                None => Vec::new(),
+            };
             arms.push(ArmKinematics {
                 park,
                 carry,
+                closed,
                 name: arm.description.name.clone(),
                 index,
                 mount_variables: mount.tree_variables().to_vec(),
@@ -105,8 +119,9 @@ impl Kinematics {
         self.arms.iter().find(|a| a.name == name)
     }
 
-    /// Puts every arm of `state` in its park pose, or its carry pose while
-    /// its gripper holds an object; whether any joint moved.
+    /// Puts every arm of `state` in its park pose with its gripper closed,
+    /// or in its carry pose while its gripper holds an object; whether any
+    /// joint moved.
     pub fn park(&self, state: &mut prospect_world::WorldState) -> bool {
         let mut moved = false;
         for k in &self.arms {
@@ -120,7 +135,8 @@ impl Kinematics {
             } else {
                 &k.park
             };
-            for &(v, x) in pose {
+            let gripper: &[(usize, f64)] = if holding { &[] } else { &k.closed };
+            for &(v, x) in pose.iter().chain(gripper) {
                 moved |= (state.q[v] - x).abs() > 1e-6;
                 state.q[v] = x;
             }

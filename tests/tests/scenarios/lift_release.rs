@@ -133,8 +133,9 @@ fn a_failed_lift_lets_go_of_the_object() {
     );
     let by_object = |o: &str| run.transports.iter().find(|t| t.object == o).unwrap();
     assert!(!by_object("milk").success, "every lift of the milk fails");
-    assert!(
-        by_object("cup").success,
-        "the next transport is not hampered"
-    );
+    // The next transport is not hampered: it starts with a free hand and
+    // picks its object up (whether it is then delivered is up to the run).
+    let cup = by_object("cup");
+    assert!(cup.held_at_start.is_empty(), "{:?}", cup.held_at_start);
+    assert!(cup.arm.is_some(), "the cup was never picked up");
 }

@@ -82,9 +82,10 @@ fn projected_navigation_never_drives_into_collision() {
                         assert_ne!(
                             f.class,
                             FailureClass::NavigationGoalInCollision,
-                            "seed {seed}, rollout {}: {}",
+                            "seed {seed}, rollout {}: {} {:?}",
                             rollout.index,
-                            f.message
+                            f.message,
+                            f
                         );
                     }
                 }

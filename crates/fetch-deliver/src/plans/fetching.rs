@@ -86,6 +86,10 @@ pub(super) async fn fetch_attempt(
     } else {
         pick_up.clone().without("suggested-grasps")
     };
+    // The arm and grasp the base location was drawn for, if any, come first.
+    if let Some(pair) = loc.get("reaching-with") {
+        pick_up = pick_up.with("reaching-with", pair.clone());
+    }
     ctx.perform(Designator::action("navigating").with("location", loc))
         .await?;
     let believed = object
