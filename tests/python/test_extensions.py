@@ -194,3 +194,64 @@ def test_a_backend_with_perception_and_localisation(scene: prospect.Scene) -> No
     robot = Perceiving()
     run = prospect.run(scene, seed=1, projection=prospect.ProjectionSettings(), backend=robot)
     assert sum(t.success for t in run.transports) >= 3
+
+
+class KinematicRobot:
+    """A backend that goes where it is told, kinematically, and reports its
+    joints: IK (prospect's solver, seeded with its own joints) of each arm
+    motion's last key pose, the park pose on `park_arms`, the torso."""
+
+    def __init__(self, scene: prospect.Scene, report: bool) -> None:
+        self.robot = scene.robot
+        world = scene.world()
+        self.base = tuple(world.base)
+        self.q = dict(world.joints)
+        self.report = report
+        self.torso = [j for j in self.q if "torso" in j]
+
+    def navigate(self, x: float, y: float, yaw: float) -> None:
+        self.base = (x, y, yaw)
+
+    def localize(self) -> tuple[float, ...]:
+        return self.base
+
+    def move_torso(self, height: float) -> None:
+        for j in self.torso:
+            self.q[j] = height
+
+    def park_arms(self) -> None:
+        for chain in self.robot.arms.values():
+            if chain.park is not None:
+                self.q.update(zip(chain.joint_names, (float(v) for v in chain.park)))
+
+    def move_arm(self, arm: str, key_poses: Any, touching: Optional[str]) -> None:
+        chain = self.robot.arms[arm]
+        x, y, yaw = self.base
+        base = np.eye(4)
+        base[:2, :2] = [[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]]
+        base[:2, 3] = [x, y]
+        root = base @ self.robot.fk(self.q)[chain.root]
+        q0 = [self.q[j] for j in chain.joint_names]
+        sol = self.robot.ik(chain, np.linalg.inv(root) @ np.asarray(key_poses[-1]), q0=q0)
+        self.q.update(zip(chain.joint_names, (float(v) for v in sol.q)))
+
+    def joint_states(self) -> dict[str, float]:
+        if not self.report:
+            return {}
+        names = set(self.torso)
+        for chain in self.robot.arms.values():
+            names |= set(chain.joint_names)
+        return {j: self.q[j] for j in names}
+
+
+def test_joint_states_of_an_arm_that_holds_an_object_keep_it_in_the_hand(scene: prospect.Scene) -> None:
+    # The robot reports every arm joint, also while an arm holds an object
+    # (its own IK solutions, not the belief's): the belief's held object
+    # follows the hand it is set to, and the run delivers as it does when
+    # the robot reports nothing.
+    quiet = prospect.run(scene, seed=1, backend=KinematicRobot(scene, report=False))
+    told = prospect.run(scene, seed=1, backend=KinematicRobot(scene, report=True))
+    delivered = [t.object for t in quiet.transports if t.success]
+    assert len(delivered) >= 3
+    assert [t.object for t in told.transports if t.success] == delivered
+    assert [(t.arm, t.grasp) for t in told.transports] == [(t.arm, t.grasp) for t in quiet.transports]
