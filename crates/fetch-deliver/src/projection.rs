@@ -14,7 +14,7 @@ use prospect_world::{BasePose, World};
 use crate::noise::Timing;
 use crate::process_module::{Detection, ProcessModules};
 use crate::random::Rng;
-use crate::teleport::{Kinematics, Teleporter, wrap_angle};
+use crate::teleport::{IK_ALTERNATIVES, Kinematics, Teleporter, wrap_angle};
 
 /// Process modules that act on a fork of the belief world.
 #[derive(Debug)]
@@ -51,7 +51,8 @@ pub(crate) fn secs(s: f64) -> Duration {
 impl Projection {
     /// Projection on `world` (a fork of the belief), with its own `seed`.
     pub fn new(world: World, kinematics: Arc<Kinematics>, timing: Timing, seed: u64) -> Projection {
-        let teleporter = Teleporter::new(world.statics().clone(), kinematics);
+        let mut teleporter = Teleporter::new(world.statics().clone(), kinematics);
+        teleporter.ik_alternatives = IK_ALTERNATIVES;
         Projection {
             world,
             teleporter,
@@ -143,7 +144,7 @@ impl ProcessModules for Projection {
         self.on_time()?;
         let found = self
             .teleporter
-            .visible_objects(&self.world, object_type)?
+            .visible_objects(&self.world, Some(object_type))?
             .into_iter()
             .map(|(object, pose, _)| Detection {
                 object,

@@ -22,7 +22,7 @@ use crate::noise::{NoiseModel, Timing};
 use crate::process_module::{Detection, ProcessModules};
 use crate::projection::{detections, drive_duration, release_from, secs};
 use crate::random::Rng;
-use crate::teleport::{Kinematics, Teleporter};
+use crate::teleport::{IK_ALTERNATIVES, Kinematics, Teleporter};
 
 /// Where the belief keeps objects it has not perceived yet.
 pub const UNKNOWN_POSE_Z: f64 = -100.0;
@@ -62,7 +62,8 @@ impl SimulatedReality {
                 Isometry3::translation(10.0 * i as f64, 0.0, UNKNOWN_POSE_Z),
             );
         }
-        let teleporter = Teleporter::new(truth.statics().clone(), kinematics);
+        let mut teleporter = Teleporter::new(truth.statics().clone(), kinematics);
+        teleporter.ik_alternatives = IK_ALTERNATIVES;
         SimulatedReality {
             truth,
             belief,
@@ -163,8 +164,21 @@ impl ProcessModules for SimulatedReality {
     }
 
     fn detect(&mut self, object_type: &str) -> Result<(Vec<Detection>, Duration), Failure> {
+        // The camera's view enters the belief whole: objects of other types
+        // in view are obstacles the arm plans around (as a robot's
+        // collision map holds whatever its camera saw), though only those
+        // of `object_type` are reported. Objects in a gripper stay there.
         let mut found = Vec::new();
-        for (name, truth, distance) in self.teleporter.visible_objects(&self.truth, object_type)? {
+        for (name, truth, distance) in self.teleporter.visible_objects(&self.truth, None)? {
+            let i = self
+                .truth
+                .statics()
+                .object_index(&name)
+                .map_err(|e| Failure::new(FailureClass::Simple, e.to_string()))?;
+            let wanted = self.truth.statics().objects()[i].kind == object_type;
+            if !wanted && self.truth.state().objects[i].attached.is_some() {
+                continue;
+            }
             if self.rng.chance(self.noise.perception.miss_probability) {
                 continue;
             }
@@ -172,11 +186,13 @@ impl ProcessModules for SimulatedReality {
             self.belief
                 .set_object_pose(&name, pose)
                 .map_err(|e| Failure::new(FailureClass::Simple, e.to_string()))?;
-            found.push(Detection {
-                object: name,
-                object_type: object_type.to_string(),
-                pose,
-            });
+            if wanted {
+                found.push(Detection {
+                    object: name,
+                    object_type: object_type.to_string(),
+                    pose,
+                });
+            }
         }
         detections(found, object_type, &self.timing)
     }
@@ -187,12 +203,27 @@ impl ProcessModules for SimulatedReality {
         key_poses: &[Isometry3<f64>],
         touching: Option<&str>,
     ) -> Result<Duration, Failure> {
+        // The robot plans the motion in its belief (IK, and a collision-free
+        // solution among several against what it has perceived), then
+        // carries the planned configurations out in the ground truth, which
+        // judges their collisions.
         let seed = self.rng.next_u64();
+        let mut planned = self.belief.fork();
+        let mut trail = Vec::new();
+        let plan = self.teleporter.move_arm_with(
+            &mut planned,
+            arm,
+            key_poses,
+            touching,
+            seed,
+            Some(&mut trail),
+        );
         let r = self
             .teleporter
-            .move_arm(&mut self.truth, arm, key_poses, touching, seed);
+            .replay_arm(&mut self.truth, arm, &trail, touching);
         self.sync_robot()?;
         r?;
+        plan?;
         Ok(secs(self.timing.arm_key_pose_s * key_poses.len() as f64))
     }
 

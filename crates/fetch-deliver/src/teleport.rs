@@ -129,6 +129,10 @@ impl Kinematics {
     }
 }
 
+/// How many further IK solutions the process modules try for a key pose
+/// whose first solution collides (see [`Teleporter::ik_alternatives`]).
+pub const IK_ALTERNATIVES: usize = 8;
+
 /// Reusable buffers of one rollout (or one reality run): nothing here is
 /// shared between rollouts.
 pub struct Teleporter {
@@ -145,6 +149,13 @@ pub struct Teleporter {
     /// direction: the robot's expected error of perception and base
     /// placement, so that projection prefers parameters that survive it.
     pub pose_margin_m: f64,
+    /// When the IK solution of a key pose collides, how many further
+    /// solutions (IK from configurations drawn within the joint limits) to
+    /// try before the key pose fails with `manipulation-goal-in-collision`,
+    /// as a collision-aware IK does. A redundant arm reaches most poses with
+    /// its elbow up or down, and which one IK lands on otherwise depends on
+    /// the seed. 0 takes the first solution ([`Teleporter::new`]'s default).
+    pub ik_alternatives: usize,
 }
 
 impl std::fmt::Debug for Teleporter {
@@ -220,6 +231,7 @@ impl Teleporter {
         Teleporter {
             ik_config: self.ik_config.clone(),
             pose_margin_m: self.pose_margin_m,
+            ik_alternatives: self.ik_alternatives,
             ..Teleporter::new(self.statics.clone(), self.kinematics.clone())
         }
     }
@@ -236,6 +248,7 @@ impl Teleporter {
             arm_q: Vec::new(),
             ik_config: planning_ik_config(),
             pose_margin_m: 0.0,
+            ik_alternatives: 0,
         }
     }
 
@@ -319,6 +332,22 @@ impl Teleporter {
         touching: Option<&str>,
         seed: u64,
     ) -> Result<(), Failure> {
+        self.move_arm_with(world, arm, key_poses, touching, seed, None)
+    }
+
+    /// [`Teleporter::move_arm`], appending the arm's configuration at each
+    /// key pose reached to `trail` (the arm chain's variables, key pose
+    /// after key pose): a plan that [`Teleporter::replay_arm`] carries out
+    /// in another world.
+    pub fn move_arm_with(
+        &mut self,
+        world: &mut World,
+        arm: &str,
+        key_poses: &[Isometry3<f64>],
+        touching: Option<&str>,
+        seed: u64,
+        mut trail: Option<&mut Vec<f64>>,
+    ) -> Result<(), Failure> {
         // Borrowed field by field: the kinematics and the static world are
         // shared by the rollouts on every core, and cloning their `Arc`s
         // here, once per motion, bounced the reference counts between the
@@ -332,6 +361,7 @@ impl Teleporter {
             arm_q,
             ik_config,
             pose_margin_m,
+            ik_alternatives,
         } = self;
         let arm_k = kinematics.arm(arm).ok_or_else(|| {
             Failure::new(
@@ -413,6 +443,74 @@ impl Teleporter {
                 }
             }
             if robot_collides_in(scratch, world, Some(arm_k), touching)? {
+                let failure = collision_failure(
+                    scratch,
+                    world,
+                    FailureClass::ManipulationGoalInCollision,
+                    &format!("key pose {k}"),
+                )
+                .with_detail("arm", arm)
+                .with_detail("key-pose", k as f64);
+                let first = world.state().clone();
+                let search = Alternatives {
+                    chain,
+                    arm: arm_k,
+                    mount: &mount,
+                    target,
+                    touching,
+                    margin: *pose_margin_m,
+                    config: &config,
+                    tries: *ik_alternatives,
+                };
+                if !search.find(world, scratch, ik)? {
+                    world.set_state(first).map_err(world_failure)?;
+                    return Err(failure);
+                }
+            }
+            if let Some(trail) = trail.as_deref_mut() {
+                let q = &world.state().q;
+                trail.extend(arm_k.variables.iter().map(|&v| q[v]));
+            }
+        }
+        Ok(())
+    }
+
+    /// Carries out in `world` an arm motion planned elsewhere: puts the arm
+    /// in each configuration of `trail` (as [`Teleporter::move_arm_with`]
+    /// wrote it) and checks the robot for collisions there, with the
+    /// failures `move_arm` raises. The base and the mount (torso) must be
+    /// where they were when the motion was planned.
+    pub fn replay_arm(
+        &mut self,
+        world: &mut World,
+        arm: &str,
+        trail: &[f64],
+        touching: Option<&str>,
+    ) -> Result<(), Failure> {
+        let Teleporter {
+            statics,
+            kinematics,
+            scratch,
+            ..
+        } = self;
+        let arm_k = kinematics.arm(arm).ok_or_else(|| {
+            Failure::new(
+                FailureClass::ManipulationPoseUnreachable,
+                format!("the robot has no arm \"{arm}\""),
+            )
+        })?;
+        let touching = match touching {
+            Some(name) => Some(statics.object_index(name).map_err(world_failure)?),
+            None => None,
+        };
+        let n = arm_k.variables.len().max(1);
+        for (k, q) in trail.chunks(n).enumerate() {
+            let mut next = world.state().clone();
+            for (&v, &x) in arm_k.variables.iter().zip(q) {
+                next.q[v] = x;
+            }
+            world.set_state(next).map_err(world_failure)?;
+            if robot_collides_in(scratch, world, Some(arm_k), touching)? {
                 return Err(collision_failure(
                     scratch,
                     world,
@@ -424,6 +522,76 @@ impl Teleporter {
             }
         }
         Ok(())
+    }
+}
+
+/// The search for another IK solution of a key pose whose first one
+/// collides (see [`Teleporter::ik_alternatives`]).
+struct Alternatives<'a> {
+    chain: &'a Chain,
+    arm: &'a ArmKinematics,
+    mount: &'a Isometry3<f64>,
+    target: &'a Isometry3<f64>,
+    touching: Option<usize>,
+    margin: f64,
+    config: &'a IkConfig,
+    tries: usize,
+}
+
+impl Alternatives<'_> {
+    /// Tries up to `tries` solutions, each from a configuration drawn within
+    /// the joint limits (seeded from the key pose's IK seed, so the search is
+    /// a function of its inputs); `true` with the world in the first one
+    /// that keeps the pose margin and collides with nothing.
+    fn find(
+        &self,
+        world: &mut World,
+        scratch: &mut CollisionScratch,
+        ik: &mut IkWorkspace,
+    ) -> Result<bool, Failure> {
+        let local = self.mount.inv_mul(self.target);
+        let limits = self.chain.limits();
+        let mut start = vec![0.0; self.chain.dof()];
+        for j in 0..self.tries {
+            let seed = prospect_plan_core::derive_seed(self.config.seed, j as u64);
+            let mut rng = crate::random::Rng::new(seed);
+            for (q, l) in start.iter_mut().zip(limits) {
+                *q = match l {
+                    Some(l) => rng.uniform(l.lower, l.upper),
+                    None => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+                };
+            }
+            let config = IkConfig {
+                seed,
+                ..self.config.clone()
+            };
+            let Ok(sol) = solve_with(self.chain, &local, &start, &config, ik) else {
+                continue;
+            };
+            if self.margin > 0.0
+                && margin_holds(
+                    ik,
+                    self.margin,
+                    self.chain,
+                    self.mount,
+                    self.target,
+                    &sol.q,
+                    &config,
+                )
+                .is_err()
+            {
+                continue;
+            }
+            let mut next = world.state().clone();
+            for (&v, &x) in self.arm.variables.iter().zip(&sol.q) {
+                next.q[v] = x;
+            }
+            world.set_state(next).map_err(world_failure)?;
+            if !robot_collides_in(scratch, world, Some(self.arm), self.touching)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 }
 
@@ -599,18 +767,19 @@ impl Teleporter {
         Ok((height - current).abs())
     }
 
-    /// The objects of `object_type` that the robot's camera sees in `world`:
-    /// name, pose in `world` and distance from the camera.
+    /// The objects of `object_type` (of every type if `None`) that the
+    /// robot's camera sees in `world`: name, pose in `world` and distance
+    /// from the camera, in the static world's order.
     pub fn visible_objects(
         &mut self,
         world: &World,
-        object_type: &str,
+        object_type: Option<&str>,
     ) -> Result<Vec<(String, Isometry3<f64>, f64)>, Failure> {
         let names: Vec<String> = self
             .statics
             .objects()
             .iter()
-            .filter(|o| o.kind == object_type)
+            .filter(|o| object_type.is_none_or(|t| o.kind == t))
             .map(|o| o.name.clone())
             .collect();
         let mut seen = Vec::new();
