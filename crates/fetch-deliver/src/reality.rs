@@ -8,8 +8,16 @@
 //!
 //! The belief world is what the plans see: the robot's own configuration
 //! (its localisation and joint encoders are exact) and the objects where they
-//! were last perceived. Objects not yet perceived are not in the belief at
-//! all: they stand far below the floor until a detection places them.
+//! were perceived. Objects not yet perceived are not in the belief at
+//! all: they stand far below the floor until a detection places them. The
+//! robot tracks each object it has not moved since it last saw it: a new
+//! detection is fused with the track, weighted by the inverse of each
+//! one's variance under the scene's declared perception noise (the robot
+//! knows its sensor's precision, not its errors), and expressed in
+//! whichever of the detected frame and its half turn is nearer the track
+//! (a static object does not turn around: a flipped axis is the
+//! detector's, and the objects are symmetric under a half turn). Gripping
+//! or releasing an object ends its track.
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -36,6 +44,77 @@ pub struct SimulatedReality {
     noise: NoiseModel,
     timing: Timing,
     rng: Rng,
+    /// Per object (the static world's order): the fused estimate since the
+    /// robot last moved it, if it has seen it since.
+    tracks: Vec<Option<Track>>,
+}
+
+/// What the robot knows of a static object from its detections so far.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Track {
+    /// The fused pose.
+    pub pose: Isometry3<f64>,
+    /// The variance of each horizontal coordinate (square metres).
+    pub position_var: f64,
+    /// The variance of the yaw (square radians).
+    pub yaw_var: f64,
+}
+
+impl Track {
+    /// The track after a detection at `pose` with the variances
+    /// `position_var` and `yaw_var`: both estimates weighted by the inverse
+    /// of their variances, the detection's yaw first turned by a half turn
+    /// when that brings it nearer the track's. A variance of 0 is exact.
+    ///
+    /// ```
+    /// use nalgebra::{Isometry3, Vector3};
+    /// use prospect_fetch_deliver::reality::Track;
+    /// let t = Track { pose: Isometry3::translation(1.0, 0.0, 0.8), position_var: 1e-4, yaw_var: 1e-3 };
+    /// // An equally precise detection 2 cm off, with its axis flipped:
+    /// let seen = Isometry3::new(Vector3::new(1.02, 0.0, 0.8), Vector3::z() * std::f64::consts::PI);
+    /// let f = t.fused(&seen, 1e-4, 1e-3);
+    /// assert!((f.pose.translation.x - 1.01).abs() < 1e-12);
+    /// assert!(f.pose.rotation.angle() < 1e-9, "the flip is undone");
+    /// assert!((f.position_var - 0.5e-4).abs() < 1e-15);
+    /// ```
+    pub fn fused(&self, pose: &Isometry3<f64>, position_var: f64, yaw_var: f64) -> Track {
+        let weight = |a: f64, b: f64| {
+            if a <= 0.0 {
+                1.0
+            } else if b <= 0.0 {
+                0.0
+            } else {
+                (1.0 / a) / (1.0 / a + 1.0 / b)
+            }
+        };
+        let yaw_of = |p: &Isometry3<f64>| p.rotation.euler_angles().2;
+        let track_yaw = yaw_of(&self.pose);
+        let mut d = crate::teleport::wrap_angle(yaw_of(pose) - track_yaw);
+        if d.abs() > std::f64::consts::FRAC_PI_2 {
+            d = crate::teleport::wrap_angle(d + std::f64::consts::PI);
+        }
+        // The detection's tilt (none, for objects standing upright) is kept.
+        let (roll, pitch, _) = pose.rotation.euler_angles();
+        let wp = weight(self.position_var, position_var);
+        let wy = weight(self.yaw_var, yaw_var);
+        let (a, b) = (self.pose.translation.vector, pose.translation.vector);
+        let xy = a.xy() * wp + b.xy() * (1.0 - wp);
+        let var = |a: f64, b: f64| {
+            if a <= 0.0 || b <= 0.0 {
+                0.0
+            } else {
+                1.0 / (1.0 / a + 1.0 / b)
+            }
+        };
+        Track {
+            pose: Isometry3::from_parts(
+                Translation3::new(xy.x, xy.y, b.z),
+                UnitQuaternion::from_euler_angles(roll, pitch, track_yaw + (1.0 - wy) * d),
+            ),
+            position_var: var(self.position_var, position_var),
+            yaw_var: var(self.yaw_var, yaw_var),
+        }
+    }
 }
 
 impl SimulatedReality {
@@ -65,6 +144,7 @@ impl SimulatedReality {
         let mut teleporter = Teleporter::new(truth.statics().clone(), kinematics);
         teleporter.ik_alternatives = IK_ALTERNATIVES;
         SimulatedReality {
+            tracks: vec![None; names.len()],
             truth,
             belief,
             teleporter,
@@ -182,7 +262,20 @@ impl ProcessModules for SimulatedReality {
             if self.rng.chance(self.noise.perception.miss_probability) {
                 continue;
             }
-            let pose = self.perceived_pose(&truth, distance);
+            let seen = self.perceived_pose(&truth, distance);
+            let p = &self.noise.perception;
+            let (position_var, yaw_var) =
+                (p.position_sigma(distance).powi(2), p.yaw_sigma_rad.powi(2));
+            let track = match &self.tracks[i] {
+                Some(t) => t.fused(&seen, position_var, yaw_var),
+                None => Track {
+                    pose: seen,
+                    position_var,
+                    yaw_var,
+                },
+            };
+            self.tracks[i] = Some(track);
+            let pose = track.pose;
             self.belief
                 .set_object_pose(&name, pose)
                 .map_err(|e| Failure::new(FailureClass::Simple, e.to_string()))?;
@@ -265,15 +358,128 @@ impl ProcessModules for SimulatedReality {
         }
         self.truth.attach(object, g.tool).map_err(err)?;
         self.belief.attach(object, g.tool).map_err(err)?;
+        if let Ok(i) = self.truth.statics().object_index(object) {
+            self.tracks[i] = None;
+        }
         Ok(secs(self.timing.gripper_s))
     }
 
     fn release(&mut self, arm: &str) -> Result<Duration, Failure> {
         let g = self.teleporter.gripper(arm)?;
+        for (track, o) in self.tracks.iter_mut().zip(&self.truth.state().objects) {
+            if o.attached.is_some() {
+                *track = None;
+            }
+        }
         release_from(&mut self.truth, g.tool)?;
         release_from(&mut self.belief, g.tool)?;
         g.open_to(&mut self.truth, g.max_opening())?;
         self.sync_robot()?;
         Ok(secs(self.timing.gripper_s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::noise::PerceptionNoise;
+
+    /// A reality of the built-in breakfast with `perception` noise, the
+    /// robot looking at each object in turn.
+    fn breakfast(perception: PerceptionNoise) -> (SimulatedReality, Vec<(String, String)>) {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let noise = NoiseModel {
+            perception,
+            ..NoiseModel::default()
+        };
+        let objects = scene
+            .objects
+            .iter()
+            .map(|o| (o.name.clone(), o.object_type.clone()))
+            .collect();
+        let r = SimulatedReality::new(
+            scene.initial.fork(),
+            kinematics,
+            noise,
+            Timing::default(),
+            3,
+        );
+        (r, objects)
+    }
+
+    #[test]
+    fn a_detection_puts_every_object_in_view_into_the_belief() {
+        let (mut r, objects) = breakfast(PerceptionNoise::default());
+        let mut others_seen = 0;
+        for (name, kind) in &objects {
+            let p = r.truth.object_pose(name).unwrap().translation.vector;
+            if r.look_at(Point3::from(p)).is_err() {
+                continue;
+            }
+            let Ok((found, _)) = r.detect(kind) else {
+                continue;
+            };
+            assert!(
+                found.iter().all(|d| &d.object_type == kind),
+                "only {kind}s are reported"
+            );
+            others_seen += objects
+                .iter()
+                .filter(|(n, k)| k != kind && !found.iter().any(|d| &d.object == n))
+                .filter(|(n, _)| {
+                    r.belief.object_pose(n).unwrap().translation.z > UNKNOWN_POSE_Z + 1.0
+                })
+                .count();
+        }
+        assert!(
+            others_seen > 0,
+            "no object of another type entered the belief"
+        );
+    }
+
+    #[test]
+    fn re_detections_of_a_static_object_are_fused_and_keep_its_frame() {
+        let perception = PerceptionNoise {
+            axis_flip_probability: 0.5,
+            ..PerceptionNoise::default()
+        };
+        let (mut r, objects) = breakfast(perception);
+        let (name, kind) = objects
+            .iter()
+            .find(|(n, k)| {
+                let p = r.truth.object_pose(n).unwrap().translation.vector;
+                r.look_at(Point3::from(p)).is_ok()
+                    && r.detect(k)
+                        .is_ok_and(|(f, _)| f.iter().any(|d| &d.object == n))
+            })
+            .cloned()
+            .unwrap();
+        let i = r.truth.statics().object_index(&name).unwrap();
+        let first = r.tracks[i].unwrap();
+        let truth = r.truth.object_pose(&name).unwrap();
+        let off = |p: &Isometry3<f64>| {
+            (p.translation.vector - truth.translation.vector)
+                .xy()
+                .norm()
+        };
+        let mut last = first;
+        for _ in 0..30 {
+            r.detect(&kind).unwrap();
+            let t = r.tracks[i].unwrap();
+            assert!(
+                t.position_var < last.position_var,
+                "every detection adds information"
+            );
+            let turned = t.pose.rotation.angle_to(&first.pose.rotation);
+            assert!(turned < 0.5, "the frame flipped by {turned} rad");
+            assert_eq!(r.belief.object_pose(&name).unwrap(), t.pose);
+            last = t;
+        }
+        assert!(
+            off(&last.pose) < 0.01,
+            "31 fused detections are {} m off",
+            off(&last.pose)
+        );
     }
 }

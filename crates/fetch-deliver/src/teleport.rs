@@ -131,7 +131,7 @@ impl Kinematics {
 
 /// How many further IK solutions the process modules try for a key pose
 /// whose first solution collides (see [`Teleporter::ik_alternatives`]).
-pub const IK_ALTERNATIVES: usize = 8;
+pub const IK_ALTERNATIVES: usize = 16;
 
 /// Reusable buffers of one rollout (or one reality run): nothing here is
 /// shared between rollouts.
@@ -859,6 +859,91 @@ pub fn wrap_angle(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Tool poses around the breakfast robot's right arm, the robot at
+    /// its start, judged with and without alternative IK solutions.
+    #[test]
+    fn alternative_ik_solutions_avoid_collisions_the_first_one_hits() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let mut first = Teleporter::new(scene.statics.clone(), kinematics.clone());
+        let mut search = Teleporter::new(scene.statics.clone(), kinematics);
+        search.ik_alternatives = IK_ALTERNATIVES;
+        let b = scene.initial.state().base;
+        let mut rng = crate::random::Rng::new(11);
+        let (mut rescued, mut both) = (0, 0);
+        for i in 0..300u64 {
+            let (r, a) = (rng.uniform(0.4, 0.8), b.yaw + rng.uniform(-1.2, 0.4));
+            let target = Isometry3::new(
+                nalgebra::Vector3::new(b.x + r * a.cos(), b.y + r * a.sin(), rng.uniform(0.5, 1.1)),
+                nalgebra::Vector3::new(rng.normal(1.0), rng.normal(1.0), rng.normal(1.0)),
+            );
+            let mut w0 = scene.initial.fork();
+            let mut w1 = scene.initial.fork();
+            let r0 = first.move_arm(&mut w0, "right", &[target], None, i);
+            let r1 = search.move_arm(&mut w1, "right", &[target], None, i);
+            match (&r0, &r1) {
+                (Ok(()), Ok(())) => {
+                    both += 1;
+                    assert_eq!(w0.state().q, w1.state().q, "a free first solution is kept");
+                }
+                (Err(f), Ok(())) => {
+                    assert_eq!(f.class, FailureClass::ManipulationGoalInCollision);
+                    rescued += 1;
+                }
+                (Ok(()), Err(f)) => panic!("the search lost a free solution: {f:?}"),
+                (Err(_), Err(_)) => {}
+            }
+            if r1.is_ok() {
+                let arm = kinematics_arm(&search).cloned();
+                assert!(!search.robot_collides(&w1, arm.as_ref(), None).unwrap());
+            }
+        }
+        assert!(both > 0 && rescued > 0, "both {both}, rescued {rescued}");
+    }
+
+    fn kinematics_arm(t: &Teleporter) -> Option<&ArmKinematics> {
+        t.kinematics.arm("right")
+    }
+
+    #[test]
+    fn a_planned_arm_motion_replays_to_the_same_configuration() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let mut t = Teleporter::new(scene.statics.clone(), kinematics);
+        let b = scene.initial.state().base;
+        let mut rng = crate::random::Rng::new(5);
+        let mut replayed = 0;
+        for i in 0..50u64 {
+            let target = Isometry3::new(
+                nalgebra::Vector3::new(
+                    b.x + rng.uniform(0.3, 0.7),
+                    b.y - rng.uniform(0.0, 0.4),
+                    0.9,
+                ),
+                nalgebra::Vector3::zeros(),
+            );
+            let mut planned = scene.initial.fork();
+            let mut trail = Vec::new();
+            if t.move_arm_with(
+                &mut planned,
+                "right",
+                &[target, target],
+                None,
+                i,
+                Some(&mut trail),
+            )
+            .is_err()
+            {
+                continue;
+            }
+            let mut other = scene.initial.fork();
+            t.replay_arm(&mut other, "right", &trail, None).unwrap();
+            assert_eq!(other.state().q, planned.state().q);
+            replayed += 1;
+        }
+        assert!(replayed > 0);
+    }
 
     #[test]
     fn an_arm_that_holds_an_object_parks_in_its_carry_pose() {
