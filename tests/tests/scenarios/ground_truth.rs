@@ -70,9 +70,19 @@ fn the_belief_holds_percepts_never_the_truth() {
         assert!(off < 0.5, "seed {seed}: percept {off} m off");
         let real = reality.truth().unwrap().object_pose("milk").unwrap();
         assert!((real.translation.vector - truth.translation.vector).norm() < 1e-12);
-        // Objects not looked for stay unknown.
-        let cup = reality.belief().object_pose("cup").unwrap();
-        assert!((cup.translation.z - UNKNOWN_POSE_Z).abs() < 1e-9);
+        // Objects of other types enter the belief only as percepts, when
+        // in view (obstacles the arm plans around), else stay unknown.
+        for o in reality.belief().statics().objects() {
+            let believed = reality.belief().object_pose(&o.name).unwrap();
+            let real = reality.truth().unwrap().object_pose(&o.name).unwrap();
+            let unknown = (believed.translation.z - UNKNOWN_POSE_Z).abs() < 1e-9;
+            let off = (believed.translation.vector - real.translation.vector).norm();
+            assert!(
+                unknown || off > 1e-6,
+                "seed {seed}: {} believed at the truth",
+                o.name
+            );
+        }
         offsets.push(off);
     }
     // The percepts scatter as the noise model says (σ ≈ 4.4 cm per axis at 1.1 m).
