@@ -145,6 +145,10 @@ impl Kinematics {
     }
 }
 
+/// How many further IK solutions the process modules try for a key pose
+/// whose first solution collides (see [`Teleporter::ik_alternatives`]).
+pub const IK_ALTERNATIVES: usize = 16;
+
 /// Reusable buffers of one rollout (or one reality run): nothing here is
 /// shared between rollouts.
 pub struct Teleporter {
@@ -161,6 +165,13 @@ pub struct Teleporter {
     /// direction: the robot's expected error of perception and base
     /// placement, so that projection prefers parameters that survive it.
     pub pose_margin_m: f64,
+    /// When the IK solution of a key pose collides, how many further
+    /// solutions (IK from configurations drawn within the joint limits) to
+    /// try before the key pose fails with `manipulation-goal-in-collision`,
+    /// as a collision-aware IK does. A redundant arm reaches most poses with
+    /// its elbow up or down, and which one IK lands on otherwise depends on
+    /// the seed. 0 takes the first solution ([`Teleporter::new`]'s default).
+    pub ik_alternatives: usize,
 }
 
 impl std::fmt::Debug for Teleporter {
@@ -236,6 +247,7 @@ impl Teleporter {
         Teleporter {
             ik_config: self.ik_config.clone(),
             pose_margin_m: self.pose_margin_m,
+            ik_alternatives: self.ik_alternatives,
             ..Teleporter::new(self.statics.clone(), self.kinematics.clone())
         }
     }
@@ -252,6 +264,7 @@ impl Teleporter {
             arm_q: Vec::new(),
             ik_config: planning_ik_config(),
             pose_margin_m: 0.0,
+            ik_alternatives: 0,
         }
     }
 
@@ -335,6 +348,22 @@ impl Teleporter {
         touching: Option<&str>,
         seed: u64,
     ) -> Result<(), Failure> {
+        self.move_arm_with(world, arm, key_poses, touching, seed, None)
+    }
+
+    /// [`Teleporter::move_arm`], appending the arm's configuration at each
+    /// key pose reached to `trail` (the arm chain's variables, key pose
+    /// after key pose): a plan that [`Teleporter::replay_arm`] carries out
+    /// in another world.
+    pub fn move_arm_with(
+        &mut self,
+        world: &mut World,
+        arm: &str,
+        key_poses: &[Isometry3<f64>],
+        touching: Option<&str>,
+        seed: u64,
+        mut trail: Option<&mut Vec<f64>>,
+    ) -> Result<(), Failure> {
         // Borrowed field by field: the kinematics and the static world are
         // shared by the rollouts on every core, and cloning their `Arc`s
         // here, once per motion, bounced the reference counts between the
@@ -348,6 +377,7 @@ impl Teleporter {
             arm_q,
             ik_config,
             pose_margin_m,
+            ik_alternatives,
         } = self;
         let arm_k = kinematics.arm(arm).ok_or_else(|| {
             Failure::new(
@@ -429,6 +459,74 @@ impl Teleporter {
                 }
             }
             if robot_collides_in(scratch, world, Some(arm_k), touching)? {
+                let failure = collision_failure(
+                    scratch,
+                    world,
+                    FailureClass::ManipulationGoalInCollision,
+                    &format!("key pose {k}"),
+                )
+                .with_detail("arm", arm)
+                .with_detail("key-pose", k as f64);
+                let first = world.state().clone();
+                let search = Alternatives {
+                    chain,
+                    arm: arm_k,
+                    mount: &mount,
+                    target,
+                    touching,
+                    margin: *pose_margin_m,
+                    config: &config,
+                    tries: *ik_alternatives,
+                };
+                if !search.find(world, scratch, ik)? {
+                    world.set_state(first).map_err(world_failure)?;
+                    return Err(failure);
+                }
+            }
+            if let Some(trail) = trail.as_deref_mut() {
+                let q = &world.state().q;
+                trail.extend(arm_k.variables.iter().map(|&v| q[v]));
+            }
+        }
+        Ok(())
+    }
+
+    /// Carries out in `world` an arm motion planned elsewhere: puts the arm
+    /// in each configuration of `trail` (as [`Teleporter::move_arm_with`]
+    /// wrote it) and checks the robot for collisions there, with the
+    /// failures `move_arm` raises. The base and the mount (torso) must be
+    /// where they were when the motion was planned.
+    pub fn replay_arm(
+        &mut self,
+        world: &mut World,
+        arm: &str,
+        trail: &[f64],
+        touching: Option<&str>,
+    ) -> Result<(), Failure> {
+        let Teleporter {
+            statics,
+            kinematics,
+            scratch,
+            ..
+        } = self;
+        let arm_k = kinematics.arm(arm).ok_or_else(|| {
+            Failure::new(
+                FailureClass::ManipulationPoseUnreachable,
+                format!("the robot has no arm \"{arm}\""),
+            )
+        })?;
+        let touching = match touching {
+            Some(name) => Some(statics.object_index(name).map_err(world_failure)?),
+            None => None,
+        };
+        let n = arm_k.variables.len().max(1);
+        for (k, q) in trail.chunks(n).enumerate() {
+            let mut next = world.state().clone();
+            for (&v, &x) in arm_k.variables.iter().zip(q) {
+                next.q[v] = x;
+            }
+            world.set_state(next).map_err(world_failure)?;
+            if robot_collides_in(scratch, world, Some(arm_k), touching)? {
                 return Err(collision_failure(
                     scratch,
                     world,
@@ -440,6 +538,76 @@ impl Teleporter {
             }
         }
         Ok(())
+    }
+}
+
+/// The search for another IK solution of a key pose whose first one
+/// collides (see [`Teleporter::ik_alternatives`]).
+struct Alternatives<'a> {
+    chain: &'a Chain,
+    arm: &'a ArmKinematics,
+    mount: &'a Isometry3<f64>,
+    target: &'a Isometry3<f64>,
+    touching: Option<usize>,
+    margin: f64,
+    config: &'a IkConfig,
+    tries: usize,
+}
+
+impl Alternatives<'_> {
+    /// Tries up to `tries` solutions, each from a configuration drawn within
+    /// the joint limits (seeded from the key pose's IK seed, so the search is
+    /// a function of its inputs); `true` with the world in the first one
+    /// that keeps the pose margin and collides with nothing.
+    fn find(
+        &self,
+        world: &mut World,
+        scratch: &mut CollisionScratch,
+        ik: &mut IkWorkspace,
+    ) -> Result<bool, Failure> {
+        let local = self.mount.inv_mul(self.target);
+        let limits = self.chain.limits();
+        let mut start = vec![0.0; self.chain.dof()];
+        for j in 0..self.tries {
+            let seed = prospect_plan_core::derive_seed(self.config.seed, j as u64);
+            let mut rng = crate::random::Rng::new(seed);
+            for (q, l) in start.iter_mut().zip(limits) {
+                *q = match l {
+                    Some(l) => rng.uniform(l.lower, l.upper),
+                    None => rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+                };
+            }
+            let config = IkConfig {
+                seed,
+                ..self.config.clone()
+            };
+            let Ok(sol) = solve_with(self.chain, &local, &start, &config, ik) else {
+                continue;
+            };
+            if self.margin > 0.0
+                && margin_holds(
+                    ik,
+                    self.margin,
+                    self.chain,
+                    self.mount,
+                    self.target,
+                    &sol.q,
+                    &config,
+                )
+                .is_err()
+            {
+                continue;
+            }
+            let mut next = world.state().clone();
+            for (&v, &x) in self.arm.variables.iter().zip(&sol.q) {
+                next.q[v] = x;
+            }
+            world.set_state(next).map_err(world_failure)?;
+            if !robot_collides_in(scratch, world, Some(self.arm), self.touching)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 }
 
@@ -615,18 +783,19 @@ impl Teleporter {
         Ok((height - current).abs())
     }
 
-    /// The objects of `object_type` that the robot's camera sees in `world`:
-    /// name, pose in `world` and distance from the camera.
+    /// The objects of `object_type` (of every type if `None`) that the
+    /// robot's camera sees in `world`: name, pose in `world` and distance
+    /// from the camera, in the static world's order.
     pub fn visible_objects(
         &mut self,
         world: &World,
-        object_type: &str,
+        object_type: Option<&str>,
     ) -> Result<Vec<(String, Isometry3<f64>, f64)>, Failure> {
         let names: Vec<String> = self
             .statics
             .objects()
             .iter()
-            .filter(|o| o.kind == object_type)
+            .filter(|o| object_type.is_none_or(|t| o.kind == t))
             .map(|o| o.name.clone())
             .collect();
         let mut seen = Vec::new();
@@ -706,6 +875,91 @@ pub fn wrap_angle(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Tool poses around the breakfast robot's right arm, the robot at
+    /// its start, judged with and without alternative IK solutions.
+    #[test]
+    fn alternative_ik_solutions_avoid_collisions_the_first_one_hits() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let mut first = Teleporter::new(scene.statics.clone(), kinematics.clone());
+        let mut search = Teleporter::new(scene.statics.clone(), kinematics);
+        search.ik_alternatives = IK_ALTERNATIVES;
+        let b = scene.initial.state().base;
+        let mut rng = crate::random::Rng::new(11);
+        let (mut rescued, mut both) = (0, 0);
+        for i in 0..300u64 {
+            let (r, a) = (rng.uniform(0.4, 0.8), b.yaw + rng.uniform(-1.2, 0.4));
+            let target = Isometry3::new(
+                nalgebra::Vector3::new(b.x + r * a.cos(), b.y + r * a.sin(), rng.uniform(0.5, 1.1)),
+                nalgebra::Vector3::new(rng.normal(1.0), rng.normal(1.0), rng.normal(1.0)),
+            );
+            let mut w0 = scene.initial.fork();
+            let mut w1 = scene.initial.fork();
+            let r0 = first.move_arm(&mut w0, "right", &[target], None, i);
+            let r1 = search.move_arm(&mut w1, "right", &[target], None, i);
+            match (&r0, &r1) {
+                (Ok(()), Ok(())) => {
+                    both += 1;
+                    assert_eq!(w0.state().q, w1.state().q, "a free first solution is kept");
+                }
+                (Err(f), Ok(())) => {
+                    assert_eq!(f.class, FailureClass::ManipulationGoalInCollision);
+                    rescued += 1;
+                }
+                (Ok(()), Err(f)) => panic!("the search lost a free solution: {f:?}"),
+                (Err(_), Err(_)) => {}
+            }
+            if r1.is_ok() {
+                let arm = kinematics_arm(&search).cloned();
+                assert!(!search.robot_collides(&w1, arm.as_ref(), None).unwrap());
+            }
+        }
+        assert!(both > 0 && rescued > 0, "both {both}, rescued {rescued}");
+    }
+
+    fn kinematics_arm(t: &Teleporter) -> Option<&ArmKinematics> {
+        t.kinematics.arm("right")
+    }
+
+    #[test]
+    fn a_planned_arm_motion_replays_to_the_same_configuration() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let mut t = Teleporter::new(scene.statics.clone(), kinematics);
+        let b = scene.initial.state().base;
+        let mut rng = crate::random::Rng::new(5);
+        let mut replayed = 0;
+        for i in 0..50u64 {
+            let target = Isometry3::new(
+                nalgebra::Vector3::new(
+                    b.x + rng.uniform(0.3, 0.7),
+                    b.y - rng.uniform(0.0, 0.4),
+                    0.9,
+                ),
+                nalgebra::Vector3::zeros(),
+            );
+            let mut planned = scene.initial.fork();
+            let mut trail = Vec::new();
+            if t.move_arm_with(
+                &mut planned,
+                "right",
+                &[target, target],
+                None,
+                i,
+                Some(&mut trail),
+            )
+            .is_err()
+            {
+                continue;
+            }
+            let mut other = scene.initial.fork();
+            t.replay_arm(&mut other, "right", &trail, None).unwrap();
+            assert_eq!(other.state().q, planned.state().q);
+            replayed += 1;
+        }
+        assert!(replayed > 0);
+    }
 
     #[test]
     fn an_arm_that_holds_an_object_parks_in_its_carry_pose() {
