@@ -236,6 +236,40 @@ fn robot_collides_in(
     Ok(scratch.pairs().iter().any(|p| !allowed(p.a, p.b)))
 }
 
+/// Whether a pair of the last collision query on `scratch` involves the
+/// gripper of `arm` or an object attached to it (contacts of the gripper
+/// with `touching` excepted): bodies whose pose the key pose fixes.
+fn gripper_side_collides(
+    scratch: &CollisionScratch,
+    world: &World,
+    arm: &ArmKinematics,
+    touching: Option<usize>,
+) -> bool {
+    let held = |o: usize| {
+        world
+            .state()
+            .objects
+            .get(o)
+            .and_then(|s| s.attached.as_ref())
+            .is_some_and(|a| arm.gripper_links.contains(&a.link))
+    };
+    let fixed = |b: Body| match b {
+        Body::RobotLink(l) => arm.gripper_links.contains(&l),
+        Body::Object(o) => held(o),
+        Body::Environment(_) => false,
+    };
+    let excused = |a: Body, b: Body| match (a, b) {
+        (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
+            Some(o) == touching && arm.gripper_links.contains(&l)
+        }
+        _ => false,
+    };
+    scratch
+        .pairs()
+        .iter()
+        .any(|p| !excused(p.a, p.b) && (fixed(p.a) || fixed(p.b)))
+}
+
 fn world_failure(e: WorldError) -> Failure {
     Failure::new(FailureClass::Simple, format!("world: {e}"))
 }
@@ -467,6 +501,12 @@ impl Teleporter {
                 )
                 .with_detail("arm", arm)
                 .with_detail("key-pose", k as f64);
+                // Another arm configuration moves the links before the
+                // gripper, not the gripper or what it holds: when one of
+                // those collides, no alternative can help.
+                if gripper_side_collides(scratch, world, arm_k, touching) {
+                    return Err(failure);
+                }
                 let first = world.state().clone();
                 let search = Alternatives {
                     chain,
