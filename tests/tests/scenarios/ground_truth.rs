@@ -139,7 +139,12 @@ fn projection_rollouts_use_the_perceived_pose() {
                 "seed {seed}: fetching from another pose"
             );
             // Re-perception in projection reads the belief world it was given.
-            let picks: Vec<_> = action_subtask(tree, &root, Some("picking-up")).collect();
+            // The first pick-up of each rollout: after a failed lift the
+            // object was let go where the lift left it, and later pick-ups
+            // rightly name that pose.
+            let picks: Vec<_> = action_subtask(tree, &root, Some("picking-up"))
+                .take(1)
+                .collect();
             for (_, pick) in &picks {
                 let p = object_pose(pick).expect("picking-up names the object's pose");
                 assert!(

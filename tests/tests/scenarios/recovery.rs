@@ -465,7 +465,9 @@ fn a_robot_that_cannot_drive_with_what_it_holds_puts_it_down_where_it_stands() {
         "action_subtask(_, putting-down, P), task_outcome(P, succeeded)",
         "P",
     );
-    assert_eq!(put.len(), 1, "{}", r.tree);
+    // The cereal box is put down (a later transport may fail the same way
+    // and put its object down too).
+    assert!(!put.is_empty(), "{}", r.tree);
     for t in &r.transports[3..] {
         assert!(
             t.held_at_start.is_empty(),
