@@ -159,7 +159,7 @@ pub fn project(
             domain.scene.timing.clone(),
             derive_seed(id.seed, 0),
         )
-        .with_pose_margin(settings.pose_margin_m)
+        .with_pose_margin(margin_of(settings, id.index))
         .with_deadline(id.deadline);
         let (pm, observer): (Box<dyn ProcessModules>, _) = match recorder {
             None => (Box::new(pm), None),
@@ -199,6 +199,36 @@ pub fn project(
         object: object.get_symbol("name").unwrap_or("?").to_owned(),
         cost_function: settings.cost.name().to_owned(),
         record,
+    }
+}
+
+/// The pose margin of rollout `index`: the settings' margin, except in the
+/// last batch of several, which runs only when no earlier rollout succeeded
+/// and then accepts any reachable pose (a choice that may not survive
+/// reality's error is better than none).
+///
+/// ```
+/// use prospect_fetch_deliver::ProjectionSettings;
+/// use prospect_fetch_deliver::projected::margin_of;
+/// let s = ProjectionSettings { rollouts: 4, max_rollouts: 16, ..ProjectionSettings::default() };
+/// assert_eq!(margin_of(&s, 0), s.pose_margin_m);
+/// assert_eq!(margin_of(&s, 11), s.pose_margin_m);
+/// assert_eq!(margin_of(&s, 12), 0.0);
+/// let paper = ProjectionSettings { rollouts: 4, max_rollouts: 4, ..s };
+/// assert_eq!(margin_of(&paper, 3), paper.pose_margin_m);
+/// let uneven = ProjectionSettings { rollouts: 4, max_rollouts: 10, ..s };
+/// assert_eq!(margin_of(&uneven, 7), uneven.pose_margin_m);
+/// assert_eq!(margin_of(&uneven, 8), 0.0);
+/// ```
+pub fn margin_of(settings: &ProjectionSettings, index: usize) -> f64 {
+    let batch = settings.rollouts.max(1);
+    // Where the last batch starts: batches of `batch`, the last one cut at
+    // `max_rollouts`.
+    let last = settings.max_rollouts.saturating_sub(1) / batch * batch;
+    if settings.max_rollouts > batch && index >= last {
+        0.0
+    } else {
+        settings.pose_margin_m
     }
 }
 

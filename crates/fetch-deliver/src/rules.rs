@@ -380,25 +380,44 @@ fn pick_reaches(
 ) -> Option<Vec<Reach>> {
     let object = scene_object(agent, d)?;
     let at = from_desig(pose);
-    Some(
-        agent
-            .domain
-            .kinematics
-            .arms
-            .iter()
-            .flat_map(|a| {
-                object.grasps.iter().map(|&grasp| {
-                    let k = pick_poses(object, &at, grasp);
-                    Reach {
-                        arm: a.name.clone(),
-                        grasp,
-                        tool: k.grasp,
-                        keys: vec![k.pre_grasp, k.grasp, k.lift],
-                    }
-                })
+    let all: Vec<Reach> = agent
+        .domain
+        .kinematics
+        .arms
+        .iter()
+        .flat_map(|a| {
+            object.grasps.iter().map(|&grasp| {
+                let k = pick_poses(object, &at, grasp);
+                Reach {
+                    arm: a.name.clone(),
+                    grasp,
+                    tool: k.grasp,
+                    keys: vec![k.pre_grasp, k.grasp, k.lift],
+                }
             })
-            .collect(),
-    )
+        })
+        .collect();
+    // `(for-grasps [[arm grasp] ...])`: only those, when the object has any.
+    let wanted: Vec<(String, String)> = d
+        .get("for-grasps")
+        .and_then(Value::as_list)
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|pair| match pair.as_list()? {
+            [a, g] => Some((a.as_symbol()?.to_owned(), g.as_symbol()?.to_owned())),
+            _ => None,
+        })
+        .collect();
+    let some: Vec<Reach> = all
+        .iter()
+        .filter(|r| {
+            wanted
+                .iter()
+                .any(|(a, g)| *a == r.arm && g == r.grasp.as_str())
+        })
+        .cloned()
+        .collect();
+    Some(if some.is_empty() { all } else { some })
 }
 
 /// The tool pose of placing the object of location `d`, held with its arm

@@ -42,6 +42,12 @@ pub(super) async fn fetching(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .get_designator("pick-up-action")
         .cloned()
         .unwrap_or_else(|| Designator::action("picking-up"));
+    // Base locations from the reachability map are drawn for the arms and
+    // grasps that picking will try first.
+    let location = match pick_up.get("suggested-grasps") {
+        Some(pairs) if !location.has("for-grasps") => location.with("for-grasps", pairs.clone()),
+        _ => location,
+    };
     let mut loc = ctx
         .reference(&location)
         .map_err(|f| f.escalate(FailureClass::ObjectUnfetchable, "no base location"))?;
