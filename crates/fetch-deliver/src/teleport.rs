@@ -341,19 +341,27 @@ impl Teleporter {
                 format!("base goal: {e}"),
             )
         })?;
+        // With a pose margin (projection), the robot must also stay that far
+        // from everything: reality's base lands within its error of the goal.
         let query = CollisionQuery {
             self_collision: false,
+            margin: self.pose_margin_m as f32,
             ..CollisionQuery::robot()
         };
         if world
             .check(&mut self.scratch, &query)
             .map_err(world_failure)?
         {
+            let what = if self.pose_margin_m > 0.0 {
+                format!("base goal within {:.2} m of", self.pose_margin_m)
+            } else {
+                "base goal".to_owned()
+            };
             return Err(collision_failure(
                 &self.scratch,
                 world,
                 FailureClass::NavigationGoalInCollision,
-                "base goal",
+                &what,
             ));
         }
         Ok(())
