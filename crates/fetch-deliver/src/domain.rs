@@ -59,10 +59,12 @@ pub struct ProjectionSettings {
     /// (the paper's policy).
     pub reproject: Option<(f64, f64)>,
     /// Rollouts accept a key pose only if it stays reachable with the target
-    /// moved this far (metres) in each horizontal direction: the robot's
+    /// moved this far (metres) in each horizontal direction, and a base goal
+    /// only if the robot stays this far from everything: the robot's
     /// expected error of perception and base placement, so that the chosen
-    /// parameters survive it in reality. 0 accepts any reachable pose (the
-    /// paper's projection).
+    /// parameters survive it in reality. The last batch of several runs
+    /// without it ([`margin_of`](crate::projected::margin_of)). 0 accepts
+    /// any reachable pose (the paper's projection).
     pub pose_margin_m: f64,
     /// A wall-clock budget for the whole projection, for a robot that must
     /// decide in time: a rollout still running when it passes fails at its

@@ -352,17 +352,38 @@ impl Teleporter {
             .check(&mut self.scratch, &query)
             .map_err(world_failure)?
         {
-            let what = if self.pose_margin_m > 0.0 {
-                format!("base goal within {:.2} m of", self.pose_margin_m)
-            } else {
-                "base goal".to_owned()
-            };
-            return Err(collision_failure(
+            // Within the margin only, or in collision: the failure says which.
+            let within_margin_only = self.pose_margin_m > 0.0
+                && !world
+                    .check(
+                        &mut self.scratch,
+                        &CollisionQuery {
+                            margin: 0.0,
+                            ..query
+                        },
+                    )
+                    .map_err(world_failure)?;
+            if within_margin_only {
+                // The pairs of the margin query, for the failure's details.
+                world
+                    .check(&mut self.scratch, &query)
+                    .map_err(world_failure)?;
+            }
+            let failure = collision_failure(
                 &self.scratch,
                 world,
                 FailureClass::NavigationGoalInCollision,
-                &what,
-            ));
+                if within_margin_only {
+                    "base goal within the pose margin"
+                } else {
+                    "base goal"
+                },
+            );
+            return Err(if within_margin_only {
+                failure.with_detail("margin", self.pose_margin_m)
+            } else {
+                failure
+            });
         }
         Ok(())
     }
@@ -923,6 +944,48 @@ pub fn wrap_angle(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Driving from the start towards +x until the robot first touches
+    /// something, and stopping 2 cm short of that: the goal is free, but
+    /// within a 5 cm pose margin, which projection's teleporter refuses
+    /// with the margin in the failure's details.
+    #[test]
+    fn a_base_goal_within_the_pose_margin_fails_and_says_so() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let mut exact = Teleporter::new(scene.statics.clone(), kinematics.clone());
+        let mut margin = Teleporter::new(scene.statics.clone(), kinematics);
+        margin.pose_margin_m = 0.05;
+        let b = scene.initial.state().base;
+        let mut world = scene.initial.fork();
+        let (mut free, mut hit) = (0.0, 0.0);
+        for k in 1..=400 {
+            let d = f64::from(k) * 0.01;
+            if exact.place_base(&mut world, b.x + d, b.y, b.yaw).is_err() {
+                hit = d;
+                break;
+            }
+            free = d;
+        }
+        assert!(hit > 0.0, "nothing within 4 m along +x");
+        // Bisect the free side down to a millimetre.
+        while hit - free > 1e-3 {
+            let mid = 0.5 * (free + hit);
+            if exact.place_base(&mut world, b.x + mid, b.y, b.yaw).is_ok() {
+                free = mid;
+            } else {
+                hit = mid;
+            }
+        }
+        let goal = b.x + free - 0.02;
+        assert!(exact.place_base(&mut world, goal, b.y, b.yaw).is_ok());
+        let f = margin.place_base(&mut world, goal, b.y, b.yaw).unwrap_err();
+        assert_eq!(f.class, FailureClass::NavigationGoalInCollision);
+        assert!(f.details.extra.iter().any(|(k, _)| k == "margin"), "{f:?}");
+        // In collision, the failure is a collision, not a margin.
+        let f = margin.place_base(&mut world, b.x + hit + 0.01, b.y, b.yaw).unwrap_err();
+        assert!(!f.details.extra.iter().any(|(k, _)| k == "margin"), "{f:?}");
+    }
 
     /// Tool poses around the breakfast robot's right arm, the robot at
     /// its start, judged with and without alternative IK solutions.

@@ -409,7 +409,8 @@ fn a_failed_delivery_puts_the_object_down_and_frees_the_hand() {
 /// A regression: TIAGo's parked arm collides with the cereal box it holds,
 /// so it can drive nowhere with it; putting down then places it from where
 /// the robot stands, and the bowl and the spoon after it are fetched with
-/// the hand free (breakfast_tiago, the first such seed, with projection). TIAGo's
+/// the hand free (breakfast_tiago, the first such seed, without projection:
+/// projection finds grasps whose parked arm clears the box). TIAGo's
 /// description has a carry pose that avoids this, so the test takes it out.
 #[test]
 fn a_robot_that_cannot_drive_with_what_it_holds_puts_it_down_where_it_stands() {
@@ -450,13 +451,7 @@ fn a_robot_that_cannot_drive_with_what_it_holds_puts_it_down_where_it_stands() {
     let domain = prospect_fetch_deliver::Domain::new(scene).unwrap();
     // The first seed whose cereal box is undeliverable.
     let r = (0..40)
-        .map(|seed| {
-            run_scenario(
-                &domain,
-                RunOptions::new(seed).projecting(Some(ProjectionSettings::default())),
-            )
-            .unwrap()
-        })
+        .map(|seed| run_scenario(&domain, RunOptions::new(seed)).unwrap())
         .find(|r| r.transports[2].failure.as_deref() == Some("object-undeliverable"))
         .expect("no seed in 0..40 leaves the cereal box undeliverable");
     assert_eq!(r.transports[2].object, "breakfast_cereal");

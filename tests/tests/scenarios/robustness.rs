@@ -78,7 +78,12 @@ fn projected_navigation_never_drives_into_collision() {
                     if node.name == "going" {
                         navigations += 1;
                     }
-                    if let Some(f) = node.raised_failure() {
+                    // Projection keeps a margin round the base goal: a goal
+                    // within it fails with the margin in its details, which
+                    // is not a drive into collision.
+                    if let Some(f) = node.raised_failure()
+                        && !f.details.extra.iter().any(|(k, _)| k == "margin")
+                    {
                         assert_ne!(
                             f.class,
                             FailureClass::NavigationGoalInCollision,
