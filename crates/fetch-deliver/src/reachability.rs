@@ -28,7 +28,7 @@ use crate::grasp::Grasp;
 use crate::random::Rng;
 
 /// Joint samples per arm.
-pub const SAMPLES_PER_ARM: usize = 60_000;
+pub const SAMPLES_PER_ARM: usize = 200_000;
 
 /// A sample belongs to a family when its up direction is within this angle
 /// (radians) of the family's.
