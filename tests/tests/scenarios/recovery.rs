@@ -43,7 +43,10 @@ fn run(case: &Hopeless, seed: u64, projection: bool) -> ScenarioRun {
 fn blocked_base_location_leads_to_relocation() {
     let domain = common::domain("blocked_base");
     let mut relocated = 0;
-    for seed in SEEDS {
+    // Whether a drive ends against a crate is up to the base error and the
+    // base sampling: twelve seeds give several such runs.
+    let seeds = 1..=12u64;
+    for seed in seeds.clone() {
         let run = run_scenario(&domain, RunOptions::new(seed)).unwrap();
         let tree = &run.tree;
         // Navigations of fetching whose goal collided ...
@@ -99,7 +102,7 @@ fn blocked_base_location_leads_to_relocation() {
     assert!(
         relocated >= 2,
         "only {relocated} of {} runs relocated after a blocked base location",
-        SEEDS.len()
+        seeds.count()
     );
 }
 
