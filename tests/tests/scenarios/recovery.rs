@@ -12,8 +12,6 @@ use prospect_plan_core::{FailureClass, Status};
 
 use crate::common::{self, designator_of, failure_of, get, rows, task_of, tasks};
 
-const SEEDS: [u64; 3] = [1, 2, 3];
-
 /// A small projection, so that the with-projection runs stay quick.
 fn small_projection() -> ProjectionSettings {
     ProjectionSettings {
