@@ -983,7 +983,9 @@ mod tests {
         assert_eq!(f.class, FailureClass::NavigationGoalInCollision);
         assert!(f.details.extra.iter().any(|(k, _)| k == "margin"), "{f:?}");
         // In collision, the failure is a collision, not a margin.
-        let f = margin.place_base(&mut world, b.x + hit + 0.01, b.y, b.yaw).unwrap_err();
+        let f = margin
+            .place_base(&mut world, b.x + hit + 0.01, b.y, b.yaw)
+            .unwrap_err();
         assert!(!f.details.extra.iter().any(|(k, _)| k == "margin"), "{f:?}");
     }
 
