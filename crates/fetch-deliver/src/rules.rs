@@ -128,7 +128,7 @@ fn reach_candidates(agent: &Agent, reaches: &[Reach]) -> ReachCandidates {
 /// the key poses, and which `accept`s; `None` after [`COSTMAP_TRIES`].
 fn draw_from_map<'c>(
     agent: &Agent,
-    candidates: &'c ReachCandidates,
+    candidates: &'c [(Reach, crate::reachability::BaseCandidates)],
     rng: &mut crate::random::Rng,
     mut accept: impl FnMut(BasePose) -> bool,
 ) -> Option<(BasePose, &'c Reach)> {
@@ -177,32 +177,47 @@ fn base_stream(d: &Designator, region: Region, count: u32, seed: u64) -> Solutio
         let scratch = scratch.get_or_insert_with(|| agent.domain.scene.statics.scratch());
         let mut footprint = ParkedFootprint::new(&mut parked, agent, scratch);
         let (plan, radius) = (&agent.domain.floor_plan, agent.domain.footprint);
-        let ring = match &region {
-            Region::Ring(ring) => ring,
-            Region::Reach(reaches, ring) => {
-                let candidates = candidates.get_or_insert_with(|| reach_candidates(agent, reaches));
-                if !candidates.is_empty()
-                    && rng.uniform(0.0, 1.0) < MAP_SHARE
-                    && let Some((b, reach)) =
-                        draw_from_map(agent, candidates, &mut rng, |b| footprint.is_free(b))
-                {
-                    let with = Value::List(vec![
-                        Value::symbol(&reach.arm),
-                        Value::symbol(reach.grasp.as_str()),
-                    ]);
-                    return Some(
-                        d.clone()
-                            .with("pose", base_to_desig(b))
-                            .with("reaching-with", with),
-                    );
-                }
-                ring
-            }
+        let (ring, reaches) = match &region {
+            Region::Ring(ring) => (ring, None),
+            Region::Reach(reaches, ring) => (ring, Some(reaches)),
         };
-        let b = ring.sample_where(plan, radius, &mut rng, COSTMAP_TRIES, |b| {
-            footprint.is_free(b)
-        })?;
-        Some(d.clone().with("pose", base_to_desig(b)))
+        let candidates = match reaches {
+            Some(reaches) => {
+                &candidates.get_or_insert_with(|| reach_candidates(agent, reaches))[..]
+            }
+            None => &[],
+        };
+        // The map first for MAP_SHARE of the draws, the ring first for the
+        // others; when the first finds no free base, the other is tried.
+        let map_first = !candidates.is_empty() && rng.uniform(0.0, 1.0) < MAP_SHARE;
+        let from_map = |rng: &mut crate::random::Rng, footprint: &mut ParkedFootprint<'_>| {
+            let (b, reach) = draw_from_map(agent, candidates, rng, |b| footprint.is_free(b))?;
+            let with = Value::List(vec![
+                Value::symbol(&reach.arm),
+                Value::symbol(reach.grasp.as_str()),
+            ]);
+            Some(
+                d.clone()
+                    .with("pose", base_to_desig(b))
+                    .with("reaching-with", with),
+            )
+        };
+        let from_ring = |rng: &mut crate::random::Rng, footprint: &mut ParkedFootprint<'_>| {
+            let b =
+                ring.sample_where(plan, radius, rng, COSTMAP_TRIES, |b| footprint.is_free(b))?;
+            Some(d.clone().with("pose", base_to_desig(b)))
+        };
+        if map_first {
+            from_map(&mut rng, &mut footprint).or_else(|| from_ring(&mut rng, &mut footprint))
+        } else {
+            from_ring(&mut rng, &mut footprint).or_else(|| {
+                if candidates.is_empty() {
+                    None
+                } else {
+                    from_map(&mut rng, &mut footprint)
+                }
+            })
+        }
     })
 }
 
