@@ -214,7 +214,7 @@ pub fn project(
 /// assert_eq!(margin_of(&s, 0), s.pose_margin_m);
 /// assert_eq!(margin_of(&s, 11), s.pose_margin_m);
 /// assert_eq!(margin_of(&s, 12), 0.0);
-/// let paper = ProjectionSettings { rollouts: 4, max_rollouts: 4, ..s };
+/// let paper = ProjectionSettings { rollouts: 4, max_rollouts: 4, ..s.clone() };
 /// assert_eq!(margin_of(&paper, 3), paper.pose_margin_m);
 /// let uneven = ProjectionSettings { rollouts: 4, max_rollouts: 10, ..s };
 /// assert_eq!(margin_of(&uneven, 7), uneven.pose_margin_m);
