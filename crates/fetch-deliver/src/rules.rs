@@ -413,16 +413,7 @@ fn pick_reaches(
         })
         .collect();
     // `(for-grasps [[arm grasp] ...])`: only those, when the object has any.
-    let wanted: Vec<(String, String)> = d
-        .get("for-grasps")
-        .and_then(Value::as_list)
-        .unwrap_or_default()
-        .iter()
-        .filter_map(|pair| match pair.as_list()? {
-            [a, g] => Some((a.as_symbol()?.to_owned(), g.as_symbol()?.to_owned())),
-            _ => None,
-        })
-        .collect();
+    let wanted = arm_grasp_pairs(d, "for-grasps");
     let some: Vec<Reach> = all
         .iter()
         .filter(|r| {
@@ -506,6 +497,20 @@ fn surface_points(d: &Designator, surface: String, count: u32) -> Solutions<Agen
             prospect_designators::Pose::from_position([x, y, z + 0.05]),
         ))
     })
+}
+
+/// The `[[arm grasp] ...]` pairs stored under `key` of `d` (none when the
+/// key is absent or holds something else).
+fn arm_grasp_pairs(d: &Designator, key: &str) -> Vec<(String, String)> {
+    d.get(key)
+        .and_then(Value::as_list)
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|pair| match pair.as_list()? {
+            [a, g] => Some((a.as_symbol()?.to_owned(), g.as_symbol()?.to_owned())),
+            _ => None,
+        })
+        .collect()
 }
 
 /// The object a description names, as the scene knows it.
@@ -602,16 +607,7 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         combos.insert(0, first);
     }
     // Suggestions first, in their order: `(suggested-grasps [[arm grasp] ...])`.
-    let suggested: Vec<(String, String)> = d
-        .get("suggested-grasps")
-        .and_then(Value::as_list)
-        .unwrap_or_default()
-        .iter()
-        .filter_map(|pair| match pair.as_list()? {
-            [a, g] => Some((a.as_symbol()?.to_owned(), g.as_symbol()?.to_owned())),
-            _ => None,
-        })
-        .collect();
+    let suggested = arm_grasp_pairs(d, "suggested-grasps");
     if !suggested.is_empty() {
         // Only the suggestions, in their order (fetching drops them when
         // they keep failing at other base locations). A robot without a

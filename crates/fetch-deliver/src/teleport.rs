@@ -270,6 +270,27 @@ fn gripper_side_collides(
         .any(|p| !excused(p.a, p.b) && (fixed(p.a) || fixed(p.b)))
 }
 
+/// The arm called `arm` and the index of the object `touching` names, or
+/// the failure of a motion that names either wrongly.
+fn resolve_arm<'k>(
+    kinematics: &'k Kinematics,
+    statics: &StaticWorld,
+    arm: &str,
+    touching: Option<&str>,
+) -> Result<(&'k ArmKinematics, Option<usize>), Failure> {
+    let arm_k = kinematics.arm(arm).ok_or_else(|| {
+        Failure::new(
+            FailureClass::ManipulationPoseUnreachable,
+            format!("the robot has no arm \"{arm}\""),
+        )
+    })?;
+    let touching = match touching {
+        Some(name) => Some(statics.object_index(name).map_err(world_failure)?),
+        None => None,
+    };
+    Ok((arm_k, touching))
+}
+
 fn world_failure(e: WorldError) -> Failure {
     Failure::new(FailureClass::Simple, format!("world: {e}"))
 }
@@ -442,16 +463,7 @@ impl Teleporter {
             pose_margin_m,
             ik_alternatives,
         } = self;
-        let arm_k = kinematics.arm(arm).ok_or_else(|| {
-            Failure::new(
-                FailureClass::ManipulationPoseUnreachable,
-                format!("the robot has no arm \"{arm}\""),
-            )
-        })?;
-        let touching = match touching {
-            Some(name) => Some(statics.object_index(name).map_err(world_failure)?),
-            None => None,
-        };
+        let (arm_k, touching) = resolve_arm(kinematics, statics, arm, touching)?;
         let chain = &statics.robot().arms()[arm_k.index].chain;
         for (k, target) in key_poses.iter().enumerate() {
             let state = world.state();
@@ -578,16 +590,7 @@ impl Teleporter {
             scratch,
             ..
         } = self;
-        let arm_k = kinematics.arm(arm).ok_or_else(|| {
-            Failure::new(
-                FailureClass::ManipulationPoseUnreachable,
-                format!("the robot has no arm \"{arm}\""),
-            )
-        })?;
-        let touching = match touching {
-            Some(name) => Some(statics.object_index(name).map_err(world_failure)?),
-            None => None,
-        };
+        let (arm_k, touching) = resolve_arm(kinematics, statics, arm, touching)?;
         let n = arm_k.variables.len().max(1);
         for (k, q) in trail.chunks(n).enumerate() {
             let mut next = world.state().clone();
