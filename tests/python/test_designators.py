@@ -91,8 +91,12 @@ def test_resolve_base_locations(scene: prospect.Scene) -> None:
         assert g.is_grounded and g.solution_index == i and g.first == loc
         base = g["pose"]
         distance = np.linalg.norm(base[:2, 3] - milk["pose"][:2, 3])
-        assert 0.4 <= distance <= 0.9, distance  # the pick ring around the object
-        assert [k for k, _ in g.inferred()] == ["pose"]
+        # From the ring around the object (0.45-0.85 m) or from the arms'
+        # reachability map (within an arm's length), which also says for
+        # which arm and grasp.
+        assert 0.3 <= distance <= 1.2, distance
+        inferred = [k for k, _ in g.inferred()]
+        assert inferred in (["pose"], ["pose", "reaching-with"]), inferred
     assert scene.resolve(loc, n=4, seed=3) == groundings  # seeded
     assert len({str(g) for g in groundings}) == 4
 
