@@ -95,8 +95,9 @@ struct Reach {
 
 /// Where a stream of base locations draws from: a ring around a point, or
 /// for the tool poses of several arms and grasps the arms' reachability map
-/// and the ring, [`MAP_SHARE`] of the draws from the map (all from the ring
-/// when the map reaches none of the poses, or none of its draws is free).
+/// and the ring, the map first for [`MAP_SHARE`] of the draws and the ring
+/// first for the others, the second tried when the first finds no free
+/// base (the ring alone when the map reaches none of the poses).
 enum Region {
     Ring(Ring),
     Reach(Vec<Reach>, Ring),
@@ -132,12 +133,12 @@ fn draw_from_map<'c>(
     rng: &mut crate::random::Rng,
     mut accept: impl FnMut(BasePose) -> bool,
 ) -> Option<(BasePose, &'c Reach)> {
+    let last = candidates.len().checked_sub(1)?;
     let domain = &agent.domain;
     let (plan, radius) = (&domain.floor_plan, domain.footprint);
     let robot = domain.scene.statics.robot();
     for _ in 0..COSTMAP_TRIES {
-        let k = ((rng.uniform(0.0, 1.0) * candidates.len() as f64) as usize)
-            .min(candidates.len().checked_sub(1)?);
+        let k = ((rng.uniform(0.0, 1.0) * candidates.len() as f64) as usize).min(last);
         let (reach, c) = candidates.get(k)?;
         let Some(b) = domain.reachability.draw(c, rng) else {
             continue;
@@ -210,13 +211,8 @@ fn base_stream(d: &Designator, region: Region, count: u32, seed: u64) -> Solutio
         if map_first {
             from_map(&mut rng, &mut footprint).or_else(|| from_ring(&mut rng, &mut footprint))
         } else {
-            from_ring(&mut rng, &mut footprint).or_else(|| {
-                if candidates.is_empty() {
-                    None
-                } else {
-                    from_map(&mut rng, &mut footprint)
-                }
-            })
+            // Without candidates the map draws nothing (and no random number).
+            from_ring(&mut rng, &mut footprint).or_else(|| from_map(&mut rng, &mut footprint))
         }
     })
 }
@@ -395,35 +391,33 @@ fn pick_reaches(
 ) -> Option<Vec<Reach>> {
     let object = scene_object(agent, d)?;
     let at = from_desig(pose);
-    let all: Vec<Reach> = agent
-        .domain
-        .kinematics
-        .arms
-        .iter()
-        .flat_map(|a| {
-            object.grasps.iter().map(|&grasp| {
+    // `(for-grasps [[arm grasp] ...])`: only those, when the object has any.
+    let wanted = arm_grasp_pairs(d, "for-grasps");
+    let combos = || {
+        agent
+            .domain
+            .kinematics
+            .arms
+            .iter()
+            .flat_map(|a| object.grasps.iter().map(move |&g| (a.name.as_str(), g)))
+    };
+    let is_wanted =
+        |(a, g): &(&str, Grasp)| wanted.iter().any(|(wa, wg)| wa == a && wg == g.as_str());
+    let only_wanted = combos().any(|c| is_wanted(&c));
+    Some(
+        combos()
+            .filter(|c| !only_wanted || is_wanted(c))
+            .map(|(arm, grasp)| {
                 let k = pick_poses(object, &at, grasp);
                 Reach {
-                    arm: a.name.clone(),
+                    arm: arm.to_owned(),
                     grasp,
                     tool: k.grasp,
                     keys: vec![k.pre_grasp, k.grasp, k.lift],
                 }
             })
-        })
-        .collect();
-    // `(for-grasps [[arm grasp] ...])`: only those, when the object has any.
-    let wanted = arm_grasp_pairs(d, "for-grasps");
-    let some: Vec<Reach> = all
-        .iter()
-        .filter(|r| {
-            wanted
-                .iter()
-                .any(|(a, g)| *a == r.arm && g == r.grasp.as_str())
-        })
-        .cloned()
-        .collect();
-    Some(if some.is_empty() { all } else { some })
+            .collect(),
+    )
 }
 
 /// The tool pose of placing the object of location `d`, held with its arm

@@ -54,6 +54,27 @@ pub struct Kinematics {
     pub floor_plan: Option<Arc<crate::costmap::FloorPlan>>,
 }
 
+impl ArmKinematics {
+    /// Whether the arm's gripper holds `object`.
+    fn holds(&self, object: &prospect_world::ObjectState) -> bool {
+        object
+            .attached
+            .as_ref()
+            .is_some_and(|a| self.gripper_links.contains(&a.link))
+    }
+
+    /// Whether the pair `a`, `b` is the arm's gripper touching the object
+    /// `touching`: the contact a grasp is made of, which is no collision.
+    fn grasp_contact(&self, touching: Option<usize>, a: Body, b: Body) -> bool {
+        match (a, b) {
+            (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
+                Some(o) == touching && self.gripper_links.contains(&l)
+            }
+            _ => false,
+        }
+    }
+}
+
 impl Kinematics {
     /// Resolves every arm of the robot of `statics`.
     pub fn new(statics: &StaticWorld) -> Result<Kinematics, FetchDeliverError> {
@@ -125,11 +146,7 @@ impl Kinematics {
     pub fn park(&self, state: &mut prospect_world::WorldState) -> bool {
         let mut moved = false;
         for k in &self.arms {
-            let holding = state.objects.iter().any(|o| {
-                o.attached
-                    .as_ref()
-                    .is_some_and(|a| k.gripper_links.contains(&a.link))
-            });
+            let holding = state.objects.iter().any(|o| k.holds(o));
             let pose = if holding && !k.carry.is_empty() {
                 &k.carry
             } else {
@@ -224,16 +241,13 @@ fn robot_collides_in(
     {
         return Ok(false);
     }
-    let (Some(arm), Some(obj)) = (arm, touching) else {
+    let (Some(arm), Some(_)) = (arm, touching) else {
         return Ok(true);
     };
-    let allowed = |a: Body, b: Body| match (a, b) {
-        (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
-            o == obj && arm.gripper_links.contains(&l)
-        }
-        _ => false,
-    };
-    Ok(scratch.pairs().iter().any(|p| !allowed(p.a, p.b)))
+    Ok(scratch
+        .pairs()
+        .iter()
+        .any(|p| !arm.grasp_contact(touching, p.a, p.b)))
 }
 
 /// Whether a pair of the last collision query on `scratch` involves the
@@ -245,29 +259,15 @@ fn gripper_side_collides(
     arm: &ArmKinematics,
     touching: Option<usize>,
 ) -> bool {
-    let held = |o: usize| {
-        world
-            .state()
-            .objects
-            .get(o)
-            .and_then(|s| s.attached.as_ref())
-            .is_some_and(|a| arm.gripper_links.contains(&a.link))
-    };
     let fixed = |b: Body| match b {
         Body::RobotLink(l) => arm.gripper_links.contains(&l),
-        Body::Object(o) => held(o),
+        Body::Object(o) => world.state().objects.get(o).is_some_and(|o| arm.holds(o)),
         Body::Environment(_) => false,
-    };
-    let excused = |a: Body, b: Body| match (a, b) {
-        (Body::RobotLink(l), Body::Object(o)) | (Body::Object(o), Body::RobotLink(l)) => {
-            Some(o) == touching && arm.gripper_links.contains(&l)
-        }
-        _ => false,
     };
     scratch
         .pairs()
         .iter()
-        .any(|p| !excused(p.a, p.b) && (fixed(p.a) || fixed(p.b)))
+        .any(|p| !arm.grasp_contact(touching, p.a, p.b) && (fixed(p.a) || fixed(p.b)))
 }
 
 /// The arm called `arm` and the index of the object `touching` names, or
@@ -373,38 +373,32 @@ impl Teleporter {
             .check(&mut self.scratch, &query)
             .map_err(world_failure)?
         {
-            // Within the margin only, or in collision: the failure says which.
-            let within_margin_only = self.pose_margin_m > 0.0
-                && !world
-                    .check(
-                        &mut self.scratch,
-                        &CollisionQuery {
-                            margin: 0.0,
-                            ..query
-                        },
-                    )
-                    .map_err(world_failure)?;
-            if within_margin_only {
-                // The pairs of the margin query, for the failure's details.
-                world
-                    .check(&mut self.scratch, &query)
-                    .map_err(world_failure)?;
+            let class = FailureClass::NavigationGoalInCollision;
+            if self.pose_margin_m <= 0.0 {
+                return Err(collision_failure(&self.scratch, world, class, "base goal"));
             }
-            let failure = collision_failure(
+            // Within the margin only, or in collision: the failure says which.
+            let within = collision_failure(
                 &self.scratch,
                 world,
-                FailureClass::NavigationGoalInCollision,
-                if within_margin_only {
-                    "base goal within the pose margin"
+                class,
+                "base goal within the pose margin",
+            )
+            .with_detail("margin", self.pose_margin_m);
+            let exact = CollisionQuery {
+                margin: 0.0,
+                ..query
+            };
+            return Err(
+                if world
+                    .check(&mut self.scratch, &exact)
+                    .map_err(world_failure)?
+                {
+                    collision_failure(&self.scratch, world, class, "base goal")
                 } else {
-                    "base goal"
+                    within
                 },
             );
-            return Err(if within_margin_only {
-                failure.with_detail("margin", self.pose_margin_m)
-            } else {
-                failure
-            });
         }
         Ok(())
     }

@@ -41,16 +41,11 @@ pub(super) async fn delivering(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
                 .ok_or_else(|| missing("target pose", goal))?;
             // The held object (with its arm and grasp) tells the rules
             // which tool pose the base location must reach.
-            let location = match &given_location {
-                Some(l) => l
-                    .clone()
-                    .with("target-pose", pose)
-                    .with("object", object.clone()),
-                None => Designator::location()
-                    .with("reachable-for", "robot")
-                    .with("target-pose", pose)
-                    .with("object", object.clone()),
-            };
+            let location = given_location
+                .clone()
+                .unwrap_or_else(|| Designator::location().with("reachable-for", "robot"))
+                .with("target-pose", pose)
+                .with("object", object.clone());
             let mut loc = ctx.reference(&location)?;
             let mut relocations = RetryCounter::new(retries.place_locations);
             with_failure_handling(
