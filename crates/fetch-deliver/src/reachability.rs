@@ -38,6 +38,15 @@ pub const UP_TOLERANCE: f64 = 0.35;
 /// (metres).
 pub const Z_TOLERANCE: f64 = 0.03;
 
+/// The spread (standard deviation, radians) of a drawn base heading about
+/// its sample's. The samples are a finite set: where furniture leaves free
+/// only a region of bases smaller than the spacing between them, the
+/// samples alone miss it. Turning the base about its centre swings the tool
+/// along an arc that the arm's redundancy absorbs, so the draw spreads the
+/// heading and keeps the sample's position
+/// (docs/decisions/0016-map-draws-spread-the-heading.md).
+pub const SPREAD_RAD: f64 = 0.2;
+
 /// One joint sample of an arm: its tool pose in the arm's root frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Sample {
@@ -213,7 +222,9 @@ impl ReachabilityMap {
     /// The base pose of a sample of `candidates` drawn at random: its
     /// heading turns the sample's tool orientation onto the wanted one about
     /// the vertical (the closest such turn), its position brings the tool
-    /// there. `None` when `candidates` are not of this map.
+    /// there, and the heading is then spread by [`SPREAD_RAD`] (a draw from a
+    /// kernel density over the samples). `None` when `candidates` are not of
+    /// this map.
     pub fn draw(&self, candidates: &BaseCandidates, rng: &mut Rng) -> Option<BasePose> {
         let samples = self
             .arms
@@ -232,7 +243,7 @@ impl ReachabilityMap {
         Some(BasePose {
             x: candidates.tool.translation.x - (c * p.x - s * p.y),
             y: candidates.tool.translation.y - (s * p.x + c * p.y),
-            yaw,
+            yaw: yaw + rng.normal(SPREAD_RAD),
         })
     }
 }
@@ -309,13 +320,18 @@ mod tests {
         let candidates = map.bases_for(robot, "right", &tool, q).unwrap();
         assert!(candidates.len() > 20, "{}", candidates.len());
         let mut rng = Rng::new(3);
-        for _ in 0..20 {
+        let mut in_bounds = 0;
+        for _ in 0..100 {
             let b = map.draw(&candidates, &mut rng).unwrap();
             let d = (b.x - tool.translation.x).hypot(b.y - tool.translation.y);
             assert!(d < 1.2, "{b:?}");
-            // From there the grasp passes the arm's reach bounds.
-            assert!(map.may_reach_all(robot, &candidates, b, &[tool]), "{b:?}");
+            // From most draws the grasp passes the arm's reach bounds: the
+            // spread heading swings some of them out of the arm's reach.
+            if map.may_reach_all(robot, &candidates, b, &[tool]) {
+                in_bounds += 1;
+            }
         }
+        assert!(in_bounds >= 70, "{in_bounds} of 100 draws within reach");
         // The same seed draws the same base.
         let draw = |seed| map.draw(&candidates, &mut Rng::new(seed)).unwrap();
         assert_eq!(draw(11), draw(11));

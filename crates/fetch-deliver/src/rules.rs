@@ -59,6 +59,12 @@ pub const MAP_SHARE: f64 = 0.5;
 /// Samples a costmap may reject before the stream ends.
 const COSTMAP_TRIES: usize = 200;
 
+/// Draws from the reachability map before the stream ends: a draw that the
+/// floor plan or the arm's reach bounds reject costs microseconds and is
+/// not one of the [`COSTMAP_TRIES`]. Near furniture, most draws fall where
+/// the robot cannot stand.
+const MAP_DRAWS: usize = 10 * COSTMAP_TRIES;
+
 /// Where the robot stands to pick an object up: 0.45–0.85 m from it.
 pub const PICK_RING: (f64, f64) = (0.45, 0.85);
 /// Where it stands to look at a point of a search surface.
@@ -126,7 +132,8 @@ fn reach_candidates(agent: &Agent, reaches: &[Reach]) -> ReachCandidates {
 
 /// A base pose drawn from the map for one of `candidates` (at random),
 /// free and reachable on the floor plan, from which the arm may reach all
-/// the key poses, and which `accept`s; `None` after [`COSTMAP_TRIES`].
+/// the key poses, and which `accept`s; `None` after [`COSTMAP_TRIES`]
+/// rejections by `accept` or [`MAP_DRAWS`] draws.
 fn draw_from_map<'c>(
     agent: &Agent,
     candidates: &'c [(Reach, crate::reachability::BaseCandidates)],
@@ -137,18 +144,28 @@ fn draw_from_map<'c>(
     let domain = &agent.domain;
     let (plan, radius) = (&domain.floor_plan, domain.footprint);
     let robot = domain.scene.statics.robot();
-    for _ in 0..COSTMAP_TRIES {
+    // Drawing and the floor plan's and reach bounds' tests take
+    // microseconds; only the draws that reach `accept` (a collision test of
+    // the parked robot) count as tries.
+    let mut tries = 0;
+    for _ in 0..MAP_DRAWS {
         let k = ((rng.uniform(0.0, 1.0) * candidates.len() as f64) as usize).min(last);
         let (reach, c) = candidates.get(k)?;
         let Some(b) = domain.reachability.draw(c, rng) else {
             continue;
         };
-        if plan.is_free(b.x, b.y, radius)
+        if !(plan.is_free(b.x, b.y, radius)
             && plan.is_reachable(b.x, b.y)
-            && domain.reachability.may_reach_all(robot, c, b, &reach.keys)
-            && accept(b)
+            && domain.reachability.may_reach_all(robot, c, b, &reach.keys))
         {
+            continue;
+        }
+        if accept(b) {
             return Some((b, reach));
+        }
+        tries += 1;
+        if tries == COSTMAP_TRIES {
+            break;
         }
     }
     None

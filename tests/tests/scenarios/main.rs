@@ -13,6 +13,7 @@ mod determinism;
 mod fault_isolation;
 mod ground_truth;
 mod lift_release;
+mod narrow_bases;
 mod other_robots;
 mod recovery;
 mod robustness;
