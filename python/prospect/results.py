@@ -162,18 +162,27 @@ class Estimate(_Result):
 
 @dataclass(frozen=True)
 class Parameters(_Result):
-    """The four parameters projection chooses (the paper's): where the base
-    stood to pick up (`{"position", "orientation"}`), the arm, the grasp, and
-    where the base stood to place."""
+    """The parameters projection chooses: the paper's four, where the base
+    stood to pick up (`{"position", "orientation"}`), the arm, the grasp and
+    where the base stood to place, and where the object was placed (the
+    requested target, or the nearby one delivering moved on to; `None` when
+    the placing named no target pose)."""
 
     pick_base: Dict[str, List[float]]
     arm: str
     grasp: str
     place_base: Dict[str, List[float]]
+    place_target: Optional[Dict[str, List[float]]]
 
     @staticmethod
     def from_dict(d: Mapping[str, Any]) -> "Parameters":
-        return Parameters(dict(d["pick_base"]), d["arm"], d["grasp"], dict(d["place_base"]))
+        return Parameters(
+            dict(d["pick_base"]),
+            d["arm"],
+            d["grasp"],
+            dict(d["place_base"]),
+            None if d.get("place_target") is None else dict(d["place_target"]),
+        )
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,10 @@ pub struct Parameters {
     pub grasp: String,
     /// Where the base stood to place it.
     pub place_base: Pose,
+    /// Where it placed the object: the requested target, or the nearby
+    /// target that delivering moved on to when the requested one failed
+    /// (`None` when the placing names no target pose).
+    pub place_target: Option<Pose>,
 }
 
 impl Parameters {
@@ -58,6 +62,11 @@ impl Parameters {
             arm: p.picking_up.get_symbol("arm")?.to_owned(),
             grasp: p.picking_up.get_symbol("grasp")?.to_owned(),
             place_base: pose_of(&p.place_navigating)?,
+            place_target: p
+                .placing
+                .get_designator("target")
+                .and_then(|t| t.get_pose("pose"))
+                .copied(),
         })
     }
 }
@@ -155,8 +164,8 @@ mod tests {
     use super::*;
 
     /// One transport: a failed pick-up from x = 1, a successful one with the
-    /// right arm from x = 2, a placing from x = 5; `deliver` says whether
-    /// the placing succeeds.
+    /// right arm from x = 2, a placing from x = 5 at x = 6; `deliver` says
+    /// whether the placing succeeds.
     fn transport(deliver: bool) -> TaskTree {
         let t = Timestamp::default();
         let mut b = TaskTreeBuilder::new("projection", t, None);
@@ -190,7 +199,8 @@ mod tests {
         add(f, hand("picking-up"), true);
         let d = add(tr, Designator::action("delivering"), deliver);
         add(d, nav(5.0), true);
-        add(d, hand("placing"), deliver);
+        let target = Designator::location().with("pose", Pose::from_position([6.0, 0.5, 0.8]));
+        add(d, hand("placing").with("target", target), deliver);
         b.finish()
     }
 
@@ -206,6 +216,7 @@ mod tests {
         );
         assert!((p.pick_base_pose().x - 2.0).abs() < 1e-12, "{p:?}");
         assert!((p.place_base_pose().x - 5.0).abs() < 1e-12, "{p:?}");
+        assert_eq!(p.place_target, Some(Pose::from_position([6.0, 0.5, 0.8])));
         let found = successful_fetch_and_deliver_params(&transport(true), &TaskPath::root());
         assert_eq!(found.len(), 1);
         assert_eq!(found[0].fetch_task.as_str(), "transporting/fetching");

@@ -17,3 +17,4 @@ mod narrow_bases;
 mod other_robots;
 mod recovery;
 mod robustness;
+mod suggestions;

@@ -23,6 +23,9 @@ pub struct Suggestion {
     /// object up another way than the chosen rollout, delivering starts
     /// from a place base projected for the grasp it actually holds.
     pub place_bases: Vec<(ArmGrasp, prospect_designators::Pose)>,
+    /// Where to place: the chosen rollout's target, tried before the
+    /// requested target and the targets near it.
+    pub place_target: Option<prospect_designators::Pose>,
 }
 
 impl Suggestion {
@@ -47,6 +50,7 @@ impl From<&crate::params::Parameters> for Suggestion {
             arm_grasps: vec![p.arm_grasp()],
             place_base: Some(p.place_base),
             place_bases: vec![(p.arm_grasp(), p.place_base)],
+            place_target: p.place_target,
         }
     }
 }
@@ -95,9 +99,17 @@ pub async fn fetch_and_deliver(
         held.get_symbol("arm").unwrap_or_default().to_owned(),
         held.get_symbol("grasp").unwrap_or_default().to_owned(),
     );
+    // The chosen rollout's target comes first when it is not the requested
+    // one (which the target's own stream tries first anyway).
+    let target = match suggestion.place_target {
+        Some(p) if target.get_pose("target-pose") != Some(&p) => {
+            target.clone().with("suggested-pose", p)
+        }
+        _ => target.clone(),
+    };
     let mut deliver = Designator::action("delivering")
         .with("object", held)
-        .with("target", target.clone());
+        .with("target", target);
     // A re-projection while fetching may have chosen a new place base.
     let place_base = ctx
         .with(|a| a.pending_place_base.take())
