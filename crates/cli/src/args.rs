@@ -61,6 +61,11 @@ pub enum Command {
     /// the success rates and failures without and with projection,
     /// projection's found rate, its fidelity and wall time, then pooled
     /// rows with 95% intervals.
+    ///
+    /// Scenes run on every core at once. For projection's wall time on one
+    /// thread, run with RAYON_NUM_THREADS=1: with --projection-threads 1
+    /// the projections of every scene queue on one shared thread, and their
+    /// wall time includes the queue.
     Suite(SuiteArgs),
 }
 
