@@ -11,6 +11,7 @@ use nalgebra::Isometry3;
 use prospect_ik::{Chain, IkConfig, IkWorkspace, solve_with};
 use prospect_plan_core::{Failure, FailureClass};
 use prospect_world::description::GripperDescription;
+use prospect_world::visibility::VisibilityConfig;
 use prospect_world::{Body, CollisionQuery, CollisionScratch, StaticWorld, World, WorldError};
 
 use crate::error::FetchDeliverError;
@@ -166,6 +167,13 @@ impl Kinematics {
 /// whose first solution collides (see [`Teleporter::ik_alternatives`]).
 pub const IK_ALTERNATIVES: usize = 16;
 
+/// The share of an object's samples that a detection must see when the
+/// teleporter has a pose margin: twice what it needs without
+/// ([`VisibilityConfig::default`]). An object seen only at the edge of the
+/// view, or past the robot's own arm, may be lost with the robot's error in
+/// base placement, so projection prefers a base from which it is seen well.
+pub const MARGIN_VISIBLE_FRACTION: f64 = 0.6;
+
 /// Reusable buffers of one rollout (or one reality run): nothing here is
 /// shared between rollouts.
 pub struct Teleporter {
@@ -180,7 +188,8 @@ pub struct Teleporter {
     /// If positive, a key pose counts as reachable only if it stays
     /// reachable with the target moved this far (metres) in each horizontal
     /// direction: the robot's expected error of perception and base
-    /// placement, so that projection prefers parameters that survive it.
+    /// placement, so that projection prefers parameters that survive it. A
+    /// detection then needs [`MARGIN_VISIBLE_FRACTION`] of the object seen.
     pub pose_margin_m: f64,
     /// When the IK solution of a key pose collides, how many further
     /// solutions (IK from configurations drawn within the joint limits) to
@@ -793,13 +802,21 @@ impl Teleporter {
     }
 
     /// Whether the robot's camera sees object `object` in `world`, and from
-    /// how far.
+    /// how far. With a pose margin, the object must be seen as well as
+    /// [`MARGIN_VISIBLE_FRACTION`] says.
     pub fn sees(&mut self, world: &World, object: &str) -> Result<(bool, f64), Failure> {
+        let config = if self.pose_margin_m > 0.0 {
+            VisibilityConfig {
+                min_visible_fraction: MARGIN_VISIBLE_FRACTION,
+            }
+        } else {
+            VisibilityConfig::default()
+        };
         let v = prospect_world::visibility::object_visibility(
             world,
             &mut self.scratch,
             object,
-            &Default::default(),
+            &config,
         )
         .map_err(world_failure)?;
         // The visibility query left the camera's and the object's poses in
@@ -941,6 +958,44 @@ pub fn wrap_angle(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Turning the camera away from the milk step by step until only part
+    /// of it is in view: an object seen by less than
+    /// [`MARGIN_VISIBLE_FRACTION`] counts as seen without a pose margin and
+    /// not with one.
+    #[test]
+    fn with_a_pose_margin_an_object_at_the_edge_of_the_view_is_not_seen() {
+        let scene = crate::builtin::breakfast().unwrap();
+        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
+        let mut exact = Teleporter::new(scene.statics.clone(), kinematics.clone());
+        let mut margin = Teleporter::new(scene.statics.clone(), kinematics);
+        margin.pose_margin_m = 0.05;
+        let mut world = scene.initial.fork();
+        let milk = world.object_pose("milk").unwrap().translation.vector;
+        let mut scratch = scene.statics.scratch();
+        let mut partly = None;
+        for k in 0..200 {
+            let aside = nalgebra::Point3::new(milk.x, milk.y + f64::from(k) * 0.005, milk.z);
+            exact.aim_camera(&mut world, &aside).unwrap();
+            let v = prospect_world::visibility::object_visibility(
+                &world,
+                &mut scratch,
+                "milk",
+                &VisibilityConfig::default(),
+            )
+            .unwrap();
+            if k == 0 {
+                assert!(v.visible_fraction >= MARGIN_VISIBLE_FRACTION, "{v:?}");
+            }
+            if v.visible && v.visible_fraction < MARGIN_VISIBLE_FRACTION {
+                partly = Some(v.visible_fraction);
+                break;
+            }
+        }
+        let fraction = partly.expect("the milk is never only partly in view");
+        assert!(exact.sees(&world, "milk").unwrap().0, "{fraction}");
+        assert!(!margin.sees(&world, "milk").unwrap().0, "{fraction}");
+    }
 
     /// Driving from the start towards +x until the robot first touches
     /// something, and stopping 2 cm short of that: the goal is free, but
