@@ -963,13 +963,20 @@ mod tests {
     /// of it is in view: an object seen by less than
     /// [`MARGIN_VISIBLE_FRACTION`] counts as seen without a pose margin and
     /// not with one.
-    #[test]
-    fn with_a_pose_margin_an_object_at_the_edge_of_the_view_is_not_seen() {
+    /// The breakfast, with a teleporter without and one with a 5 cm pose
+    /// margin.
+    fn exact_and_margin() -> (crate::scene::Scene, Teleporter, Teleporter) {
         let scene = crate::builtin::breakfast().unwrap();
         let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
-        let mut exact = Teleporter::new(scene.statics.clone(), kinematics.clone());
+        let exact = Teleporter::new(scene.statics.clone(), kinematics.clone());
         let mut margin = Teleporter::new(scene.statics.clone(), kinematics);
         margin.pose_margin_m = 0.05;
+        (scene, exact, margin)
+    }
+
+    #[test]
+    fn with_a_pose_margin_an_object_at_the_edge_of_the_view_is_not_seen() {
+        let (scene, mut exact, mut margin) = exact_and_margin();
         let mut world = scene.initial.fork();
         let milk = world.object_pose("milk").unwrap().translation.vector;
         let mut scratch = scene.statics.scratch();
@@ -1003,11 +1010,7 @@ mod tests {
     /// with the margin in the failure's details.
     #[test]
     fn a_base_goal_within_the_pose_margin_fails_and_says_so() {
-        let scene = crate::builtin::breakfast().unwrap();
-        let kinematics = Arc::new(Kinematics::new(&scene.statics).unwrap());
-        let mut exact = Teleporter::new(scene.statics.clone(), kinematics.clone());
-        let mut margin = Teleporter::new(scene.statics.clone(), kinematics);
-        margin.pose_margin_m = 0.05;
+        let (scene, mut exact, mut margin) = exact_and_margin();
         let b = scene.initial.state().base;
         let mut world = scene.initial.fork();
         let (mut free, mut hit) = (0.0, 0.0);

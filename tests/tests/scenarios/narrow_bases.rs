@@ -3,8 +3,7 @@
 //! does (`tests/scenes/corner_bowl.toml`).
 
 use prospect_fetch_deliver::ProjectionSettings;
-use prospect_fetch_deliver::plans::transport_designator;
-use prospect_fetch_deliver::pose::to_desig;
+use prospect_fetch_deliver::plans::projection_inputs;
 use prospect_fetch_deliver::projected::{ProjectRequest, project};
 
 use crate::common;
@@ -18,22 +17,13 @@ use crate::common;
 fn projection_finds_the_few_pick_bases_of_a_bowl_in_a_corner() {
     let domain = common::domain("corner_bowl");
     let scene = &domain.scene;
-    let transport = scene.transport("bowl").unwrap();
-    let object = scene.object("bowl").unwrap();
-    let d = transport_designator(transport, &object.object_type);
-    let pose = to_desig(&scene.initial.object_pose("bowl").unwrap());
-    let obj = d
-        .get_designator("object")
-        .unwrap()
-        .clone()
-        .with("pose", pose);
-    let target = d.get_designator("target").unwrap();
+    let (obj, target) = projection_inputs(scene, "bowl").unwrap();
     for seed in 1..=3 {
         let record = project(
             &domain,
             &scene.initial.fork(),
             &obj,
-            target,
+            &target,
             ProjectRequest::new(&ProjectionSettings::default(), seed),
         );
         let p = record.chosen_parameters().unwrap_or_else(|| {
