@@ -210,10 +210,10 @@ impl ReachabilityMap {
         let hi = family
             .samples
             .partition_point(|s| s.height <= wanted + Z_TOLERANCE);
-        (lo < hi).then_some(BaseCandidates {
+        (lo < hi).then(|| BaseCandidates {
             arm: a,
             family: f,
-            range: lo..hi,
+            samples: (lo..hi).collect(),
             mount,
             tool: *tool,
         })
@@ -223,28 +223,74 @@ impl ReachabilityMap {
     /// heading turns the sample's tool orientation onto the wanted one about
     /// the vertical (the closest such turn), its position brings the tool
     /// there, and the heading is then spread by [`SPREAD_RAD`] (a draw from a
-    /// kernel density over the samples). `None` when `candidates` are not of
-    /// this map.
+    /// kernel density over the samples). `None` when `candidates` are empty
+    /// or not of this map.
     pub fn draw(&self, candidates: &BaseCandidates, rng: &mut Rng) -> Option<BasePose> {
-        let samples = self
+        let n = candidates.samples.len();
+        let k = ((rng.uniform(0.0, 1.0) * n as f64) as usize).min(n.checked_sub(1)?);
+        let b = self.base_of(candidates, *candidates.samples.get(k)?)?;
+        Some(BasePose {
+            yaw: b.yaw + rng.normal(SPREAD_RAD),
+            ..b
+        })
+    }
+
+    /// Keeps only the samples of `candidates` whose base position (which
+    /// the heading's spread does not move) `keep` accepts: a test made once
+    /// per sample instead of once per draw.
+    pub fn retain(&self, candidates: &mut BaseCandidates, mut keep: impl FnMut(f64, f64) -> bool) {
+        let mut samples = std::mem::take(&mut candidates.samples);
+        samples.retain(|&i| {
+            self.placement(candidates, i)
+                .is_some_and(|(_, _, x, y)| keep(x, y))
+        });
+        candidates.samples = samples;
+    }
+
+    /// The base pose from which sample `index` of the family of
+    /// `candidates` puts its tool on the wanted pose (see
+    /// [`ReachabilityMap::draw`], before the spread).
+    fn base_of(&self, candidates: &BaseCandidates, index: usize) -> Option<BasePose> {
+        let (c, s, x, y) = self.placement(candidates, index)?;
+        Some(BasePose {
+            x,
+            y,
+            yaw: s.atan2(c),
+        })
+    }
+
+    /// The cosine and sine of the base heading, and the base position, of
+    /// [`ReachabilityMap::base_of`]: the heading is the turn about the
+    /// vertical closest to the one that maps the sample's tool orientation
+    /// onto the wanted one, the position brings the tool there.
+    fn placement(&self, candidates: &BaseCandidates, index: usize) -> Option<(f64, f64, f64, f64)> {
+        let sample = self
             .arms
             .get(candidates.arm)?
             .families
             .get(candidates.family)?
             .samples
-            .get(candidates.range.clone())?;
-        let k = ((rng.uniform(0.0, 1.0) * samples.len() as f64) as usize).min(samples.len() - 1);
-        let in_base = candidates.mount * samples.get(k)?.tool;
+            .get(index)?;
+        let in_base = candidates.mount * sample.tool;
         let turn = (candidates.tool.rotation * in_base.rotation.inverse()).to_rotation_matrix();
         let m = turn.matrix();
-        let yaw = (m[(1, 0)] - m[(0, 1)]).atan2(m[(0, 0)] + m[(1, 1)]);
-        let (s, c) = yaw.sin_cos();
+        let (s, c) = (m[(1, 0)] - m[(0, 1)], m[(0, 0)] + m[(1, 1)]);
+        // Entries of a rotation matrix: no overflow to guard against.
+        let r = (s * s + c * c).sqrt();
+        // A turn by π about a horizontal axis has no closest turn about the
+        // vertical: any heading is as close.
+        let (s, c) = if r > 1e-12 {
+            (s / r, c / r)
+        } else {
+            (0.0, 1.0)
+        };
         let p = in_base.translation.vector;
-        Some(BasePose {
-            x: candidates.tool.translation.x - (c * p.x - s * p.y),
-            y: candidates.tool.translation.y - (s * p.x + c * p.y),
-            yaw: yaw + rng.normal(SPREAD_RAD),
-        })
+        Some((
+            c,
+            s,
+            candidates.tool.translation.x - (c * p.x - s * p.y),
+            candidates.tool.translation.y - (s * p.x + c * p.y),
+        ))
     }
 }
 
@@ -278,7 +324,8 @@ impl ReachabilityMap {
 pub struct BaseCandidates {
     arm: usize,
     family: usize,
-    range: std::ops::Range<usize>,
+    /// Indices of the samples, in the family's order.
+    samples: Vec<usize>,
     /// The arm's root frame in the base frame.
     mount: Isometry3<f64>,
     /// The tool pose to reach (world frame).
@@ -288,12 +335,12 @@ pub struct BaseCandidates {
 impl BaseCandidates {
     /// How many samples there are.
     pub fn len(&self) -> usize {
-        self.range.len()
+        self.samples.len()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.range.is_empty()
+        self.samples.is_empty()
     }
 }
 
@@ -335,6 +382,22 @@ mod tests {
         // The same seed draws the same base.
         let draw = |seed| map.draw(&candidates, &mut Rng::new(seed)).unwrap();
         assert_eq!(draw(11), draw(11));
+        // Retained samples draw only bases whose position passes the test,
+        // whatever the spread heading; none retained, nothing drawn.
+        let mut west = candidates.clone();
+        map.retain(&mut west, |x, _| x < tool.translation.x);
+        assert!(
+            !west.is_empty() && west.len() < candidates.len(),
+            "{}",
+            west.len()
+        );
+        for seed in 0..50 {
+            let b = map.draw(&west, &mut Rng::new(seed)).unwrap();
+            assert!(b.x < tool.translation.x, "{b:?}");
+        }
+        let mut none = candidates.clone();
+        map.retain(&mut none, |_, _| false);
+        assert!(none.is_empty() && map.draw(&none, &mut rng).is_none());
         // Out of reach in height: no candidates.
         let ceiling = Isometry3::translation(1.5, 0.4, 3.0);
         assert!(map.bases_for(robot, "right", &ceiling, q).is_none());

@@ -60,9 +60,8 @@ pub const MAP_SHARE: f64 = 0.5;
 const COSTMAP_TRIES: usize = 200;
 
 /// Draws from the reachability map before the stream ends: a draw that the
-/// floor plan or the arm's reach bounds reject costs microseconds and is
-/// not one of the [`COSTMAP_TRIES`]. Near furniture, most draws fall where
-/// the robot cannot stand.
+/// arm's reach bounds reject costs microseconds and is not one of the
+/// [`COSTMAP_TRIES`].
 const MAP_DRAWS: usize = 10 * COSTMAP_TRIES;
 
 /// Where the robot stands to pick an object up: 0.45–0.85 m from it.
@@ -110,7 +109,7 @@ enum Region {
 }
 
 /// The base locations of a [`Region::Reach`]: for each tool pose the map
-/// reaches, its candidate samples.
+/// reaches, its candidate samples that stand on free, reachable floor.
 type ReachCandidates = Vec<(Reach, crate::reachability::BaseCandidates)>;
 
 fn reach_candidates(agent: &Agent, reaches: &[Reach]) -> ReachCandidates {
@@ -124,15 +123,21 @@ fn reach_candidates(agent: &Agent, reaches: &[Reach]) -> ReachCandidates {
             if let Some(slot) = domain.kinematics.torso.and_then(|v| q.get_mut(v)) {
                 *slot = torso_height(&domain.torso_range, r.tool.translation.z, offset);
             }
-            let c = domain.reachability.bases_for(robot, &r.arm, &r.tool, &q)?;
-            Some((r.clone(), c))
+            let mut c = domain.reachability.bases_for(robot, &r.arm, &r.tool, &q)?;
+            // Where the robot cannot stand, no draw of a sample can: the
+            // heading's spread does not move the base.
+            domain.reachability.retain(&mut c, |x, y| {
+                domain.floor_plan.is_free(x, y, domain.footprint)
+                    && domain.floor_plan.is_reachable(x, y)
+            });
+            (!c.is_empty()).then(|| (r.clone(), c))
         })
         .collect()
 }
 
-/// A base pose drawn from the map for one of `candidates` (at random),
-/// free and reachable on the floor plan, from which the arm may reach all
-/// the key poses, and which `accept`s; `None` after [`COSTMAP_TRIES`]
+/// A base pose drawn from the map for one of `candidates` (at random, each
+/// standing on free, reachable floor), from which the arm may reach all the
+/// key poses, and which `accept`s; `None` after [`COSTMAP_TRIES`]
 /// rejections by `accept` or [`MAP_DRAWS`] draws.
 fn draw_from_map<'c>(
     agent: &Agent,
@@ -142,11 +147,10 @@ fn draw_from_map<'c>(
 ) -> Option<(BasePose, &'c Reach)> {
     let last = candidates.len().checked_sub(1)?;
     let domain = &agent.domain;
-    let (plan, radius) = (&domain.floor_plan, domain.footprint);
     let robot = domain.scene.statics.robot();
-    // Drawing and the floor plan's and reach bounds' tests take
-    // microseconds; only the draws that reach `accept` (a collision test of
-    // the parked robot) count as tries.
+    // The candidates stand on free floor (`reach_candidates`). Drawing and
+    // the reach bounds' test take microseconds; only the draws that reach
+    // `accept` (a collision test of the parked robot) count as tries.
     let mut tries = 0;
     for _ in 0..MAP_DRAWS {
         let k = ((rng.uniform(0.0, 1.0) * candidates.len() as f64) as usize).min(last);
@@ -154,10 +158,7 @@ fn draw_from_map<'c>(
         let Some(b) = domain.reachability.draw(c, rng) else {
             continue;
         };
-        if !(plan.is_free(b.x, b.y, radius)
-            && plan.is_reachable(b.x, b.y)
-            && domain.reachability.may_reach_all(robot, c, b, &reach.keys))
-        {
+        if !domain.reachability.may_reach_all(robot, c, b, &reach.keys) {
             continue;
         }
         if accept(b) {
