@@ -348,25 +348,22 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let retries = agent.domain.retries.clone();
     if d.has("reachable-for") {
         // Placing first: its location names the held object too.
-        if let Some(p) = pose_of(d, "target-pose") {
-            let ring = ring_around(p.position, PLACE_RING);
-            let region = match held_reaches(d, agent, &p) {
-                Some(reaches) => Region::Reach(reaches, ring),
-                None => Region::Ring(ring),
-            };
-            let seed = agent.rng.next_u64();
-            return base_stream(d, region, retries.place_locations + 1, seed);
-        }
-        if let Some(p) = pose_of(d, "object") {
-            let ring = ring_around(p.position, PICK_RING);
-            let region = match pick_reaches(d, agent, &p) {
-                Some(reaches) => Region::Reach(reaches, ring),
-                None => Region::Ring(ring),
-            };
-            let seed = agent.rng.next_u64();
-            return base_stream(d, region, retries.base_locations + 1, seed);
-        }
-        return Solutions::empty();
+        let (p, radii, reaches, count) = if let Some(p) = pose_of(d, "target-pose") {
+            let reaches = held_reaches(d, agent, &p);
+            (p, PLACE_RING, reaches, retries.place_locations)
+        } else if let Some(p) = pose_of(d, "object") {
+            let reaches = pick_reaches(d, agent, &p);
+            (p, PICK_RING, reaches, retries.base_locations)
+        } else {
+            return Solutions::empty();
+        };
+        let ring = ring_around(p.position, radii);
+        let region = match reaches {
+            Some(reaches) => Region::Reach(reaches, ring),
+            None => Region::Ring(ring),
+        };
+        let seed = agent.rng.next_u64();
+        return base_stream(d, region, count + 1, seed);
     }
     if d.has("visible-for") {
         if let Some(p) = pose_of(d, "point") {

@@ -56,6 +56,16 @@ pub struct Kinematics {
 }
 
 impl ArmKinematics {
+    /// Puts the arm's joints of `world` at `q` (the arm chain's variables,
+    /// in order).
+    fn set_joints(&self, world: &mut World, q: &[f64]) -> Result<(), Failure> {
+        let mut next = world.state().clone();
+        for (&v, &x) in self.variables.iter().zip(q) {
+            next.q[v] = x;
+        }
+        world.set_state(next).map_err(world_failure)
+    }
+
     /// Whether the arm's gripper holds `object`.
     fn holds(&self, object: &prospect_world::ObjectState) -> bool {
         object
@@ -510,11 +520,7 @@ impl Teleporter {
                                 .with_detail("key-pose", k as f64)
                             })?;
                     }
-                    let mut next = world.state().clone();
-                    for (&v, &x) in arm_k.variables.iter().zip(&sol.q) {
-                        next.q[v] = x;
-                    }
-                    world.set_state(next).map_err(world_failure)?;
+                    arm_k.set_joints(world, &sol.q)?;
                 }
                 Err(prospect_ik::IkError::NotConverged {
                     position_error,
@@ -596,11 +602,7 @@ impl Teleporter {
         let (arm_k, touching) = resolve_arm(kinematics, statics, arm, touching)?;
         let n = arm_k.variables.len().max(1);
         for (k, q) in trail.chunks(n).enumerate() {
-            let mut next = world.state().clone();
-            for (&v, &x) in arm_k.variables.iter().zip(q) {
-                next.q[v] = x;
-            }
-            world.set_state(next).map_err(world_failure)?;
+            arm_k.set_joints(world, q)?;
             if robot_collides_in(scratch, world, Some(arm_k), touching)? {
                 return Err(collision_failure(
                     scratch,
@@ -673,11 +675,7 @@ impl Alternatives<'_> {
             {
                 continue;
             }
-            let mut next = world.state().clone();
-            for (&v, &x) in self.arm.variables.iter().zip(&sol.q) {
-                next.q[v] = x;
-            }
-            world.set_state(next).map_err(world_failure)?;
+            self.arm.set_joints(world, &sol.q)?;
             if !robot_collides_in(scratch, world, Some(self.arm), self.touching)? {
                 return Ok(true);
             }
