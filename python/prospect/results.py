@@ -166,13 +166,16 @@ class Parameters(_Result):
     stood to pick up (`{"position", "orientation"}`), the arm, the grasp and
     where the base stood to place, and where the object was placed (the
     requested target, or the nearby one delivering moved on to; `None` when
-    the placing named no target pose)."""
+    the placing named no target pose). `grasp_turn` is where around a round
+    object the grasp took it (radians about its vertical axis; 0 for
+    others)."""
 
     pick_base: Dict[str, List[float]]
     arm: str
     grasp: str
     place_base: Dict[str, List[float]]
     place_target: Optional[Dict[str, List[float]]]
+    grasp_turn: float = 0.0
 
     @staticmethod
     def from_dict(d: Mapping[str, Any]) -> "Parameters":
@@ -182,6 +185,7 @@ class Parameters(_Result):
             d["grasp"],
             dict(d["place_base"]),
             None if d.get("place_target") is None else dict(d["place_target"]),
+            float(d.get("grasp_turn", 0.0)),
         )
 
 

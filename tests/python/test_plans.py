@@ -5,6 +5,7 @@ experiment; the GIL is released while Rust works."""
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import threading
@@ -77,6 +78,9 @@ def test_project(scene: prospect.Scene) -> None:
     assert best.success and best.cost == min(r.cost for r in record.rollouts if r.cost is not None)
     assert record.chosen_parameters == best.parameters and best.parameters is not None
     assert best.parameters.arm in ("left", "right")
+    assert best.parameters.grasp_turn == 0.0  # a milk carton's grasps do not turn
+    bowl = prospect.project(scene, "bowl", seed=4).chosen_parameters
+    assert bowl is not None and -math.pi <= bowl.grasp_turn <= math.pi
     assert best.tree is not None and best.tree.successful_fetch_and_deliver_params()
     d = record.to_dict()
     assert sorted(d) == ["chosen", "cost_function", "object", "rollouts", "wall_ms"]

@@ -20,6 +20,10 @@ pub struct Parameters {
     pub arm: String,
     /// The grasp.
     pub grasp: String,
+    /// The grasp turn (radians about the object's vertical axis) of a
+    /// round object: where around it the grasp took it; 0 for others
+    /// ([`SceneObject::turned_reference`](crate::scene::SceneObject::turned_reference)).
+    pub grasp_turn: f64,
     /// Where the base stood to place it.
     pub place_base: Pose,
     /// Where it placed the object: the requested target, or the nearby
@@ -61,6 +65,7 @@ impl Parameters {
             pick_base: pose_of(&p.pick_navigating)?,
             arm: p.picking_up.get_symbol("arm")?.to_owned(),
             grasp: p.picking_up.get_symbol("grasp")?.to_owned(),
+            grasp_turn: p.picking_up.get_number("grasp-turn").unwrap_or(0.0),
             place_base: pose_of(&p.place_navigating)?,
             place_target: p
                 .placing

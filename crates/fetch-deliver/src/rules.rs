@@ -9,6 +9,8 @@
 //! rest of the stream follows, so that when a suggestion fails in reality
 //! the plan's own failure handling goes on as without projection.
 
+use std::f64::consts::PI;
+
 use prospect_designators::{Designator, Kind, Rules, Solutions, Value};
 use prospect_world::BasePose;
 
@@ -92,6 +94,8 @@ pub fn pose_of(d: &Designator, key: &str) -> Option<prospect_designators::Pose> 
 struct Reach {
     arm: String,
     grasp: Grasp,
+    /// The grasp turn of a round object (0 for others).
+    turn: f64,
     /// The pose the base is drawn for (grasp or place).
     tool: nalgebra::Isometry3<f64>,
     /// Every key pose the arm must reach from that base.
@@ -214,6 +218,7 @@ fn base_stream(d: &Designator, region: Region, count: u32, seed: u64) -> Solutio
             let with = Value::List(vec![
                 Value::symbol(&reach.arm),
                 Value::symbol(reach.grasp.as_str()),
+                Value::Number(reach.turn),
             ]);
             Some(
                 d.clone()
@@ -352,7 +357,14 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
             let reaches = held_reaches(d, agent, &p);
             (p, PLACE_RING, reaches, retries.place_locations)
         } else if let Some(p) = pose_of(d, "object") {
-            let reaches = pick_reaches(d, agent, &p);
+            // A round object's map bases are drawn for its grasps as they
+            // are and turned by a turn of the stream's own, so that the
+            // rollouts reach it from every side (decision 0018).
+            let turns = match scene_object(agent, d) {
+                Some(o) if o.round => vec![0.0, agent.rng.uniform(-PI, PI)],
+                _ => vec![0.0],
+            };
+            let reaches = pick_reaches(d, agent, &p, &turns);
             (p, PICK_RING, reaches, retries.base_locations)
         } else {
             return Solutions::empty();
@@ -403,6 +415,7 @@ fn pick_reaches(
     d: &Designator,
     agent: &Agent,
     pose: &prospect_designators::Pose,
+    turns: &[f64],
 ) -> Option<Vec<Reach>> {
     let object = scene_object(agent, d)?;
     let at = from_desig(pose);
@@ -422,11 +435,13 @@ fn pick_reaches(
     Some(
         combos()
             .filter(|c| !only_wanted || is_wanted(c))
-            .map(|(arm, grasp)| {
-                let k = pick_poses(object, &at, grasp);
+            .flat_map(|c| turns.iter().map(move |&t| (c, t)))
+            .map(|((arm, grasp), turn)| {
+                let k = pick_poses(object, &at, grasp, turn);
                 Reach {
                     arm: arm.to_owned(),
                     grasp,
+                    turn,
                     tool: k.grasp,
                     keys: vec![k.pre_grasp, k.grasp, k.lift],
                 }
@@ -447,11 +462,13 @@ fn held_reaches(
     let object = scene_object(agent, d)?;
     let arm = held.get_symbol("arm")?.to_owned();
     let grasp = held.get_symbol("grasp")?.parse::<Grasp>().ok()?;
-    let k = place_poses(object, &from_desig(target), grasp);
+    let turn = held.get_number("grasp-turn").unwrap_or(0.0);
+    let k = place_poses(object, &from_desig(target), grasp, turn);
     // The retreat is left out: when it fails, placing goes back up instead.
     Some(vec![Reach {
         arm,
         grasp,
+        turn,
         tool: k.place,
         keys: vec![k.pre_place, k.place],
     }])
@@ -544,15 +561,17 @@ fn poses(list: &[nalgebra::Isometry3<f64>]) -> Value {
 }
 
 /// The key poses with which `picking-up` grounds a pick of `object` at
-/// `pose` (world frame) with `grasp`: grasps are taken relative to the
-/// object's grasp frame.
+/// `pose` (world frame) with `grasp` at grasp turn `turn`: grasps are taken
+/// relative to the object's grasp frame
+/// ([`SceneObject::turned_reference`](crate::scene::SceneObject::turned_reference)).
 pub fn pick_poses(
     object: &crate::scene::SceneObject,
     pose: &nalgebra::Isometry3<f64>,
     grasp: Grasp,
+    turn: f64,
 ) -> PickKeyPoses {
     pick_key_poses(
-        &(pose * object.grasp_reference(grasp)),
+        &(pose * object.turned_reference(grasp, turn)),
         grasp,
         object.half_height,
     )
@@ -562,17 +581,18 @@ pub fn pick_poses(
 pub const RELEASE_HEIGHT: f64 = 0.005;
 
 /// The key poses with which `placing` grounds placing `object`, held with
-/// `grasp`, at `target` (world frame): it lets go [`RELEASE_HEIGHT`] above
-/// the target, holding the object as it was grasped (relative to its grasp
-/// frame).
+/// `grasp` at grasp turn `turn`, at `target` (world frame): it lets go
+/// [`RELEASE_HEIGHT`] above the target, holding the object as it was
+/// grasped (relative to its grasp frame).
 pub fn place_poses(
     object: &crate::scene::SceneObject,
     target: &nalgebra::Isometry3<f64>,
     grasp: Grasp,
+    turn: f64,
 ) -> PlaceKeyPoses {
     let t = nalgebra::Translation3::new(0.0, 0.0, RELEASE_HEIGHT)
         * target
-        * object.grasp_reference(grasp);
+        * object.turned_reference(grasp, turn);
     place_key_poses(&t, grasp, object.half_height)
 }
 
@@ -603,11 +623,11 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .collect();
     agent.rng.shuffle(&mut combos);
     // The arm and grasp the base location was drawn for come first:
-    // `(reaching-with [arm grasp])`.
-    if let Some([a, g]) = d
-        .get("reaching-with")
-        .and_then(Value::as_list)
-        .and_then(|l| Some([l.first()?.as_symbol()?, l.get(1)?.as_symbol()?]))
+    // `(reaching-with [arm grasp turn])`.
+    let reaching = d.get("reaching-with").and_then(Value::as_list);
+    let reaching_turn = reaching.and_then(|l| l.get(2)?.as_number());
+    let reaching = reaching.and_then(|l| Some([l.first()?.as_symbol()?, l.get(1)?.as_symbol()?]));
+    if let Some([a, g]) = reaching
         && let Some(k) = combos
             .iter()
             .position(|(ca, cg)| ca == a && cg.as_str() == g)
@@ -647,8 +667,35 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
             && given_grasp.as_ref().is_none_or(|x| x == g.as_str())
     });
     let object_pose = from_desig(&pose);
+    let turns: Vec<f64> = if object.round {
+        // A round object's grasp turn: the one given (a regrasp), the one
+        // the base location was drawn for, the chosen rollout's (for its
+        // arm and grasp, at its base), or none.
+        let given = d.get_number("grasp-turn");
+        let first_suggested = suggested.first();
+        let suggested_turn = d.get_number("suggested-turn");
+        combos
+            .iter()
+            .map(|(a, g)| {
+                let is = |[sa, sg]: [&str; 2]| sa == a && sg == g.as_str();
+                given
+                    .or_else(|| reaching_turn.filter(|_| reaching.is_some_and(is)))
+                    .or_else(|| {
+                        suggested_turn.filter(|_| {
+                            first_suggested.is_some_and(|(sa, sg)| is([sa.as_str(), sg.as_str()]))
+                        })
+                    })
+                    .unwrap_or(0.0)
+            })
+            .collect()
+    } else {
+        vec![0.0; combos.len()]
+    };
     let size = object.grasp_size();
-    let base = d.clone().without("suggested-grasps");
+    let base = d
+        .clone()
+        .without("suggested-grasps")
+        .without("suggested-turn");
     let force = grasping_force(&object.object_type);
     let torso = agent.domain.torso_range;
     let offset = torso_offset(agent);
@@ -657,12 +704,13 @@ pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
         .iter()
         .map(|(arm, _)| max_gripper_opening(robot, arm))
         .collect();
-    Solutions::from_iter(combos.into_iter().zip(openings).map(
-        move |((arm, grasp), max_opening)| {
-            let k = pick_poses(&object, &object_pose, grasp);
+    Solutions::from_iter(combos.into_iter().zip(openings).zip(turns).map(
+        move |(((arm, grasp), max_opening), turn)| {
+            let k = pick_poses(&object, &object_pose, grasp, turn);
             base.clone()
                 .with("arm", arm.as_str())
                 .with("grasp", grasp.as_str())
+                .with("grasp-turn", turn)
                 .with(
                     "gripper-opening",
                     grasp.gripper_opening(size, GRIPPER_CLEARANCE, max_opening),
@@ -697,7 +745,8 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let Some(target) = pose_of(d, "target") else {
         return Solutions::empty();
     };
-    let k = place_poses(&object, &from_desig(&target), grasp);
+    let turn = held.and_then(|o| o.get_number("grasp-turn")).unwrap_or(0.0);
+    let k = place_poses(&object, &from_desig(&target), grasp, turn);
     let torso = agent.domain.torso_range;
     let offset = torso_offset(agent);
     Solutions::once(
@@ -708,6 +757,7 @@ pub fn placing(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
             )
             .with("arm", arm.as_str())
             .with("grasp", grasp.as_str())
+            .with("grasp-turn", turn)
             .with("reach-poses", poses(&[k.pre_place, k.place]))
             .with("retreat-poses", poses(&[k.retreat])),
     )

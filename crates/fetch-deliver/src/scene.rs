@@ -48,6 +48,11 @@ pub struct SceneObject {
     /// the robot's hand to clear the surface the object stands on
     /// ([`crate::grasping::Hand::side_grasp_raise`]).
     pub side_grasp_raise: f64,
+    /// Whether its shape is an upright cylinder, unchanged by a turn about
+    /// its vertical axis: its grasps may then be taken at any
+    /// [grasp turn](SceneObject::turned_reference) (a bowl's rim anywhere
+    /// around, a cup from any side).
+    pub round: bool,
 }
 
 impl SceneObject {
@@ -60,6 +65,40 @@ impl SceneObject {
         } else {
             self.grasp_frame * nalgebra::Translation3::new(0.0, 0.0, self.side_grasp_raise)
         }
+    }
+
+    /// The frame that `grasp` is taken relative to, turned by `turn`
+    /// (radians) about the object's vertical axis: the grasp reference
+    /// itself for an object that is not [round](SceneObject::round), whose
+    /// grasps do not turn.
+    ///
+    /// ```
+    /// use nalgebra::Isometry3;
+    /// use prospect_fetch_deliver::grasp::Grasp;
+    /// use prospect_fetch_deliver::scene::SceneObject;
+    /// let mut bowl = SceneObject {
+    ///     name: "bowl".into(),
+    ///     object_type: "bowl".into(),
+    ///     grasps: vec![Grasp::Top],
+    ///     half_height: 0.0275,
+    ///     size: [0.16, 0.16, 0.055],
+    ///     grasp_frame: Isometry3::translation(-0.06, 0.0, 0.0), // at its rim
+    ///     side_grasp_raise: 0.0,
+    ///     round: true,
+    /// };
+    /// // Half a turn takes the rim grasp to the opposite side.
+    /// let half = bowl.turned_reference(Grasp::Top, std::f64::consts::PI);
+    /// assert!((half.translation.x - 0.06).abs() < 1e-12);
+    /// // A box's grasps do not turn.
+    /// bowl.round = false;
+    /// assert_eq!(bowl.turned_reference(Grasp::Top, 1.0), bowl.grasp_reference(Grasp::Top));
+    /// ```
+    pub fn turned_reference(&self, grasp: Grasp, turn: f64) -> Isometry3<f64> {
+        let reference = self.grasp_reference(grasp);
+        if !self.round || turn == 0.0 {
+            return reference;
+        }
+        Isometry3::rotation(nalgebra::Vector3::z() * turn) * reference
     }
 
     /// The extents of its bounding box along the axes of its grasp frame
@@ -409,6 +448,7 @@ impl Scene {
                 size,
                 grasp_frame,
                 side_grasp_raise,
+                round: matches!(geometry, Geometry::Cylinder { .. }),
             });
         }
 

@@ -628,7 +628,7 @@ impl<'d> Setup<'d> {
         let picks: Vec<ComboPoses> = combos
             .iter()
             .map(|&(a, g)| {
-                let k = pick_poses(o, &pose, g);
+                let k = pick_poses(o, &pose, g, 0.0);
                 self.combo_poses(
                     (a, g),
                     vec![k.pre_grasp, k.grasp, k.lift],
@@ -647,7 +647,7 @@ impl<'d> Setup<'d> {
         let places: Vec<ComboPoses> = combos
             .iter()
             .map(|&(a, g)| {
-                let k = place_poses(o, target, g);
+                let k = place_poses(o, target, g, 0.0);
                 // The retreat need not be in reach: the plans' placing goes
                 // back up to the pre-place pose when backing off fails.
                 self.combo_poses(
@@ -1011,7 +1011,7 @@ mod tests {
         tp.place_base(&mut w, b.x, b.y, b.yaw).unwrap();
         tp.move_torso(&mut w, p.pick_torso.unwrap()).unwrap();
         let pose = domain.scene.initial.object_pose(&t.object).unwrap();
-        let k = pick_poses(o, &pose, p.grasp);
+        let k = pick_poses(o, &pose, p.grasp, 0.0);
         tp.move_arm(
             &mut w,
             &p.arm,

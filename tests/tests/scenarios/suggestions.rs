@@ -51,3 +51,52 @@ fn reality_places_first_where_the_chosen_rollout_placed() {
         "no chosen rollout placed away from the requested target"
     );
 }
+
+/// The grasp turn of a round object is one of the parameters: where the
+/// chosen rollout took the bowl's rim, reality takes it first, and places
+/// it holding it so (`tests/scenes/corner_bowl.toml`, whose bowl stands in
+/// a corner, reachable from few sides).
+#[test]
+fn reality_takes_a_round_object_at_the_chosen_grasp_turn() {
+    let domain = common::domain("corner_bowl");
+    let mut turned = 0;
+    for i in 0..6 {
+        let run = run_scenario(
+            &domain,
+            RunOptions::new(derive_seed(3, i)).projecting(Some(ProjectionSettings::default())),
+        )
+        .unwrap();
+        for projection in &run.projections {
+            let Some(chosen) = projection.chosen_parameters() else {
+                continue;
+            };
+            if chosen.grasp_turn == 0.0 {
+                continue;
+            }
+            turned += 1;
+            let first_turn = |action: &str| {
+                run.tree
+                    .nodes()
+                    .iter()
+                    .filter(|n| n.name == action)
+                    .filter_map(|n| n.designator())
+                    .find_map(|d| d.get_number("grasp-turn"))
+            };
+            assert_eq!(first_turn("picking-up"), Some(chosen.grasp_turn), "run {i}");
+            // It places the bowl holding it as one of its pick-ups took it.
+            let picked: Vec<f64> = run
+                .tree
+                .nodes()
+                .iter()
+                .filter(|n| n.name == "picking-up")
+                .filter_map(|n| n.designator()?.get_number("grasp-turn"))
+                .collect();
+            let placed = first_turn("placing");
+            assert!(
+                placed.is_some_and(|t| picked.contains(&t)),
+                "run {i}: placing's turn {placed:?}, picked at {picked:?}"
+            );
+        }
+    }
+    assert!(turned > 0, "no chosen rollout took the bowl at a turn");
+}

@@ -85,13 +85,17 @@ pub(super) async fn fetch_attempt(
     loc: Designator,
 ) -> PlanResult {
     let retries = ctx.with(|a| a.domain.retries.clone());
-    // Suggested arms and grasps hold for the first few base locations;
+    // Suggested arms and grasps hold for the first few base locations,
+    // the suggested grasp turn at the first (the chosen rollout's base);
     // after that the plan reasons on its own.
     let mut pick_up = if attempt < SUGGESTION_BASE_LOCATIONS {
         pick_up.clone()
     } else {
         pick_up.clone().without("suggested-grasps")
     };
+    if attempt > 0 {
+        pick_up = pick_up.without("suggested-turn");
+    }
     // The arm and grasp the base location was drawn for, if any, come first.
     if let Some(pair) = loc.get("reaching-with") {
         pick_up = pick_up.with("reaching-with", pair.clone());
@@ -114,6 +118,10 @@ pub(super) async fn fetch_attempt(
     // project again from here and prefer what that projection found.
     if let Some(s) = crate::projected::reproject_if_moved(ctx, &seen) {
         pick_up = pick_up.with("suggested-grasps", grasps_value(&s.arm_grasps));
+        pick_up = match s.grasp_turn {
+            Some(turn) => pick_up.with("suggested-turn", turn),
+            None => pick_up.without("suggested-turn"),
+        };
     }
     let mut action = ctx.reference(&pick_up.clone().with("object", seen.clone()))?;
     let mut grasps = RetryCounter::new(retries.grasps);
@@ -135,7 +143,8 @@ pub(super) async fn fetch_attempt(
                     .clone()
                     .with("object", seen.clone())
                     .with("arm", action.get_symbol("arm").unwrap_or("right"))
-                    .with("grasp", action.get_symbol("grasp").unwrap_or("front"));
+                    .with("grasp", action.get_symbol("grasp").unwrap_or("front"))
+                    .with("grasp-turn", action.get_number("grasp-turn").unwrap_or(0.0));
                 if let Ok(g) = ctx.reference(&again) {
                     *action = g;
                     return Recovery::Retry;
@@ -227,6 +236,7 @@ pub(super) async fn picking_up(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
     Ok(Some(Value::Designator(
         object
             .with("arm", arm.as_str())
-            .with("grasp", d.get_symbol("grasp").unwrap_or("front")),
+            .with("grasp", d.get_symbol("grasp").unwrap_or("front"))
+            .with("grasp-turn", d.get_number("grasp-turn").unwrap_or(0.0)),
     )))
 }

@@ -26,6 +26,9 @@ pub struct Suggestion {
     /// Where to place: the chosen rollout's target, tried before the
     /// requested target and the targets near it.
     pub place_target: Option<prospect_designators::Pose>,
+    /// The grasp turn of a round object with which the chosen rollout
+    /// picked it up: taken with its arm and grasp at its pick base.
+    pub grasp_turn: Option<f64>,
 }
 
 impl Suggestion {
@@ -51,6 +54,7 @@ impl From<&crate::params::Parameters> for Suggestion {
             place_base: Some(p.place_base),
             place_bases: vec![(p.arm_grasp(), p.place_base)],
             place_target: p.place_target,
+            grasp_turn: Some(p.grasp_turn),
         }
     }
 }
@@ -84,11 +88,12 @@ pub async fn fetch_and_deliver(
         );
     }
     if !suggestion.arm_grasps.is_empty() {
-        fetch = fetch.with(
-            "pick-up-action",
-            Designator::action("picking-up")
-                .with("suggested-grasps", grasps_value(&suggestion.arm_grasps)),
-        );
+        let mut pick_up = Designator::action("picking-up")
+            .with("suggested-grasps", grasps_value(&suggestion.arm_grasps));
+        if let Some(turn) = suggestion.grasp_turn {
+            pick_up = pick_up.with("suggested-turn", turn);
+        }
+        fetch = fetch.with("pick-up-action", pick_up);
     }
     let held = ctx.perform(fetch).await?;
     let held = held
