@@ -198,7 +198,8 @@ fn base_stream(d: &Designator, region: Region, count: u32, seed: u64) -> Solutio
         }
         left -= 1;
         let scratch = scratch.get_or_insert_with(|| agent.domain.scene.statics.scratch());
-        let mut footprint = ParkedFootprint::new(&mut parked, agent, scratch);
+        let mut footprint =
+            ParkedFootprint::new(&mut parked, agent, scratch, d.get_number("torso-height"));
         let (plan, radius) = (&agent.domain.floor_plan, agent.domain.footprint);
         let (ring, reaches) = match &region {
             Region::Ring(ring) => (ring, None),
@@ -243,9 +244,9 @@ fn base_stream(d: &Designator, region: Region, count: u32, seed: u64) -> Solutio
 /// The robot of the belief with its arms parked, as it drives: a costmap
 /// offers only base poses where these shapes touch neither the environment
 /// nor an object (the robot's footprint in the map, made exact). The
-/// parked robot is the belief's when the stream began, with the torso
-/// where the belief has it now: a placing or pick-up may have moved it
-/// since, and the robot drives with the torso where it is.
+/// parked robot is the belief's when the stream began, with the torso at
+/// the location's `torso-height` (where navigating moves it before it
+/// drives), else where the belief has it now.
 struct ParkedFootprint<'s> {
     world: Option<&'s mut prospect_world::World>,
     scratch: &'s mut prospect_world::CollisionScratch,
@@ -255,11 +256,12 @@ impl<'s> ParkedFootprint<'s> {
     /// The belief of `agent` with the arms parked, in `world`: a fork of
     /// the belief made on the first call, kept for the later ones (`None`
     /// inside when the parked state could not be set), its torso moved to
-    /// the belief's.
+    /// `torso`, or to the belief's.
     fn new(
         world: &'s mut Option<Option<prospect_world::World>>,
         agent: &Agent,
         scratch: &'s mut prospect_world::CollisionScratch,
+        torso: Option<f64>,
     ) -> Self {
         let mut world = world
             .get_or_insert_with(|| {
@@ -280,7 +282,8 @@ impl<'s> ParkedFootprint<'s> {
                 .tree()
                 .variables()
                 .get(v)?;
-            Some((v, &name.name, *agent.pm.belief().state().q.get(v)?))
+            let now = *agent.pm.belief().state().q.get(v)?;
+            Some((v, &name.name, torso.unwrap_or(now)))
         });
         if let (Some(w), Some((v, name, value))) = (world.as_deref_mut(), torso)
             && w.state().q.get(v) != Some(&value)
@@ -331,6 +334,11 @@ fn has_mobile_base(agent: &Agent) -> bool {
 /// - `(visible-for robot) (point P)`: base poses from which P may be seen;
 /// - `(on S) (target-pose P)`: P, then poses near P on surface S;
 /// - `(on S)`: points on support surface S (where to search).
+///
+/// A pick or place location of a robot with a torso also carries
+/// `torso-height`: the torso's height for the object's or target's height
+/// ([`torso_height`]), at which navigating drives there and the stream
+/// checks the parked robot.
 pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     if (d.has("reachable-for") || d.has("visible-for")) && !has_mobile_base(agent) {
         // A robot without a mobile base has one base location: where it
@@ -341,6 +349,21 @@ pub fn location(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
                 .without("suggested-pose")
                 .with("pose", base_to_desig(here)),
         );
+    }
+    // The robot drives to pick or place with its torso at the height for
+    // the object or target, so that where it stands, what it sees and how
+    // its arms reach do not depend on what it did before.
+    if d.has("reachable-for")
+        && !d.has("torso-height")
+        && agent.domain.torso_range.is_some()
+        && let Some(p) = pose_of(d, "target-pose").or_else(|| pose_of(d, "object"))
+    {
+        let h = torso_height(
+            &agent.domain.torso_range,
+            p.position[2],
+            torso_offset(agent),
+        );
+        return location(&d.clone().with("torso-height", h), agent);
     }
     if let Some(suggested) = d.get_pose("suggested-pose").copied() {
         let rest = d.clone().without("suggested-pose");

@@ -2,7 +2,7 @@
 
 use prospect_fetch_deliver::ProjectionSettings;
 use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
-use prospect_plan_core::derive_seed;
+use prospect_plan_core::{FailureClass, derive_seed};
 
 use crate::common;
 
@@ -99,4 +99,36 @@ fn reality_takes_a_round_object_at_the_chosen_grasp_turn() {
         }
     }
     assert!(turned > 0, "no chosen rollout took the bowl at a turn");
+}
+
+/// Regression: where the chosen rollout stood, its robot had arrived with
+/// the torso a pick-up elsewhere had raised; reality, driving there first
+/// with the torso where searching left it, hit the counter with a shoulder
+/// (`tests/scenes/zero_noise_kitchen.toml`, reality without noise). The
+/// robot now drives to pick and place with its torso at the height for the
+/// object or target, so the drive to the chosen base is the rollout's.
+#[test]
+fn without_noise_reality_reaches_the_chosen_bases_as_the_rollout_did() {
+    let domain = common::domain("zero_noise_kitchen");
+    let mut projected = 0;
+    for i in 0..3 {
+        let run = run_scenario(
+            &domain,
+            RunOptions::new(derive_seed(1, i)).projecting(Some(ProjectionSettings::default())),
+        )
+        .unwrap();
+        for t in &run.transports {
+            let Some(fidelity) = &t.fidelity else {
+                continue;
+            };
+            projected += 1;
+            assert_ne!(
+                fidelity.reality_failure,
+                Some(FailureClass::NavigationGoalInCollision),
+                "run {i}, {}",
+                t.object
+            );
+        }
+    }
+    assert!(projected > 0, "no transport was projected");
 }

@@ -137,6 +137,7 @@ pub(super) async fn navigating(ctx: Ctx<Agent>, d: Designator) -> PlanResult {
         .get_pose("pose")
         .ok_or_else(|| missing("location pose", &d))?;
     ctx.perform(Designator::motion("parking-arms")).await?;
+    raise_torso(&ctx, location).await?;
     ctx.perform(Designator::motion("going").with("pose", pose))
         .await?;
     Ok(None)
