@@ -157,7 +157,6 @@ pub fn project(
             world,
             domain.kinematics.clone(),
             domain.scene.timing.clone(),
-            derive_seed(id.seed, 0),
         )
         .with_pose_margin(margin_of(settings, id.index))
         .with_deadline(id.deadline);

@@ -13,8 +13,7 @@ use prospect_world::{BasePose, World};
 
 use crate::noise::Timing;
 use crate::process_module::{Detection, ProcessModules};
-use crate::random::Rng;
-use crate::teleport::{IK_ALTERNATIVES, Kinematics, Teleporter, wrap_angle};
+use crate::teleport::{ARM_MOTION_IK_SEED, IK_ALTERNATIVES, Kinematics, Teleporter, wrap_angle};
 
 /// Process modules that act on a fork of the belief world.
 #[derive(Debug)]
@@ -22,7 +21,6 @@ pub struct Projection {
     world: World,
     teleporter: Teleporter,
     timing: Timing,
-    rng: Rng,
     deadline: Option<Instant>,
 }
 
@@ -49,15 +47,16 @@ pub(crate) fn secs(s: f64) -> Duration {
 }
 
 impl Projection {
-    /// Projection on `world` (a fork of the belief), with its own `seed`.
-    pub fn new(world: World, kinematics: Arc<Kinematics>, timing: Timing, seed: u64) -> Projection {
+    /// Projection on `world` (a fork of the belief). Its motions draw no
+    /// random numbers: an arm motion's IK is seeded with
+    /// [`ARM_MOTION_IK_SEED`], as reality's is.
+    pub fn new(world: World, kinematics: Arc<Kinematics>, timing: Timing) -> Projection {
         let mut teleporter = Teleporter::new(world.statics().clone(), kinematics);
         teleporter.ik_alternatives = IK_ALTERNATIVES;
         Projection {
             world,
             teleporter,
             timing,
-            rng: Rng::new(seed),
             deadline: None,
         }
     }
@@ -162,9 +161,13 @@ impl ProcessModules for Projection {
         touching: Option<&str>,
     ) -> Result<Duration, Failure> {
         self.on_time()?;
-        let seed = self.rng.next_u64();
-        self.teleporter
-            .move_arm(&mut self.world, arm, key_poses, touching, seed)?;
+        self.teleporter.move_arm(
+            &mut self.world,
+            arm,
+            key_poses,
+            touching,
+            ARM_MOTION_IK_SEED,
+        )?;
         Ok(secs(self.timing.arm_key_pose_s * key_poses.len() as f64))
     }
 

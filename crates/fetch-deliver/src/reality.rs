@@ -30,7 +30,7 @@ use crate::noise::{NoiseModel, Timing};
 use crate::process_module::{Detection, ProcessModules};
 use crate::projection::{detections, drive_duration, release_from, secs};
 use crate::random::Rng;
-use crate::teleport::{IK_ALTERNATIVES, Kinematics, Teleporter};
+use crate::teleport::{ARM_MOTION_IK_SEED, IK_ALTERNATIVES, Kinematics, Teleporter};
 
 /// Where the belief keeps objects it has not perceived yet.
 pub const UNKNOWN_POSE_Z: f64 = -100.0;
@@ -300,7 +300,6 @@ impl ProcessModules for SimulatedReality {
         // solution among several against what it has perceived), then
         // carries the planned configurations out in the ground truth, which
         // judges their collisions.
-        let seed = self.rng.next_u64();
         let mut planned = self.belief.fork();
         let mut trail = Vec::new();
         let plan = self.teleporter.move_arm_with(
@@ -308,7 +307,7 @@ impl ProcessModules for SimulatedReality {
             arm,
             key_poses,
             touching,
-            seed,
+            ARM_MOTION_IK_SEED,
             Some(&mut trail),
         );
         let r = self

@@ -358,7 +358,6 @@ mod tests {
             domain.scene.initial.fork(),
             domain.kinematics.clone(),
             domain.scene.timing.clone(),
-            7,
         );
         let run = run_scenario(&domain, RunOptions::new(7).on(Box::new(pm))).unwrap();
         assert_eq!(run.transports.len(), domain.scene.transports.len());

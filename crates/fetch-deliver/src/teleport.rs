@@ -173,6 +173,14 @@ impl Kinematics {
     }
 }
 
+/// The IK seed of every arm motion of projection and of the simulated
+/// reality: an arm motion's IK is then a function of its key poses and the
+/// robot's state, so that reality, at the parameters of the chosen rollout,
+/// finds the arm configurations the rollout found (those reached through
+/// the same random restarts and alternatives), and differs from it only by
+/// its errors of perception and base placement.
+pub const ARM_MOTION_IK_SEED: u64 = 0;
+
 /// How many further IK solutions the process modules try for a key pose
 /// whose first solution collides (see [`Teleporter::ik_alternatives`]).
 pub const IK_ALTERNATIVES: usize = 16;

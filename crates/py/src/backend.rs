@@ -168,14 +168,12 @@ impl PythonBackend {
         domain: Arc<Domain>,
         belief: World,
         object: Py<PyAny>,
-        seed: u64,
         fatal: Fatal,
     ) -> PythonBackend {
         let inner = Projection::new(
             belief,
             domain.kinematics.clone(),
             domain.scene.timing.clone(),
-            seed,
         );
         PythonBackend {
             inner,

@@ -255,13 +255,7 @@ pub fn run(
         match backend {
             None => run_scenario(&domain, RunOptions::new(seed).projecting(projection)),
             Some(object) => {
-                let pm = PythonBackend::new(
-                    domain.clone(),
-                    domain.scene.initial.fork(),
-                    object,
-                    derive_seed(seed, 0xbac),
-                    f,
-                );
+                let pm = PythonBackend::new(domain.clone(), domain.scene.initial.fork(), object, f);
                 run_scenario(
                     &domain,
                     RunOptions::new(seed)

@@ -177,7 +177,6 @@ impl PyScene {
                 domain.scene.initial.fork(),
                 domain.kinematics.clone(),
                 domain.scene.timing.clone(),
-                derive_seed(seed, 0),
             );
             let mut agent = Agent::new(Box::new(pm), domain.clone(), derive_seed(seed, 1));
             let mut resolver = Resolver::new(domain.program.rules().clone());

@@ -81,7 +81,6 @@ fn a_rollout_running_at_the_deadline_fails_at_its_next_motion() {
             domain.scene.initial.fork(),
             domain.kinematics.clone(),
             domain.scene.timing.clone(),
-            1,
         )
     };
     let here = domain.scene.initial.state().base;

@@ -115,7 +115,6 @@ fn a_failed_lift_lets_go_of_the_object() {
             domain.scene.initial.fork(),
             domain.kinematics.clone(),
             domain.scene.timing.clone(),
-            7,
         ),
         gripped_milk: false,
         failed_lifts: failed_lifts.clone(),

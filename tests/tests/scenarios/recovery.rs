@@ -307,7 +307,6 @@ fn a_base_goal_behind_a_wall_is_unreachable() {
         scene.initial.fork(),
         domain.kinematics.clone(),
         scene.timing.clone(),
-        1,
     );
     let mut reality = SimulatedReality::new(
         scene.initial.fork(),

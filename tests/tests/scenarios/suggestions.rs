@@ -2,7 +2,7 @@
 
 use prospect_fetch_deliver::ProjectionSettings;
 use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
-use prospect_plan_core::{FailureClass, derive_seed};
+use prospect_plan_core::derive_seed;
 
 use crate::common;
 
@@ -101,17 +101,26 @@ fn reality_takes_a_round_object_at_the_chosen_grasp_turn() {
     assert!(turned > 0, "no chosen rollout took the bowl at a turn");
 }
 
-/// Regression: where the chosen rollout stood, its robot had arrived with
-/// the torso a pick-up elsewhere had raised; reality, driving there first
-/// with the torso where searching left it, hit the counter with a shoulder
-/// (`tests/scenes/zero_noise_kitchen.toml`, reality without noise). The
-/// robot now drives to pick and place with its torso at the height for the
-/// object or target, so the drive to the chosen base is the rollout's.
+/// Without noise, reality is projection's model, and its first try at the
+/// chosen rollout's parameters does what the rollout did
+/// (`tests/scenes/zero_noise_kitchen.toml`, `zero_noise_cup.toml`).
+/// Regressions:
+/// - where the chosen rollout stood, its robot had arrived with the torso
+///   a pick-up elsewhere had raised; reality, driving there first with the
+///   torso where searching left it, hit the counter with a shoulder. The
+///   robot now drives to pick and place with its torso at the height for
+///   the object or target;
+/// - reality's IK drew its seed from reality's random stream, and found
+///   an arm configuration that put the forearm on the counter where the
+///   rollout's had not. Every arm motion's IK is now seeded alike.
 #[test]
-fn without_noise_reality_reaches_the_chosen_bases_as_the_rollout_did() {
-    let domain = common::domain("zero_noise_kitchen");
+fn without_noise_reality_succeeds_at_the_first_try_where_the_rollout_did() {
     let mut projected = 0;
-    for i in 0..3 {
+    for (scene, i) in ["zero_noise_kitchen", "zero_noise_cup"]
+        .into_iter()
+        .flat_map(|s| (0..3).map(move |i| (s, i)))
+    {
+        let domain = common::domain(scene);
         let run = run_scenario(
             &domain,
             RunOptions::new(derive_seed(1, i)).projecting(Some(ProjectionSettings::default())),
@@ -122,11 +131,10 @@ fn without_noise_reality_reaches_the_chosen_bases_as_the_rollout_did() {
                 continue;
             };
             projected += 1;
-            assert_ne!(
-                fidelity.reality_failure,
-                Some(FailureClass::NavigationGoalInCollision),
-                "run {i}, {}",
-                t.object
+            assert!(
+                fidelity.first_try_succeeded,
+                "{scene} run {i}, {}: {:?}",
+                t.object, fidelity.reality_failure
             );
         }
     }
