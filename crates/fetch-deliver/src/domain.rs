@@ -63,7 +63,8 @@ pub struct ProjectionSettings {
     /// only if the robot stays this far from everything: the robot's
     /// expected error of perception and base placement, so that the chosen
     /// parameters survive it in reality. The last batch of several runs
-    /// without it ([`margin_of`](crate::projected::margin_of)). 0 accepts
+    /// without it, the one before with half of it
+    /// ([`margin_of`](crate::projected::margin_of)). 0 accepts
     /// any reachable pose (the paper's projection).
     pub pose_margin_m: f64,
     /// A wall-clock budget for the whole projection, for a robot that must

@@ -202,21 +202,28 @@ pub fn project(
 }
 
 /// The pose margin of rollout `index`: the settings' margin, except in the
-/// last batch of several, which runs only when no earlier rollout succeeded
-/// and then accepts any reachable pose (a choice that may not survive
-/// reality's error is better than none).
+/// last two batches of three or more, which run only when no earlier
+/// rollout succeeded: the one before the last halves the margin, and the
+/// last accepts any reachable pose (a choice that may not survive reality's
+/// error is better than none). Of two batches, the second drops it.
 ///
 /// ```
 /// use prospect_fetch_deliver::ProjectionSettings;
 /// use prospect_fetch_deliver::projected::margin_of;
 /// let s = ProjectionSettings { rollouts: 4, max_rollouts: 16, ..ProjectionSettings::default() };
 /// assert_eq!(margin_of(&s, 0), s.pose_margin_m);
-/// assert_eq!(margin_of(&s, 11), s.pose_margin_m);
+/// assert_eq!(margin_of(&s, 7), s.pose_margin_m);
+/// assert_eq!(margin_of(&s, 8), s.pose_margin_m / 2.0);
+/// assert_eq!(margin_of(&s, 11), s.pose_margin_m / 2.0);
 /// assert_eq!(margin_of(&s, 12), 0.0);
 /// let paper = ProjectionSettings { rollouts: 4, max_rollouts: 4, ..s.clone() };
 /// assert_eq!(margin_of(&paper, 3), paper.pose_margin_m);
+/// let two = ProjectionSettings { rollouts: 4, max_rollouts: 8, ..s.clone() };
+/// assert_eq!(margin_of(&two, 3), two.pose_margin_m);
+/// assert_eq!(margin_of(&two, 4), 0.0);
 /// let uneven = ProjectionSettings { rollouts: 4, max_rollouts: 10, ..s };
-/// assert_eq!(margin_of(&uneven, 7), uneven.pose_margin_m);
+/// assert_eq!(margin_of(&uneven, 3), uneven.pose_margin_m);
+/// assert_eq!(margin_of(&uneven, 7), uneven.pose_margin_m / 2.0);
 /// assert_eq!(margin_of(&uneven, 8), 0.0);
 /// ```
 pub fn margin_of(settings: &ProjectionSettings, index: usize) -> f64 {
@@ -226,6 +233,8 @@ pub fn margin_of(settings: &ProjectionSettings, index: usize) -> f64 {
     let last = settings.max_rollouts.saturating_sub(1) / batch * batch;
     if settings.max_rollouts > batch && index >= last {
         0.0
+    } else if settings.max_rollouts > 2 * batch && index >= last - batch {
+        settings.pose_margin_m / 2.0
     } else {
         settings.pose_margin_m
     }
