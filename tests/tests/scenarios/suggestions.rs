@@ -1,10 +1,22 @@
 //! Reality follows the parameters of the rollout that projection chose.
 
-use prospect_fetch_deliver::ProjectionSettings;
-use prospect_fetch_deliver::scenario::{RunOptions, run_scenario};
+use std::sync::Arc;
+
+use prospect_fetch_deliver::scenario::{RunOptions, ScenarioRun, run_scenario};
+use prospect_fetch_deliver::{Domain, ProjectionSettings};
 use prospect_plan_core::derive_seed;
 
 use crate::common;
+
+/// Run `i` of `domain`'s scenario with the default projection, its seed
+/// derived from `seed`.
+fn projected_run(domain: &Arc<Domain>, seed: u64, i: u64) -> ScenarioRun {
+    run_scenario(
+        domain,
+        RunOptions::new(derive_seed(seed, i)).projecting(Some(ProjectionSettings::default())),
+    )
+    .unwrap()
+}
 
 /// Regression: the chosen rollout's place target was not suggested. When
 /// its placing at the requested target failed and it placed at a target
@@ -15,11 +27,7 @@ fn reality_places_first_where_the_chosen_rollout_placed() {
     let domain = common::domain("nearby_target");
     let mut moved = 0;
     for i in 0..10 {
-        let run = run_scenario(
-            &domain,
-            RunOptions::new(derive_seed(1, i)).projecting(Some(ProjectionSettings::default())),
-        )
-        .unwrap();
+        let run = projected_run(&domain, 1, i);
         for projection in &run.projections {
             let Some(target) = projection.chosen_parameters().and_then(|c| c.place_target) else {
                 continue;
@@ -61,11 +69,7 @@ fn reality_takes_a_round_object_at_the_chosen_grasp_turn() {
     let domain = common::domain("corner_bowl");
     let mut turned = 0;
     for i in 0..6 {
-        let run = run_scenario(
-            &domain,
-            RunOptions::new(derive_seed(3, i)).projecting(Some(ProjectionSettings::default())),
-        )
-        .unwrap();
+        let run = projected_run(&domain, 3, i);
         for projection in &run.projections {
             let Some(chosen) = projection.chosen_parameters() else {
                 continue;
@@ -121,11 +125,7 @@ fn without_noise_reality_succeeds_at_the_first_try_where_the_rollout_did() {
         .flat_map(|s| (0..3).map(move |i| (s, i)))
     {
         let domain = common::domain(scene);
-        let run = run_scenario(
-            &domain,
-            RunOptions::new(derive_seed(1, i)).projecting(Some(ProjectionSettings::default())),
-        )
-        .unwrap();
+        let run = projected_run(&domain, 1, i);
         for t in &run.transports {
             let Some(fidelity) = &t.fidelity else {
                 continue;
