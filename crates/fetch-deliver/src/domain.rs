@@ -59,7 +59,8 @@ pub struct ProjectionSettings {
     /// (the paper's policy).
     pub reproject: Option<(f64, f64)>,
     /// Rollouts accept a key pose only if it stays reachable with the target
-    /// moved this far (metres) in each horizontal direction, and a base goal
+    /// moved this far (metres) in each horizontal direction, with the arm
+    /// there clear of the environment, and a base goal
     /// only if the robot stays this far from everything: the robot's
     /// expected error of perception and base placement, so that the chosen
     /// parameters survive it in reality. The last batch of several runs

@@ -205,7 +205,9 @@ pub struct Teleporter {
     pub ik_config: IkConfig,
     /// If positive, a key pose counts as reachable only if it stays
     /// reachable with the target moved this far (metres) in each horizontal
-    /// direction: the robot's expected error of perception and base
+    /// direction, the arm there touching no part of the environment
+    /// (`manipulation-goal-in-collision` when it does, with the margin in
+    /// the failure's details): the robot's expected error of perception and base
     /// placement, so that projection prefers parameters that survive it. A
     /// detection then needs [`MARGIN_VISIBLE_FRACTION`] of the object seen.
     pub pose_margin_m: f64,
@@ -514,19 +516,36 @@ impl Teleporter {
             match solve_with(chain, &local, arm_q, &config, ik) {
                 Ok(sol) => {
                     if *pose_margin_m > 0.0 {
-                        margin_holds(ik, *pose_margin_m, chain, &mount, target, &sol.q, &config)
-                            .map_err(|residual| {
-                                Failure::new(
+                        let at = Solved {
+                            chain,
+                            arm: arm_k,
+                            mount: &mount,
+                            target,
+                            q: &sol.q,
+                        };
+                        let m = *pose_margin_m;
+                        if let Err(miss) = margin_holds(ik, m, &at, &config, world, scratch) {
+                            let failure = match miss {
+                                MarginMiss::Unreachable(residual) => Failure::new(
                                     FailureClass::ManipulationPoseUnreachable,
-                                    format!(
-                                        "key pose {k} is not reachable {:.3} m around it",
-                                        *pose_margin_m
-                                    ),
+                                    format!("key pose {k} is not reachable {m:.3} m around it"),
                                 )
-                                .with_ik_residual(residual)
+                                .with_ik_residual(residual),
+                                MarginMiss::Collides => collision_failure(
+                                    scratch,
+                                    world,
+                                    FailureClass::ManipulationGoalInCollision,
+                                    &format!("key pose {k}, {m:.3} m off,"),
+                                ),
+                            };
+                            // Back where this key pose began: the margin's
+                            // neighbours were tests, not motions.
+                            arm_k.set_joints(world, arm_q)?;
+                            return Err(failure
                                 .with_detail("arm", arm)
                                 .with_detail("key-pose", k as f64)
-                            })?;
+                                .with_detail("margin", m));
+                        }
                     }
                     arm_k.set_joints(world, &sol.q)?;
                 }
@@ -669,17 +688,15 @@ impl Alternatives<'_> {
             let Ok(sol) = solve_with(self.chain, &local, &start, &config, ik) else {
                 continue;
             };
+            let at = Solved {
+                chain: self.chain,
+                arm: self.arm,
+                mount: self.mount,
+                target: self.target,
+                q: &sol.q,
+            };
             if self.margin > 0.0
-                && margin_holds(
-                    ik,
-                    self.margin,
-                    self.chain,
-                    self.mount,
-                    self.target,
-                    &sol.q,
-                    &config,
-                )
-                .is_err()
+                && margin_holds(ik, self.margin, &at, &config, world, scratch).is_err()
             {
                 continue;
             }
@@ -692,39 +709,66 @@ impl Alternatives<'_> {
     }
 }
 
-/// Solves IK for `target` moved by the pose margin `m` along +x, -x, +y and
-/// -y of the world, each from the solution `q` of the target itself (so a
-/// reachable neighbour converges in a few iterations): `Err` with the
-/// residual of the first neighbour that is out of reach.
+/// A key pose's IK solution, as the pose margin tests it.
+struct Solved<'a> {
+    chain: &'a prospect_ik::Chain,
+    arm: &'a ArmKinematics,
+    mount: &'a Isometry3<f64>,
+    target: &'a Isometry3<f64>,
+    q: &'a [f64],
+}
+
+/// Why a key pose's solution does not keep the pose margin.
+enum MarginMiss {
+    /// A moved target is out of reach; the IK residual.
+    Unreachable(f64),
+    /// The arm reaching a moved target touches the environment; the world
+    /// holds that configuration and `scratch` the pair.
+    Collides,
+}
+
+/// Solves IK for the solved target moved by the pose margin `m` along +x,
+/// -x, +y and -y of the world, each from the target's own solution (so a
+/// reachable neighbour converges in a few iterations), and checks the arm
+/// there against the environment: the first neighbour out of reach, or
+/// whose arm touches the environment, is the miss. Reality's errors of
+/// perception and base placement move the target so, and an arm brushing
+/// a counter at its target hits it a few centimetres off. The world's arm
+/// is left at the last neighbour tested.
 fn margin_holds(
     ik: &mut IkWorkspace,
     m: f64,
-    chain: &prospect_ik::Chain,
-    mount: &Isometry3<f64>,
-    target: &Isometry3<f64>,
-    q: &[f64],
+    at: &Solved<'_>,
     config: &IkConfig,
-) -> Result<(), f64> {
+    world: &mut World,
+    scratch: &mut CollisionScratch,
+) -> Result<(), MarginMiss> {
     let config = IkConfig {
         max_restarts: 2,
         ..config.clone()
     };
+    let environment = CollisionQuery::robot_environment().first_only();
     for (dx, dy) in [(m, 0.0), (-m, 0.0), (0.0, m), (0.0, -m)] {
-        let mut moved = *target;
+        let mut moved = *at.target;
         moved.translation.vector += nalgebra::Vector3::new(dx, dy, 0.0);
-        let local = mount.inv_mul(&moved);
-        if !chain.may_reach(&local) {
-            return Err(m);
+        let local = at.mount.inv_mul(&moved);
+        if !at.chain.may_reach(&local) {
+            return Err(MarginMiss::Unreachable(m));
         }
-        if let Err(e) = solve_with(chain, &local, q, &config, ik) {
-            return Err(match e {
+        let sol = solve_with(at.chain, &local, at.q, &config, ik).map_err(|e| {
+            MarginMiss::Unreachable(match e {
                 prospect_ik::IkError::NotConverged {
                     position_error,
                     orientation_error,
                     ..
                 } => position_error + orientation_error,
                 _ => m,
-            });
+            })
+        })?;
+        if at.arm.set_joints(world, &sol.q).is_err()
+            || world.check(scratch, &environment).unwrap_or(true)
+        {
+            return Err(MarginMiss::Collides);
         }
     }
     Ok(())
@@ -1162,5 +1206,60 @@ mod tests {
         for &(v, x) in &k.arms[0].park {
             assert_eq!(state.q[v], x, "empty-handed: the park pose");
         }
+    }
+
+    /// Over the breakfast's pick key poses, from bases on rings around each
+    /// object: every key pose a 5 cm margin accepts, the exact teleporter
+    /// accepts, and some that the exact one reaches without touching
+    /// anything fail with the margin because the arm, reaching a target
+    /// 5 cm off, touches the environment (`manipulation-goal-in-collision`
+    /// with the margin in its details).
+    #[test]
+    fn with_a_pose_margin_an_arm_that_touches_the_environment_a_margin_off_fails() {
+        let (scene, mut exact, mut margin) = exact_and_margin();
+        let mut brushed = 0;
+        for object in &scene.objects {
+            let pose = scene.initial.object_pose(&object.name).unwrap();
+            for &grasp in &object.grasps {
+                let k = crate::rules::pick_poses(object, &pose, grasp, 0.0);
+                for step in 0..24 {
+                    let heading = f64::from(step) * std::f64::consts::TAU / 24.0;
+                    for radius in [0.5, 0.6, 0.7, 0.8, 0.9] {
+                        let (x, y) = (
+                            pose.translation.x - radius * heading.cos(),
+                            pose.translation.y - radius * heading.sin(),
+                        );
+                        let mut base = scene.initial.fork();
+                        exact.park(&mut base).unwrap();
+                        if exact.place_base(&mut base, x, y, heading).is_err() {
+                            continue;
+                        }
+                        exact.move_torso(&mut base, 0.3).unwrap();
+                        for arm in ["left", "right"] {
+                            let keys = [k.pre_grasp, k.grasp];
+                            let touching = Some(object.name.as_str());
+                            let mut w = base.fork();
+                            let without = exact.move_arm(&mut w, arm, &keys, touching, 0);
+                            let mut w = base.fork();
+                            let with = margin.move_arm(&mut w, arm, &keys, touching, 0);
+                            assert!(with.is_err() || without.is_ok(), "{with:?} {without:?}");
+                            if let (Ok(()), Err(f)) = (&without, &with)
+                                && f.class == FailureClass::ManipulationGoalInCollision
+                            {
+                                assert!(
+                                    f.details.extra.iter().any(|(k, _)| k == "margin"),
+                                    "{f:?}"
+                                );
+                                brushed += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            brushed > 0,
+            "no key pose touches the environment a margin off"
+        );
     }
 }
