@@ -621,7 +621,10 @@ pub fn place_poses(
 
 /// `picking-up`: every arm with every grasp the object's shape allows, in
 /// random order (suggestions first), each with its gripper opening,
-/// grasping force and key poses (reaching: pre-grasp and grasp; lifting).
+/// grasping force, grasp turn (`grasp-turn`: a round object's, from the
+/// base location's `reaching-with`, else the chosen rollout's
+/// `suggested-turn` for its arm and grasp, else none) and key poses
+/// (reaching: pre-grasp and grasp; lifting).
 pub fn picking_up(d: &Designator, agent: &mut Agent) -> Solutions<Agent> {
     let Some(object) = scene_object(agent, d).cloned() else {
         return Solutions::empty();
