@@ -93,10 +93,12 @@ def test_resolve_base_locations(scene: prospect.Scene) -> None:
         distance = np.linalg.norm(base[:2, 3] - milk["pose"][:2, 3])
         # From the ring around the object (0.45-0.85 m) or from the arms'
         # reachability map (within an arm's length), which also says for
-        # which arm and grasp.
+        # which arm and grasp; always with the torso height to drive with,
+        # the one for the milk's height.
         assert 0.3 <= distance <= 1.2, distance
         inferred = [k for k, _ in g.inferred()]
-        assert inferred in (["pose"], ["pose", "reaching-with"]), inferred
+        assert inferred in (["torso-height", "pose"], ["torso-height", "pose", "reaching-with"]), inferred
+        assert g["torso-height"] == groundings[0]["torso-height"]
     assert scene.resolve(loc, n=4, seed=3) == groundings  # seeded
     assert len({str(g) for g in groundings}) == 4
 
