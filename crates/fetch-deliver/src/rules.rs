@@ -432,8 +432,8 @@ fn ring_around(point: [f64; 3], (lo, hi): (f64, f64)) -> Ring {
 }
 
 /// The grasp tool poses of picking up the object of location `d` (at
-/// `pose`), for every arm and every grasp of the object; `None` when the
-/// scene does not know the object.
+/// `pose`), for every arm and every grasp of the object, at each grasp
+/// turn of `turns`; `None` when the scene does not know the object.
 fn pick_reaches(
     d: &Designator,
     agent: &Agent,

@@ -207,9 +207,10 @@ pub struct Teleporter {
     /// reachable with the target moved this far (metres) in each horizontal
     /// direction, the arm there touching no part of the environment
     /// (`manipulation-goal-in-collision` when it does, with the margin in
-    /// the failure's details): the robot's expected error of perception and base
-    /// placement, so that projection prefers parameters that survive it. A
-    /// detection then needs [`MARGIN_VISIBLE_FRACTION`] of the object seen.
+    /// the failure's details): the robot's expected error of perception
+    /// and base placement, so that projection prefers parameters that
+    /// survive it. A detection then needs [`MARGIN_VISIBLE_FRACTION`] of
+    /// the object seen.
     pub pose_margin_m: f64,
     /// When the IK solution of a key pose collides, how many further
     /// solutions (IK from configurations drawn within the joint limits) to
@@ -688,17 +689,17 @@ impl Alternatives<'_> {
             let Ok(sol) = solve_with(self.chain, &local, &start, &config, ik) else {
                 continue;
             };
-            let at = Solved {
-                chain: self.chain,
-                arm: self.arm,
-                mount: self.mount,
-                target: self.target,
-                q: &sol.q,
-            };
-            if self.margin > 0.0
-                && margin_holds(ik, self.margin, &at, &config, world, scratch).is_err()
-            {
-                continue;
+            if self.margin > 0.0 {
+                let at = Solved {
+                    chain: self.chain,
+                    arm: self.arm,
+                    mount: self.mount,
+                    target: self.target,
+                    q: &sol.q,
+                };
+                if margin_holds(ik, self.margin, &at, &config, world, scratch).is_err() {
+                    continue;
+                }
             }
             self.arm.set_joints(world, &sol.q)?;
             if !robot_collides_in(scratch, world, Some(self.arm), self.touching)? {
